@@ -1,0 +1,1 @@
+"""pagenum: exact enumeration of patch adjacency graphs (Buchegger & Jüttler)."""
