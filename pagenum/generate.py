@@ -6,79 +6,82 @@ reads it: patch ``t``'s darts ``r = 0..3`` for ``t = 0, 1, ...``.  At each open
 dart ``x`` the choice is its partner, in increasing code value:
 
 * an open boundary spoke or an open dart of a patch already placed, which must
-  point into the same *region* (face of the partial map) as ``x`` -- gluing
-  them splits the region in two; or
-* a new patch, which gets the next breadth-first number and enters by its
-  dart 0.
+  point into the same *region* (face of the partial map, :mod:`pagenum.regions`)
+  as ``x``; gluing them splits the region in two; or
+* a new patch, which gets the next breadth-first number and enters by dart 0.
 
 Every partial map is connected (patches are only created from patch darts,
 patch 0 hangs at segment 1), so its faces are discs bounded by one closed walk
-and planarity is kept by construction.  A region is the cyclic list of the open
-darts on its walk together with, between two of them, the number of edge
-traversals and of boundary edges.  A region that closes is a face: it must have
-degree >= 3 (no loop, no biangle) and at most one boundary edge.
-
-Because each decision writes the next position of the code and the options
-are tried in increasing value, the PAGs come out sorted by code, each once,
-with no table of codes seen (plantri-style canonical construction).  Pruning:
-parity of the open darts of a region, regions with boundary spokes but no
-patch dart (nothing could ever take those spokes), and the Euler bound
-``q >= max(n/2 + 3 - c, beta - 1 - n/2)`` on the patches ``q`` a region with
-``n`` open darts, ``c`` edge traversals and ``beta`` boundary edges still needs
-(every face has degree >= 3 and at most one boundary edge).
+and planarity holds by construction; a region that closes is a face and must
+have degree >= 3 and at most one boundary edge.  Because each decision writes
+the next position of the code and the options are tried in increasing value,
+the PAGs come out sorted by code, each once, with no table of codes seen
+(canonical construction, as in plantri).  The region filling polynomials are
+an exact oracle: a branch is entered only if the regions can still be filled
+with exactly the patches left, so the search never backtracks out of a dead
+end.
 """
 from __future__ import annotations
 
 from .canonical import from_code
-
-_B = 1 << 8  # a gap counts edge traversals in its low byte and boundary edges above
-
-
-def _lower_bound(n, g):
-    """Patches a region still needs: ``n`` open darts, summed gap ``g``."""
-    c, beta = g & 0xFF, g >> 8
-    half = n >> 1
-    lb = half + 3 - c
-    lb2 = beta - 1 - half
-    if lb2 > lb:
-        lb = lb2
-    return lb if lb > 0 else 0
+from .regions import BOUNDARY_EDGE, closes, feasible_mask, filling_polynomial, grow, shape, split, sumset
 
 
-def _initial_regions(b):
-    """The single region after patch 0 is hung at segment 1."""
-    # walk: spoke edge 1-P0, P0 darts 3,2,1, spoke edge and boundary edge 1->2,
-    # spoke 2, boundary edge, ..., spoke b, boundary edge b->1
+EXACT = 2  # the oracle is exact for regions that get at most this many patches
+
+
+def initial_region(b):
+    """The single region after patch 0 is hung at segment 1: its walk meets
+    the spoke edge 1-P0, P0's darts 3, 2, 1, the spoke edge and boundary edge
+    1->2, spoke 2, boundary edge 2->3, ..., spoke b, boundary edge b->1."""
     items = (b + 3, b + 2, b + 1) + tuple(range(1, b))
-    gaps = (0, 0, 2 + _B) + (1 + _B,) * (b - 2) + ((2 + _B),)
-    if b == 1:
-        items, gaps = (b + 3, b + 2, b + 1), (0, 0, 3 + _B)
+    gaps = (0, 0, 2 + BOUNDARY_EDGE) + (1 + BOUNDARY_EDGE,) * (b - 2) + (2 + BOUNDARY_EDGE,)
     return items, gaps
 
 
-def iter_codes(b: int, p: int, prefix=None):
+def _check_cell(b, p):
+    if b < 2 or b % 2:
+        raise ValueError(
+            f"b = {b}: a PAG needs an even number b >= 2 of boundary segments "
+            "(every patch has four sides and each side is paired with one other, §2.1)"
+        )
+    if p < 1:
+        raise ValueError(f"p = {p}: a PAG needs at least one patch")
+
+
+def count(b: int, p: int) -> int:
+    """Number of PAGs of ``(b, p)``, from the region filling polynomial
+    (no listing); checked against :func:`iter_codes` in the tests."""
+    _check_cell(b, p)
+    items, gaps = initial_region(b)
+    return filling_polynomial(*shape(items, gaps, b), p - 1)[p - 1]
+
+
+def iter_codes(b: int, p: int, prefix=()):
     """Yield the canonical codes of all PAGs of ``(b, p)`` in increasing order.
 
-    ``prefix``: only the codes whose decision sequence starts with it (a tuple
-    of partner values, see :func:`iter_prefixes`); used for sharding.
+    ``prefix``: only the codes whose first decisions (partner values, see
+    :func:`prefixes`) are these; used to shard the work.
     """
-    if b < 2 or b % 2 or p < 1:
-        return
-    n_pos = 4 * p
-    code = [-1] * n_pos
+    _check_cell(b, p)
+    Q = p - 1
+    K = min(EXACT, Q)
+    code = [-1] * (4 * p)
     code[0] = 0
-    items, gaps = _initial_regions(b)
-    regions = [(items, gaps, _lower_bound(len(items), sum(gaps)))]
-    state = {"np": 1, "lbsum": regions[0][2]}
-    prefix = tuple(prefix or ())
+    items, gaps = initial_region(b)
+    regions = [(items, gaps, feasible_mask(items, gaps, b, K, Q))]
+    if not regions[0][2] >> Q & 1:
+        return
+    npatch = [1]
+    prefix = tuple(prefix)
 
     def rec(pos, depth):
-        npatch = state["np"]
-        limit = 4 * npatch
+        np_ = npatch[0]
+        limit = 4 * np_
         while pos < limit and code[pos] >= 0:
             pos += 1
         if pos == limit:
-            if npatch == p and not regions:
+            if np_ == p and not regions:
                 yield tuple(code)
             return
         x = b + pos
@@ -86,77 +89,63 @@ def iter_codes(b: int, p: int, prefix=None):
         for ri, reg in enumerate(regions):
             if x in reg[0]:
                 break
-        items, gaps, lb = reg
+        items, gaps, _ = reg
         i = items.index(x)
         it = items[i:] + items[:i]
         gp = gaps[i:] + gaps[:i]
         n = len(it)
-        spare = p - npatch
-        lbrest = state["lbsum"] - lb
+        spare = p - np_
+        others = 1
+        for rj, other in enumerate(regions):
+            if rj != ri:
+                others = sumset(others, other[2], Q)
         options = sorted((it[j], j) for j in range(1, n))
-        if depth < len(prefix):
-            want = prefix[depth]
-            options = [o for o in options if o[0] == want]
+        want = prefix[depth] if depth < len(prefix) else None
         for y, j in options:
+            if want is not None and y != want:
+                continue
             if y >= b and (y - b) >> 2 == t:
                 continue  # a loop
-            n1 = j - 1
-            if n1 & 1:
-                continue  # odd regions never close
-            n2 = n - 1 - j
+            if (j - 1) & 1:
+                continue  # an odd side never closes
             new = []
-            if n1 == 0:
-                g = gp[0] + 1
-                if (g & 0xFF) < 3 or (g >> 8) > 1:
-                    continue
-            else:
-                it1 = it[1:j]
-                if max(it1) < b:
-                    continue  # only spokes left there
-                gp1 = gp[1:j - 1] + (gp[j - 1] + 1 + gp[0],)
-                new.append((it1, gp1, _lower_bound(n1, sum(gp1))))
-            if n2 == 0:
-                g = gp[j] + 1
-                if (g & 0xFF) < 3 or (g >> 8) > 1:
-                    continue
-            else:
-                it2 = it[j + 1:]
-                if max(it2) < b:
-                    continue
-                gp2 = gp[j + 1:n - 1] + (gp[n - 1] + 1 + gp[j],)
-                new.append((it2, gp2, _lower_bound(n2, sum(gp2))))
-            lbnew = lbrest + sum(r[2] for r in new)
-            if lbnew > spare:
+            reach = others
+            ok = True
+            for side_items, side_gaps in split(it, gp, j):
+                if side_items is None:
+                    ok = closes(side_gaps)
+                else:
+                    mask = feasible_mask(side_items, side_gaps, b, K, Q)
+                    reach = sumset(reach, mask, Q)
+                    ok = mask != 0
+                    new.append((side_items, side_gaps, mask))
+                if not ok:
+                    break
+            if not ok or not reach >> spare & 1:
                 continue
             code[pos] = y
             if y >= b:
                 code[y - b] = x
-            saved = regions[:]
             regions[ri:ri + 1] = new
-            state["lbsum"] = lbnew
             yield from rec(pos + 1, depth + 1)
-            regions[:] = saved
-            state["lbsum"] = lbrest + lb
+            regions[ri:ri + len(new)] = [reg]
             code[pos] = -1
             if y >= b:
                 code[y - b] = -1
-        if spare > 0 and (depth >= len(prefix) or prefix[depth] == b + 4 * npatch):
-            v0 = b + 4 * npatch
-            nit = (v0 + 3, v0 + 2, v0 + 1) + it[1:]
-            ngp = (0, 0, gp[0] + 1) + gp[1:n - 1] + (gp[n - 1] + 1,)
-            nlb = _lower_bound(n + 2, sum(ngp))
-            if lbrest + nlb <= spare - 1:
+        v0 = b + 4 * np_
+        if spare > 0 and (want is None or want == v0):
+            nit, ngp = grow(it, gp, (v0 + 3, v0 + 2, v0 + 1))
+            mask = feasible_mask(nit, ngp, b, K, Q)
+            if sumset(others, mask, Q) >> (spare - 1) & 1:
                 code[pos] = v0
-                code[4 * npatch] = x
-                regions[ri] = (nit, ngp, nlb)
-                state["np"] = npatch + 1
-                state["lbsum"] = lbrest + nlb
+                code[4 * np_] = x
+                regions[ri] = (nit, ngp, mask)
+                npatch[0] = np_ + 1
                 yield from rec(pos + 1, depth + 1)
-                state["np"] = npatch
-                state["lbsum"] = lbrest + lb
+                npatch[0] = np_
                 regions[ri] = reg
                 code[pos] = -1
-                code[4 * npatch] = -1
+                code[4 * np_] = -1
 
     yield from rec(1, 0)
 
@@ -165,8 +154,3 @@ def iter_pags(b: int, p: int):
     """Yield the PAGs of ``(b, p)`` (canonical labelling) in catalog order."""
     for code in iter_codes(b, p):
         yield from_code(b, code)
-
-
-def count(b: int, p: int) -> int:
-    """Number of PAGs of ``(b, p)`` by generator G."""
-    return sum(1 for _ in iter_codes(b, p))
