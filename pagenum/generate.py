@@ -57,11 +57,13 @@ def count(b: int, p: int) -> int:
     return filling_polynomial(*shape(items, gaps, b), p - 1)[p - 1]
 
 
-def iter_codes(b: int, p: int, prefix=()):
+def iter_codes(b: int, p: int, prefix=(), split_depth=None):
     """Yield the canonical codes of all PAGs of ``(b, p)`` in increasing order.
 
-    ``prefix``: only the codes whose first decisions (partner values, see
-    :func:`prefixes`) are these; used to shard the work.
+    ``prefix``: only the codes whose first decisions (the partner values
+    chosen, in order) are these.  ``split_depth``: instead of going deeper,
+    yield ``("prefix", decisions)`` at that depth (and ``("code", code)`` for
+    codes complete before it), in the same order; see :mod:`pagenum.shards`.
     """
     _check_cell(b, p)
     Q = p - 1
@@ -74,15 +76,19 @@ def iter_codes(b: int, p: int, prefix=()):
         return
     npatch = [1]
     prefix = tuple(prefix)
+    path = []
 
     def rec(pos, depth):
+        if depth == split_depth:
+            yield ("prefix", tuple(path))
+            return
         np_ = npatch[0]
         limit = 4 * np_
         while pos < limit and code[pos] >= 0:
             pos += 1
         if pos == limit:
             if np_ == p and not regions:
-                yield tuple(code)
+                yield tuple(code) if split_depth is None else ("code", tuple(code))
             return
         x = b + pos
         t = pos >> 2
@@ -127,7 +133,9 @@ def iter_codes(b: int, p: int, prefix=()):
             if y >= b:
                 code[y - b] = x
             regions[ri:ri + 1] = new
+            path.append(y)
             yield from rec(pos + 1, depth + 1)
+            path.pop()
             regions[ri:ri + len(new)] = [reg]
             code[pos] = -1
             if y >= b:
@@ -141,7 +149,9 @@ def iter_codes(b: int, p: int, prefix=()):
                 code[4 * np_] = x
                 regions[ri] = (nit, ngp, mask)
                 npatch[0] = np_ + 1
+                path.append(v0)
                 yield from rec(pos + 1, depth + 1)
+                path.pop()
                 npatch[0] = np_
                 regions[ri] = reg
                 code[pos] = -1

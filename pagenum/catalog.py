@@ -1,0 +1,175 @@
+"""Catalog files: JSON Lines, one header line and then one PAG a line.
+
+Header (first line)::
+
+    {"format": "pagenum-catalog", "version": 1, "b": 6, "cells": {"4": 3, ...},
+     "count": N, "sha256": "<hex digest of every byte after the header line>"}
+
+Record (one a line, in catalog order: by ``p``, then by canonical code)::
+
+    {"b", "p", "id", "I", "E", "N", "W", "S", "mates", "code",
+     "interior_valences", "corner_patches", "multi_edge", "pinched", "orbit"}
+
+``E[j]`` is the vertex across the east side of patch ``b+1+j`` (paper's
+numbering, canonical labelling); ``mates[j]`` the sides S, E, N, W of patch
+``b+1+j`` meet, as letters (``B`` = boundary segment); ``code`` the canonical
+code; ``interior_valences`` the sorted valences of the interior layout
+vertices; ``corner_patches[k-1]`` how many patches meet at the domain corner
+between segments ``k`` and ``k+1``; ``pinched`` the patches two of whose corners
+are one layout vertex; ``orbit`` the orbit size under rotating the boundary
+labels.  JSON is written with sorted-free fixed key order and no spaces, so
+the same cells give byte-identical files.  Writing is atomic (temporary file,
+then rename); reading checks the header, the count and the digest.
+"""
+from __future__ import annotations
+
+import contextlib
+import hashlib
+import json
+import os
+import tempfile
+
+from .canonical import canonical_code, from_code, orbit_size
+from .darts import quad_layout
+from .pag import PAG
+
+FORMAT = "pagenum-catalog"
+VERSION = 1
+
+
+class CatalogError(ValueError):
+    """A catalog file is missing, truncated, altered or not a catalog."""
+
+
+def record(pag: PAG, ident: int, code=None) -> dict:
+    """The JSON object of one catalog line."""
+    code = tuple(code) if code is not None else canonical_code(pag)
+    layout = quad_layout(pag)
+    b = pag.b
+    return {
+        "b": b,
+        "p": pag.p,
+        "id": ident,
+        "I": list(pag.I),
+        "E": list(pag.E),
+        "N": list(pag.N),
+        "W": list(pag.W),
+        "S": list(pag.S),
+        "mates": ["".join(row) for row in pag.mate_letters],
+        "code": list(code),
+        "interior_valences": list(layout.interior_valences),
+        "corner_patches": [layout.valence[k] - 1 for k in range(b)],
+        "multi_edge": pag.has_multi_edge,
+        "pinched": [b + 1 + j for j in layout.pinched_patches()],
+        "orbit": orbit_size(pag),
+    }
+
+
+def pag_from_record(rec: dict) -> PAG:
+    """The PAG of a catalog record (mates taken from the record)."""
+    return PAG.from_functions(rec["b"], rec["I"], rec["E"], rec["N"], rec["W"], rec["S"],
+                              mates=[list(m) for m in rec["mates"]])
+
+
+def _dumps(obj) -> str:
+    return json.dumps(obj, separators=(",", ":"), ensure_ascii=True)
+
+
+@contextlib.contextmanager
+def atomic_output(path, mode="w"):
+    """Open a temporary file beside ``path``; rename it to ``path`` only when
+    the block ends without an exception (Ctrl-C included)."""
+    path = os.fspath(path)
+    directory = os.path.dirname(os.path.abspath(path))
+    fd, tmp = tempfile.mkstemp(prefix=".tmp-", suffix=os.path.basename(path), dir=directory)
+    try:
+        with os.fdopen(fd, mode, encoding=None if "b" in mode else "utf-8", newline=None if "b" in mode else "\n") as fh:
+            yield fh
+            fh.flush()
+            os.fsync(fh.fileno())
+        os.replace(tmp, path)
+    except BaseException:
+        with contextlib.suppress(FileNotFoundError):
+            os.unlink(tmp)
+        raise
+
+
+def write_catalog(path, b: int, cells) -> dict:
+    """Write a catalog of boundary size ``b``.
+
+    ``cells``: iterable of ``(p, codes)`` with the codes of each cell in
+    catalog order (e.g. from :func:`pagenum.generate.iter_codes`), streamed:
+    the body goes to a temporary file first, then the header and the body to
+    the final file.  Returns the header.
+    """
+    counts = {}
+    digest = hashlib.sha256()
+    directory = os.path.dirname(os.path.abspath(os.fspath(path)))
+    with tempfile.TemporaryFile("w+b", dir=directory) as body:
+        for p, codes in cells:
+            n = 0
+            for n, code in enumerate(codes, 1):
+                line = (_dumps(record(from_code(b, code), n, code)) + "\n").encode("ascii")
+                digest.update(line)
+                body.write(line)
+            counts[str(p)] = n
+        header = {"format": FORMAT, "version": VERSION, "b": b, "cells": counts,
+                  "count": sum(counts.values()), "sha256": digest.hexdigest()}
+        body.seek(0)
+        with atomic_output(path, "wb") as out:
+            out.write((_dumps(header) + "\n").encode("ascii"))
+            while chunk := body.read(1 << 20):
+                out.write(chunk)
+    return header
+
+
+def read_header(path) -> dict:
+    try:
+        with open(path, "rb") as fh:
+            first = fh.readline()
+    except OSError as exc:
+        raise CatalogError(f"cannot read catalog {path}: {exc.strerror}") from exc
+    try:
+        header = json.loads(first)
+    except ValueError:
+        header = None
+    if not isinstance(header, dict) or header.get("format") != FORMAT:
+        raise CatalogError(f"{path} is not a pagenum catalog (its first line is not a pagenum-catalog header)")
+    if header.get("version") != VERSION:
+        raise CatalogError(f"{path} has catalog format version {header.get('version')}; this pagenum reads {VERSION}")
+    return header
+
+
+def iter_records(path, verify_codes=False):
+    """Yield the records of a catalog, after checking count and digest.
+
+    ``verify_codes``: also recompute every record's canonical code from its
+    I/E/N/W/S and mates and refuse a record whose code does not match.
+    """
+    header = read_header(path)
+    digest = hashlib.sha256()
+    n = 0
+    with open(path, "rb") as fh:
+        fh.readline()
+        for line in fh:
+            digest.update(line)
+            n += 1
+    if n != header["count"]:
+        raise CatalogError(
+            f"{path} is truncated or altered: the header promises {header['count']} PAGs, "
+            f"the file has {n}; regenerate it with 'pagenum catalog'"
+        )
+    if digest.hexdigest() != header["sha256"]:
+        raise CatalogError(f"{path} was altered: its body does not match the sha256 in its header; regenerate it")
+    with open(path, "rb") as fh:
+        fh.readline()
+        for lineno, line in enumerate(fh, 2):
+            rec = json.loads(line)
+            if verify_codes and list(canonical_code(pag_from_record(rec))) != rec["code"]:
+                raise CatalogError(f"{path}:{lineno}: the code does not match the PAG on that line")
+            yield rec
+
+
+def read_catalog(path, verify_codes=False):
+    """All records of a catalog as a list (see :func:`iter_records`)."""
+    return list(iter_records(path, verify_codes))

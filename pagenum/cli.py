@@ -1,0 +1,181 @@
+"""Command line: ``pagenum count | catalog | table | show | convert``.
+
+Bad input (odd ``b``, ``b < 2``, ``p < 1``, a missing or damaged file) gets a
+one-line message naming the problem and exit code 2, and no output file.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+import sys
+
+from tqdm import tqdm
+
+from .catalog import CatalogError, pag_from_record, read_catalog, read_header, write_catalog
+from .pag import PAGError
+
+P_LIMIT = 14  # cells beyond this many patches are out of reach of a listing
+
+
+class UsageError(Exception):
+    pass
+
+
+def _cell(b, p):
+    if b < 2 or b % 2:
+        raise UsageError(
+            f"b = {b} is not allowed: a PAG exists only for an even number b >= 2 of boundary "
+            "segments (patch sides pair up, §2.1 and Lemma 1); give an even b"
+        )
+    if p < 1:
+        raise UsageError(f"p = {p} is not allowed: give at least one patch (p >= 1)")
+    if p > P_LIMIT:
+        raise UsageError(f"p = {p} is too large to list (limit {P_LIMIT}); choose a smaller p")
+
+
+def _progress(desc, disable):
+    bar = tqdm(desc=desc, unit=" PAG", disable=disable, leave=False, mininterval=0.5)
+    return bar
+
+
+def cmd_count(args):
+    _cell(args.b, args.p)
+    if args.method == "T":
+        from .treegen import count_tree
+
+        n = count_tree(args.b, args.p)
+    else:
+        from .shards import iter_codes_sharded
+
+        with _progress(f"G b={args.b} p={args.p}", args.quiet) as bar:
+            n = sum(1 for _ in iter_codes_sharded(args.b, args.p, args.workers, progress=bar.update))
+    print(f"PAGs with b = {args.b} boundary segments and p = {args.p} patches (generator {args.method}):")
+    print(n)
+
+
+def cmd_catalog(args):
+    _cell(args.b, args.p)
+    p_min = args.p_min if args.p_min is not None else args.p
+    if not 1 <= p_min <= args.p:
+        raise UsageError(f"--p-min {p_min} must lie in 1..{args.p}")
+    from .shards import iter_codes_sharded
+
+    bar = _progress(f"catalog b={args.b}", args.quiet)
+
+    def cells():
+        for p in range(p_min, args.p + 1):
+            bar.set_description(f"catalog b={args.b} p={p}")
+            yield p, iter_codes_sharded(args.b, p, args.workers, progress=bar.update)
+
+    with bar:
+        header = write_catalog(args.output, args.b, cells())
+    print(f"wrote {header['count']} PAGs ({', '.join(f'p={p}: {n}' for p, n in header['cells'].items())}) "
+          f"to {args.output}")
+
+
+def cmd_show(args):
+    header = read_header(args.file)
+    records = read_catalog(args.file, verify_codes=True)
+    cells = list(header["cells"])
+    p = args.p
+    if p is None:
+        if len(cells) > 1:
+            raise UsageError(f"{args.file} holds cells p = {', '.join(cells)}: say which with --p")
+        p = int(cells[0])
+    match = [r for r in records if r["p"] == p and r["id"] == args.id]
+    if not match:
+        raise UsageError(f"{args.file} has no PAG with p = {p} and id {args.id}")
+    rec = match[0]
+    pag = pag_from_record(rec)
+    print(f"PAG ({rec['b']}|{rec['p']}|{rec['id']}) from {args.file}")
+    print(pag.to_text())
+    print(f"interior layout-vertex valences: {rec['interior_valences']}")
+    print(f"patches at the corners (k, k+1): {rec['corner_patches']}")
+    print(f"multi-edge: {rec['multi_edge']}  pinched patches: {rec['pinched'] or 'none'}  "
+          f"orbit under boundary rotation: {rec['orbit']}")
+    if args.png:
+        from .draw import save_png
+
+        save_png(pag, args.png, title=f"PAG ({rec['b']}|{rec['p']}|{rec['id']})")
+        print(f"drawing written to {args.png}")
+
+
+def cmd_convert(args):
+    from .convert import convert
+
+    print(convert(args.input, args.output))
+
+
+def cmd_table(args):
+    from .table_a3 import write_table
+
+    for path in write_table(args.out_dir, b_range=range(args.b_min, args.b_max + 1, 2),
+                            p_range=range(args.p_min, args.p_max + 1), t_limit=args.t_limit,
+                            workers=args.workers, quiet=args.quiet):
+        print(f"wrote {path}")
+
+
+def build_parser():
+    ap = argparse.ArgumentParser(prog="pagenum", description="Exact enumeration of patch adjacency graphs (PAGs).")
+    ap.add_argument("-q", "--quiet", action="store_true", help="no progress bars")
+    sub = ap.add_subparsers(dest="command", required=True)
+
+    c = sub.add_parser("count", help="number of PAGs of a cell (b, p); the count is the last line")
+    c.add_argument("b", type=int)
+    c.add_argument("p", type=int)
+    c.add_argument("--method", choices=["G", "T"], default="G", help="G (default) or the paper's method T")
+    c.add_argument("--workers", type=int, default=1)
+    c.set_defaults(func=cmd_count)
+
+    c = sub.add_parser("catalog", help="write the catalog of cells (b, p_min..p) as JSON Lines")
+    c.add_argument("b", type=int)
+    c.add_argument("p", type=int)
+    c.add_argument("--p-min", type=int, default=None, help="write all cells p-min..p")
+    c.add_argument("-o", "--output", required=True)
+    c.add_argument("--workers", type=int, default=1)
+    c.set_defaults(func=cmd_catalog)
+
+    c = sub.add_parser("table", help="regenerate tables/table_a3.md and .csv (Table A.3, corrected)")
+    c.add_argument("--b-min", type=int, default=2)
+    c.add_argument("--b-max", type=int, default=12)
+    c.add_argument("--p-min", type=int, default=1)
+    c.add_argument("--p-max", type=int, default=9)
+    c.add_argument("--t-limit", type=int, default=3000,
+                   help="confirm a cell with generator T when it has at most this many PAGs (0: never)")
+    c.add_argument("--workers", type=int, default=1)
+    c.add_argument("--out-dir", default="tables")
+    c.set_defaults(func=cmd_table)
+
+    c = sub.add_parser("show", help="print one PAG of a catalog file (and draw it)")
+    c.add_argument("file")
+    c.add_argument("id", type=int)
+    c.add_argument("--p", type=int, default=None, help="the cell, where the file holds several")
+    c.add_argument("--png", default=None, help="write a drawing of the PAG beside its quad layout")
+    c.set_defaults(func=cmd_show)
+
+    c = sub.add_parser("convert", help="authors' G+Smo XML <-> JSON Lines (by file extension)")
+    c.add_argument("input")
+    c.add_argument("output")
+    c.set_defaults(func=cmd_convert)
+    return ap
+
+
+def main(argv=None):
+    args = build_parser().parse_args(argv)
+    if getattr(args, "workers", 1) < 1:
+        print("pagenum: error: --workers must be at least 1", file=sys.stderr)
+        return 2
+    try:
+        args.func(args)
+    except (UsageError, CatalogError, PAGError, ValueError, OSError) as exc:
+        msg = str(exc) if not isinstance(exc, OSError) else f"{exc.filename}: {exc.strerror}"
+        print(f"pagenum: error: {msg}", file=sys.stderr)
+        return 2
+    except KeyboardInterrupt:
+        print("pagenum: interrupted; no partial output was left", file=sys.stderr)
+        return 130
+    return 0
+
+
+if __name__ == "__main__":
+    sys.exit(main())
