@@ -24,10 +24,11 @@ end.
 from __future__ import annotations
 
 from .canonical import from_code
-from .regions import BOUNDARY_EDGE, closes, feasible_mask, filling_polynomial, grow, shape, split, sumset
+from .regions import BOUNDARY_EDGE, closes, closings, feasible_mask, filling_polynomial, grow, shape, split, sumset
 
 
 EXACT = 2  # the oracle is exact for regions that get at most this many patches
+STREAM_DEPTH = 4  # codes are produced shard by shard, prefixes this deep
 
 
 def initial_region(b):
@@ -64,31 +65,95 @@ def iter_codes(b: int, p: int, prefix=(), split_depth=None):
     chosen, in order) are these.  ``split_depth``: instead of going deeper,
     yield ``("prefix", decisions)`` at that depth (and ``("code", code)`` for
     codes complete before it), in the same order; see :mod:`pagenum.shards`.
+
+    The search itself is a plain recursion collecting into a list; streaming
+    comes from running it shard by shard (prefixes ``STREAM_DEPTH`` deep).
     """
     _check_cell(b, p)
+    prefix = tuple(prefix)
+    if split_depth is not None:
+        yield from _search(b, p, prefix, split_depth)
+        return
+    for kind, value in _search(b, p, prefix, len(prefix) + STREAM_DEPTH):
+        if kind == "code":
+            yield value
+        else:
+            yield from _search(b, p, value, None)
+
+
+_MASKS = {}  # per (b, K, Q): feasibility masks of regions met, by their darts and gaps
+_PAIRS = {}  # closings of regions met, as pairs of darts
+
+
+def _search(b, p, prefix, split_depth):
+    """Run G below ``prefix``; a list of codes, or of ("prefix"|"code", ...)
+    items when ``split_depth`` is given."""
     Q = p - 1
     K = min(EXACT, Q)
+    out = []
     code = [-1] * (4 * p)
     code[0] = 0
     items, gaps = initial_region(b)
-    regions = [(items, gaps, feasible_mask(items, gaps, b, K, Q))]
+    masks = _MASKS.setdefault((b, K, Q), {})
+    if len(masks) > 2_000_000:
+        masks.clear()
+
+    def mask_of(items, gaps):
+        key = (items, gaps)
+        m = masks.get(key)
+        if m is None:
+            m = masks[key] = feasible_mask(items, gaps, b, K, Q)
+        return m
+
+    regions = [(items, gaps, mask_of(items, gaps))]
     if not regions[0][2] >> Q & 1:
-        return
+        return out
     npatch = [1]
-    prefix = tuple(prefix)
     path = []
+    wrap = (lambda c: c) if split_depth is None else (lambda c: ("code", c))
+    n_prefix = len(prefix)
+
+    def close_all():
+        """No patch left: every region closes by gluing alone."""
+        combos = [()]
+        for items, gaps, _ in regions:
+            key = (items, gaps)
+            pairs = _PAIRS.get(key)
+            if pairs is None:
+                pairs = [tuple((items[i], items[j]) for i, j in m) for m in closings(*shape(items, gaps, b))]
+                if len(_PAIRS) > 1_000_000:
+                    _PAIRS.clear()
+                _PAIRS[key] = pairs
+            combos = [c + m for c in combos for m in pairs]
+        found = []
+        for combo in combos:
+            c = code[:]
+            for u, v in combo:
+                if u >= b:
+                    c[u - b] = v
+                if v >= b:
+                    c[v - b] = u
+            found.append(tuple(c))
+        found.sort()
+        out.extend(wrap(c) for c in found)
 
     def rec(pos, depth):
         if depth == split_depth:
-            yield ("prefix", tuple(path))
+            out.append(("prefix", tuple(path)))
             return
         np_ = npatch[0]
+        if np_ == p and depth >= n_prefix:
+            if regions:
+                close_all()
+            else:
+                out.append(wrap(tuple(code)))
+            return
         limit = 4 * np_
         while pos < limit and code[pos] >= 0:
             pos += 1
         if pos == limit:
             if np_ == p and not regions:
-                yield tuple(code) if split_depth is None else ("code", tuple(code))
+                out.append(wrap(tuple(code)))
             return
         x = b + pos
         t = pos >> 2
@@ -105,15 +170,12 @@ def iter_codes(b: int, p: int, prefix=(), split_depth=None):
         for rj, other in enumerate(regions):
             if rj != ri:
                 others = sumset(others, other[2], Q)
-        options = sorted((it[j], j) for j in range(1, n))
-        want = prefix[depth] if depth < len(prefix) else None
-        for y, j in options:
+        want = prefix[depth] if depth < n_prefix else None
+        for y, j in sorted((it[j], j) for j in range(1, n, 2)):
             if want is not None and y != want:
                 continue
             if y >= b and (y - b) >> 2 == t:
                 continue  # a loop
-            if (j - 1) & 1:
-                continue  # an odd side never closes
             new = []
             reach = others
             ok = True
@@ -121,7 +183,7 @@ def iter_codes(b: int, p: int, prefix=(), split_depth=None):
                 if side_items is None:
                     ok = closes(side_gaps)
                 else:
-                    mask = feasible_mask(side_items, side_gaps, b, K, Q)
+                    mask = mask_of(side_items, side_gaps)
                     reach = sumset(reach, mask, Q)
                     ok = mask != 0
                     new.append((side_items, side_gaps, mask))
@@ -134,7 +196,7 @@ def iter_codes(b: int, p: int, prefix=(), split_depth=None):
                 code[y - b] = x
             regions[ri:ri + 1] = new
             path.append(y)
-            yield from rec(pos + 1, depth + 1)
+            rec(pos + 1, depth + 1)
             path.pop()
             regions[ri:ri + len(new)] = [reg]
             code[pos] = -1
@@ -143,21 +205,22 @@ def iter_codes(b: int, p: int, prefix=(), split_depth=None):
         v0 = b + 4 * np_
         if spare > 0 and (want is None or want == v0):
             nit, ngp = grow(it, gp, (v0 + 3, v0 + 2, v0 + 1))
-            mask = feasible_mask(nit, ngp, b, K, Q)
+            mask = mask_of(nit, ngp)
             if sumset(others, mask, Q) >> (spare - 1) & 1:
                 code[pos] = v0
                 code[4 * np_] = x
                 regions[ri] = (nit, ngp, mask)
                 npatch[0] = np_ + 1
                 path.append(v0)
-                yield from rec(pos + 1, depth + 1)
+                rec(pos + 1, depth + 1)
                 path.pop()
                 npatch[0] = np_
                 regions[ri] = reg
                 code[pos] = -1
                 code[4 * np_] = -1
 
-    yield from rec(1, 0)
+    rec(1, 0)
+    return out
 
 
 def iter_pags(b: int, p: int):

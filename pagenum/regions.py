@@ -77,6 +77,9 @@ def cap(g):
     return (t if t < 3 else 3) | (beta if beta < 2 else 2) << 8
 
 
+_CAP = tuple(cap(g) for g in range(64 << 8))
+
+
 def shape(items, gaps, b):
     """Memo key of a region: patch classes by first appearance (0 = spoke)
     and capped gaps."""
@@ -91,7 +94,7 @@ def shape(items, gaps, b):
             if c is None:
                 c = lab[t] = len(lab) + 1
             out.append(c)
-    return tuple(out), tuple(cap(g) for g in gaps)
+    return tuple(out), tuple(map(_CAP.__getitem__, gaps))
 
 
 @lru_cache(maxsize=None)
@@ -143,9 +146,36 @@ def filling_polynomial(labels, gaps, qmax):
     return tuple(res)
 
 
+@lru_cache(maxsize=None)
+def closings(labels, gaps):
+    """Every way to close a region shape by gluing its open darts in pairs,
+    with no new patch: a tuple of matchings, each a tuple of index pairs
+    ``(i, j)`` into the walk (non-crossing; every new face of degree >= 3 with
+    at most one boundary edge; no dart glued to its own patch, no two spokes)."""
+    n = len(labels)
+    if n & 1 or max(gaps) >> 8 > 1:
+        return ()
+    x = labels[0]
+    out = []
+    for j in range(1, n, 2):
+        if labels[j] == x:
+            continue
+        sides = []
+        for offset, (it, g) in zip((1, j + 1), split(labels, gaps, j)):
+            if it is None:
+                sides.append(((),) if closes(g) else ())
+            else:
+                sides.append(tuple(tuple((a + offset, c + offset) for a, c in m)
+                                   for m in closings(*_relabel(it, g))))
+        for m1 in sides[0]:
+            for m2 in sides[1]:
+                out.append(((0, j),) + m1 + m2)
+    return tuple(out)
+
+
 def _relabel(labels, gaps):
     lab = {0: 0}
-    return tuple(lab.setdefault(v, len(lab)) for v in labels), tuple(cap(g) for g in gaps)
+    return tuple([lab.setdefault(v, len(lab)) for v in labels]), tuple(map(_CAP.__getitem__, gaps))
 
 
 def feasible_mask(items, gaps, b, exact, qmax):
