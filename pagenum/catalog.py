@@ -149,12 +149,14 @@ def iter_records(path, verify_codes=False):
     header = read_header(path)
     digest = hashlib.sha256()
     n = 0
+    last = b"\n"
     with open(path, "rb") as fh:
         fh.readline()
         for line in fh:
             digest.update(line)
             n += 1
-    if n != header["count"]:
+            last = line
+    if n != header["count"] or not last.endswith(b"\n"):
         raise CatalogError(
             f"{path} is truncated or altered: the header promises {header['count']} PAGs, "
             f"the file has {n}; regenerate it with 'pagenum catalog'"

@@ -17,14 +17,14 @@ Mapping to :class:`~pagenum.pag.PAG`: boundary ``k0 -> k0 + 1``, patch
 
 Orientation (checked from the data, all 20843 rows of Top2..Top10): read
 this way (patch sides counter-clockwise S, E, N, W and boundary ``0..b-1``
-counter-clockwise) every row is planar (Euler characteristic 2).  Mirroring
-only the sides (S, W, N, E) or only the boundary order (``k -> -k mod b``)
-leaves 0 of the 20713 rows with ``b >= 4`` planar (for ``b = 2`` the
-boundary rotation has no orientation, so all 130 rows are planar in every
-reading).  Mirroring both is planar
-too (the mirror image), but it is not the authors' labelling: the paper's
-best PAG (8|6|25) of puzzle piece 1 satisfies condition (2) for its corner
-groups only in the direct reading.
+counter-clockwise) every row is planar (Euler characteristic 2) and passes
+:func:`layout_problem`.  Mirroring only the sides (S, W, N, E) or only the
+boundary order (``k -> -k mod b``) leaves 0 of the 20713 rows with ``b >= 4``
+planar (for ``b = 2`` the boundary rotation has no orientation, so all 130
+rows are planar in every reading).  Mirroring both is planar too (the mirror
+image), but it is not the authors' labelling: the paper's best PAG (8|6|25)
+of puzzle piece 1 meets condition (2) for its corner groups only in the
+direct reading.
 
 Non-planar rows: a row that is well formed and consistent but fails
 :func:`layout_problem` is kept (a PAG object) and listed in

@@ -197,6 +197,10 @@ def feasible_mask(items, gaps, b, exact, qmax):
 
 def sumset(a, b, qmax):
     """Bit masks: ``{x + y : x in a, y in b}`` up to ``qmax``."""
+    if a == 1:
+        return b
+    if b == 1:
+        return a
     out = 0
     q = 0
     while a:

@@ -102,52 +102,59 @@ def _tree_info(word):
 
 
 def _scan(b, info, canonical, tally):
-    """Yield the gluing ``glue`` (a list, reused: copy it) of every candidate
-    of one tree that survives the rejections: ``glue[x] = y >= 0`` pairs
-    leaves ``x, y``; ``glue[x] = -k`` glues leaf ``x`` to boundary vertex
-    ``k``.  ``tally`` (a Counter or None) gets the number of complete
-    candidates cut off, per reason."""
+    """The gluings of every candidate of one tree that survives the
+    rejections, as tuples ``glue``: ``glue[x] = y >= 0`` pairs leaves ``x``
+    and ``y``; ``glue[x] = -k`` glues leaf ``x`` to boundary vertex ``k``.
+    ``tally`` (a Counter or None) gets the number of complete candidates
+    cut off, per reason."""
     owner, adj, disc, scan = info[3], info[5], info[6], info[7]
     L = len(owner)
     k = b - 1
     half = (L - k) // 2
     glue = [0] * L
     stack = []
+    out = []
 
-    def cut(reason, i, h, s):
+    def cut(reason, i, s):
         if tally is not None:
-            tally[reason] += count_scans(L - 1 - i, h - 1, k - s)
+            tally[reason] += count_scans(L - 1 - i, len(stack) - 1, k - s)
 
     def rec(i, s, opens):
-        if i == L:
-            yield glue
-            return
         if not stack:
+            if opens == half:  # only spokes are left
+                for j in range(i, L):
+                    glue[j] = -(s + 1 + j - i)
+                out.append(tuple(glue))
+                return
             if s < k:
                 glue[i] = -(s + 1)
-                yield from rec(i + 1, s + 1, opens)
+                rec(i + 1, s + 1, opens)
         else:
             x = stack[-1]
             ox, oi = owner[x], owner[i]
             if ox == oi:
-                cut("loop", i, len(stack), s)
+                cut("loop", i, s)
             elif x == i - 1 and adj[x]:
-                cut("biangle", i, len(stack), s)
+                cut("biangle", i, s)
             elif x < i - 1 and glue[i - 1] == x + 1 and owner[x + 1] == ox and owner[i - 1] == oi:
-                cut("biangle", i, len(stack), s)
+                cut("biangle", i, s)
             elif canonical and (disc[oi] > scan[x] or disc[ox] > scan[i]):
-                cut("not canonical", i, len(stack), s)
+                cut("not canonical", i, s)
             else:
                 stack.pop()
                 glue[x], glue[i] = i, x
-                yield from rec(i + 1, s, opens)
+                if i + 1 == L:
+                    out.append(tuple(glue))
+                else:
+                    rec(i + 1, s, opens)
                 stack.append(x)
         if opens < half:
             stack.append(i)
-            yield from rec(i + 1, s, opens + 1)
+            rec(i + 1, s, opens + 1)
             stack.pop()
 
-    yield from rec(0, 0, 0)
+    rec(0, 0, 0)
+    return out
 
 
 def _assemble(b, info, glue):

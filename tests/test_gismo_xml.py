@@ -69,7 +69,7 @@ def test_small_file(tmp_path):
     (one,) = cat[(4, 1)]
     # boundary k0 -> k0 + 1, patch 4 -> 5, sides 3 S, 2 E, 4 N, 1 W
     assert one.I == (5, 5, 5, 5)
-    assert one.nbr == ((1, 4, 3, 2),)
+    assert one.nbr == ((3, 4, 1, 2),)  # segments 1..4 meet N, W, S, E: counter-clockwise
     assert cat.problems == {}
 
 
@@ -137,23 +137,25 @@ def test_padding(tmp_path):
         parse_row(inside)
 
 
+def _set(pos, value):
+    def change(vals):
+        vals[pos] = value
+    return change
+
+
+# ROW45 = 9 4 | 0 3 4 3 | 1 3 5 3 | 2 3 6 3 | 3 3 7 2 | 4 2 5 1 | ...; quadruple q at 2 + 4 q
 @pytest.mark.parametrize("change, message", [
-    ((4, 5), "side W of patch 4 .* given twice"),      # 4 2 5 1 -> 4 5 5 1 is out of range
-    ((4, 1), "side W of patch 4 .* given twice"),      # E of 4 -> W: W twice
-    ((1, 1), "boundary vertex 0 uses side 1"),
-    ((2, 9), "vertex 9 outside 0..8"),
+    (_set(2 + 4 * 4 + 1, 3), r"quadruple 5: side S of patch 4 \(0-based\) is given twice"),
+    (_set(3, 1), "quadruple 1: boundary vertex 0 uses side 1, not 3"),
+    (_set(4, 9), "quadruple 1: vertex 9 outside 0..8"),
+    (_set(5, 5), "quadruple 1: side 5 is not 1..4"),
+    (_set(4, 1), "quadruple 1: edge between boundary vertices 0 and 1"),
+    (_set(2 + 4, 0), "quadruple 2: boundary vertex 0 has a second spoke"),
+    (_set(1, 9), r"needs b >= 1 and p = v - b >= 1"),
 ])
 def test_inconsistent_rows(change, message):
-    pos, value = change
     vals = list(ROW45)
-    if change == (4, 5):
-        vals[2 + 4 * 4 + 1] = 1  # quadruple 5 "4 2 5 1" becomes "4 1 5 1"
-    elif change == (4, 1):
-        vals[2 + 4 * 4 + 1] = 1
-    else:
-        vals[pos + 1 if pos == 1 else pos] = value
-        if change == (1, 1):
-            vals[3] = 1
+    change(vals)
     with pytest.raises(GismoFormatError, match=message):
         parse_row(vals)
 
@@ -264,9 +266,11 @@ def test_every_row_maps_b_le_8(authors):
             for r, first in rec.duplicates:
                 assert first < r and rec.row_to_id[r - 1] == rec.row_to_id[first - 1]
                 assert same_map(rows[r - 1], rows[first - 1])
-            for r in range(1, len(rows) + 1):  # distinct rows really differ
-                i = rec.row_to_id[r - 1]
-                assert rec.rows_of(i)[0] == r or (r, rec.rows_of(i)[0]) in set(rec.duplicates)
+            codes = list(iter_codes(b, p))
+            for r, i in enumerate(rec.row_to_id, 1):
+                assert codes[i - 1] == canonical_code(rows[r - 1])
+            hit = set(rec.row_to_id)
+            assert set(rec.missing) == set(range(1, ours + 1)) - hit
 
 
 @pytest.mark.parametrize("b, p, rows, distinct, duplicates, missing", [
@@ -288,7 +292,7 @@ def test_authors_index(authors):
     assert index.cell(6, 9).missing[0] == 3
     missing = next(q for i, q in enumerate(iter_pags(6, 9), 1) if i == 3)
     assert index.authors_rows(missing) == []
-    assert not same_map(missing, authors[6][(6, 9)][0])
+    assert not any(same_map(missing, q) for q in authors[6][(6, 9)])
     with pytest.raises(IndexError):
         index.our_id(6, 9, 1477)
 
@@ -300,3 +304,23 @@ def test_same_map_is_not_trivial(authors):
     rotated = PAG(a.b, a.p, a.I, tuple(r[1:] + r[:1] for r in a.nbr),
                   tuple(tuple((m - 1) % 4 if m >= 0 else m for m in r[1:] + r[:1]) for r in a.mate))
     assert same_map(a, rotated) and canonical_code(a) == canonical_code(rotated)
+
+
+def test_orientation_evidence_puzzle_piece(authors, shared_dir):
+    """The paper's best PAG (8|6|25) for puzzle piece 1 meets condition (2)
+    in the direct reading only, not in the mirror image (both mirrored)."""
+    import json
+
+    geo = json.loads((shared_dir / "geometries" / "puzzle_piece_1.json").read_text())
+    assert geo["paper_result"]["best_pag"] == "(8|6|25)"
+    nonconvex = [i < g - 1 for g in geo["corner_groups"] for i in range(g)]
+    vals = row_values(authors[8][(8, 6)][24])
+    b = vals[1]
+    for i in range(2, len(vals), 2):
+        if vals[i] < b:
+            vals[i] = (b - vals[i]) % b
+        else:
+            vals[i + 1] = {1: 2, 2: 1}.get(vals[i + 1], vals[i + 1])
+    mirror = parse_row(vals)
+    assert mirror.darts.euler_characteristic == 2
+    assert authors[8][(8, 6)][24].is_valid_for(nonconvex) and not mirror.is_valid_for(nonconvex)
