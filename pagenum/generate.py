@@ -16,10 +16,11 @@ and planarity holds by construction; a region that closes is a face and must
 have degree >= 3 and at most one boundary edge.  Because each decision writes
 the next position of the code and the options are tried in increasing value,
 the PAGs come out sorted by code, each once, with no table of codes seen
-(canonical construction, as in plantri).  The region filling polynomials are
-an exact oracle: a branch is entered only if the regions can still be filled
-with exactly the patches left, so the search never backtracks out of a dead
-end.
+(canonical construction, as in plantri).  A branch is entered only if its
+regions can still be filled with the patches left: exactly decided by the
+region filling polynomials for up to ``EXACT`` patches a region, by an Euler
+bound beyond.  When no patch is left, the regions are closed at once by their
+cached non-crossing matchings.  Proof: ``proofs/generator_g.md``.
 """
 from __future__ import annotations
 
@@ -83,6 +84,33 @@ def iter_codes(b: int, p: int, prefix=(), split_depth=None):
 
 _MASKS = {}  # per (b, K, Q): feasibility masks of regions met, by their darts and gaps
 _PAIRS = {}  # closings of regions met, as pairs of darts
+_MOVES = {}  # gluing moves of a region from its first dart, with the regions they leave
+
+
+def _moves(it, gp, b, Q, mask_of):
+    """The gluings of the walk's first dart ``it[0]`` that leave fillable
+    regions: ``(partner, new regions, their summed feasibility mask)`` in
+    increasing partner value (no loop, no odd side, closed sides are faces)."""
+    t = (it[0] - b) >> 2
+    moves = []
+    for y, j in sorted((it[j], j) for j in range(1, len(it), 2)):
+        if y >= b and (y - b) >> 2 == t:
+            continue  # a loop
+        new = []
+        combined = 1
+        for side_items, side_gaps in split(it, gp, j):
+            if side_items is None:
+                if not closes(side_gaps):
+                    break
+            else:
+                mask = mask_of(side_items, side_gaps)
+                if not mask:
+                    break
+                combined = sumset(combined, mask, Q)
+                new.append((side_items, side_gaps, mask))
+        else:
+            moves.append((y, new, combined))
+    return moves
 
 
 def _search(b, p, prefix, split_depth):
@@ -95,6 +123,7 @@ def _search(b, p, prefix, split_depth):
     code[0] = 0
     items, gaps = initial_region(b)
     masks = _MASKS.setdefault((b, K, Q), {})
+    moves_cache = _MOVES.setdefault((b, K, Q), {})
     if len(masks) > 2_000_000:
         masks.clear()
 
@@ -171,25 +200,17 @@ def _search(b, p, prefix, split_depth):
             if rj != ri:
                 others = sumset(others, other[2], Q)
         want = prefix[depth] if depth < n_prefix else None
-        for y, j in sorted((it[j], j) for j in range(1, n, 2)):
+        key = (it, gp)
+        moves = moves_cache.get(key)
+        if moves is None:
+            moves = _moves(it, gp, b, Q, mask_of)
+            if len(moves_cache) > 1_000_000:
+                moves_cache.clear()
+            moves_cache[key] = moves
+        for y, new, combined in moves:
             if want is not None and y != want:
                 continue
-            if y >= b and (y - b) >> 2 == t:
-                continue  # a loop
-            new = []
-            reach = others
-            ok = True
-            for side_items, side_gaps in split(it, gp, j):
-                if side_items is None:
-                    ok = closes(side_gaps)
-                else:
-                    mask = mask_of(side_items, side_gaps)
-                    reach = sumset(reach, mask, Q)
-                    ok = mask != 0
-                    new.append((side_items, side_gaps, mask))
-                if not ok:
-                    break
-            if not ok or not reach >> spare & 1:
+            if not sumset(others, combined, Q) >> spare & 1:
                 continue
             code[pos] = y
             if y >= b:

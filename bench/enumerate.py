@@ -1,0 +1,82 @@
+"""Benchmark: generator G against generator T (the paper's method), per cell.
+
+    python bench/enumerate.py [--b-max 12] [--p-max 9] [--t-cap 20] [--big]
+
+For every cell it times G (streaming the codes, counting them) and, in the
+same run, T (the paper's ternary-tree method with de-duplication) unless a
+smaller cell of the same b already took longer than ``--t-cap`` seconds.
+Peak memory is measured in a second pass with tracemalloc (Python heap of
+the generator while it streams).  ``--big`` adds the cell (12, 10).
+Prints a Markdown table; the README quotes it.
+"""
+from __future__ import annotations
+
+import argparse
+import gc
+import time
+import tracemalloc
+
+from pagenum.generate import iter_codes
+from pagenum.treegen import iter_codes_tree
+
+
+def timed(gen):
+    gc.collect()
+    t0 = time.perf_counter()
+    n = sum(1 for _ in gen)
+    return n, time.perf_counter() - t0
+
+
+def peak_kib(gen):
+    gc.collect()
+    tracemalloc.start()
+    for _ in gen:
+        pass
+    peak = tracemalloc.get_traced_memory()[1]
+    tracemalloc.stop()
+    return peak / 1024
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("--b-max", type=int, default=12)
+    ap.add_argument("--p-max", type=int, default=9)
+    ap.add_argument("--t-cap", type=float, default=20.0, help="stop running T for a b once a cell took this long")
+    ap.add_argument("--big", action="store_true", help="also time (12, 10)")
+    ap.add_argument("--no-memory", action="store_true")
+    args = ap.parse_args()
+
+    print("| b | p | PAGs | G s | G PAGs/s | G peak KiB | T s | T PAGs/s | T/G |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    tot_g = tot_t_common = tot_g_common = 0.0
+    n_all = 0
+    cells = [(b, p) for b in range(2, args.b_max + 1, 2) for p in range(1, args.p_max + 1)]
+    if args.big:
+        cells.append((12, 10))
+    t_blocked = set()
+    for b, p in cells:
+        n, tg = timed(iter_codes(b, p))
+        tot_g += tg
+        n_all += n
+        mem = "" if args.no_memory else f"{peak_kib(iter_codes(b, p)):.0f}"
+        t_text = tr_text = ratio = "skipped"
+        if b not in t_blocked and (b, p) != (12, 10):
+            nt, tt = timed(iter_codes_tree(b, p))
+            assert nt == n, f"T and G disagree on ({b}, {p}): {nt} != {n}"
+            t_text, tr_text = f"{tt:.3f}", f"{nt / tt:.0f}" if tt else "-"
+            ratio = f"{tt / tg:.1f}" if tg > 0 else "-"
+            tot_t_common += tt
+            tot_g_common += tg
+            if tt > args.t_cap:
+                t_blocked.add(b)
+        rate = f"{n / tg:.0f}" if tg else "-"
+        print(f"| {b} | {p} | {n} | {tg:.3f} | {rate} | {mem} | {t_text} | {tr_text} | {ratio} |", flush=True)
+    print()
+    print(f"G, all cells above: {n_all} PAGs in {tot_g:.2f} s ({n_all / tot_g:.0f} PAGs/s)")
+    if tot_g_common:
+        print(f"cells where both ran: G {tot_g_common:.2f} s, T {tot_t_common:.2f} s, "
+              f"T/G = {tot_t_common / tot_g_common:.1f}")
+
+
+if __name__ == "__main__":
+    main()
