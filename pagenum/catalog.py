@@ -98,23 +98,33 @@ def write_catalog(path, b: int, cells) -> dict:
     """Write a catalog of boundary size ``b``.
 
     ``cells``: iterable of ``(p, codes)`` with the codes of each cell in
-    catalog order (e.g. from :func:`pagenum.generate.iter_codes`), streamed:
-    the body goes to a temporary file first, then the header and the body to
-    the final file.  Returns the header.
+    catalog order (e.g. from :func:`pagenum.generate.iter_codes`), streamed.
+    Returns the header.
     """
+    return write_records(path, b, ((p, (record(from_code(b, c), n, c) for n, c in enumerate(codes, 1)))
+                                   for p, codes in cells))
+
+
+def write_records(path, b: int, cells, **header_fields) -> dict:
+    """Write records (dicts from :func:`record`, possibly with more fields),
+    ``cells`` an iterable of ``(p, records)``.  The body goes to a temporary
+    file first (streaming, memory flat), then the header and the body to a
+    temporary file that is renamed to ``path``.  ``header_fields`` are added
+    to the header (e.g. where the rows came from)."""
     counts = {}
     digest = hashlib.sha256()
     directory = os.path.dirname(os.path.abspath(os.fspath(path)))
     with tempfile.TemporaryFile("w+b", dir=directory) as body:
-        for p, codes in cells:
+        for p, records in cells:
             n = 0
-            for n, code in enumerate(codes, 1):
-                line = (_dumps(record(from_code(b, code), n, code)) + "\n").encode("ascii")
+            for rec in records:
+                n += 1
+                line = (_dumps(rec) + "\n").encode("ascii")
                 digest.update(line)
                 body.write(line)
             counts[str(p)] = n
         header = {"format": FORMAT, "version": VERSION, "b": b, "cells": counts,
-                  "count": sum(counts.values()), "sha256": digest.hexdigest()}
+                  "count": sum(counts.values()), "sha256": digest.hexdigest(), **header_fields}
         body.seek(0)
         with atomic_output(path, "wb") as out:
             out.write((_dumps(header) + "\n").encode("ascii"))

@@ -49,8 +49,9 @@ def paper_recursion(p: int) -> int:
     It is right: for ``p >= 2`` the ``t_0 = 1`` recursion splits by the
     number of empty subtrees into none (the triple sum), one (3 positions,
     the double sum) and two (3 positions, ``t_{p-1}``); three empty subtrees
-    need ``p = 1``, the printed start value.  So it gives 1, 3, 12, 55, 273,
-    1428, 7752, ... as printed (checked in the tests up to p = 10).
+    need ``p = 1``, the printed start value.  So it gives the printed
+    1, 3, 12, 55, 273 and then 1428, 7752, 43263 (tests: equal to the
+    closed form up to p = 10).
     """
     if p < 1:
         raise ValueError(f"the printed recursion starts at t_1, got p = {p}")

@@ -179,8 +179,11 @@ def _assemble(b, info, glue):
     return tuple(I), tuple(map(tuple, nbr)), tuple(map(tuple, mate))
 
 
-def _candidates(b, p, mode, tally=None):
-    """Yield ``(tree index, I, nbr, mate)`` of every surviving candidate."""
+def iter_candidates(b: int, p: int, mode: str = "raw", tally=None):
+    """Yield ``(tree index, I, nbr, mate)`` of every candidate that survives
+    the rejections (and, in mode "canonical-tree", the canonical test); the
+    tree index counts :func:`pagenum.ternary.iter_ternary_trees`.  ``tally``
+    (a Counter) gets the complete candidates cut off, per first reason."""
     _check_cell(b, p)
     if mode not in MODES:
         raise ValueError(f"mode must be one of {MODES}, got {mode!r}")
@@ -197,7 +200,7 @@ def iter_codes_tree(b: int, p: int, mode: str = "dedup"):
     """Canonical codes of the candidates of :func:`iter_pags_tree` (same
     order and multiplicity), without building :class:`PAG` objects."""
     seen = set()
-    for _, I, nbr, mate in _candidates(b, p, mode):
+    for _, I, nbr, mate in iter_candidates(b, p, mode):
         code = canonical_code(_Lite(b, p, I, nbr, mate))
         if mode == "dedup":
             if code in seen:
@@ -210,7 +213,7 @@ def iter_pags_tree(b: int, p: int, mode: str = "dedup"):
     """PAGs of ``(b, p)`` by App. A.2 (see the module docstring for
     ``mode``: ``"dedup"``, ``"raw"``, ``"canonical-tree"``)."""
     seen = set()
-    for _, I, nbr, mate in _candidates(b, p, mode):
+    for _, I, nbr, mate in iter_candidates(b, p, mode):
         if mode == "dedup":
             code = canonical_code(_Lite(b, p, I, nbr, mate))
             if code in seen:
@@ -225,7 +228,7 @@ def count_tree(b: int, p: int, mode: str = "dedup") -> int:
     if mode == "raw":
         raise ValueError("count_tree counts distinct PAGs: use mode 'dedup' or 'canonical-tree'")
     if mode == "canonical-tree":
-        return sum(1 for _ in _candidates(b, p, mode))
+        return sum(1 for _ in iter_candidates(b, p, mode))
     return sum(1 for _ in iter_codes_tree(b, p, mode))
 
 
@@ -272,7 +275,7 @@ def tree_stats(b: int, p: int) -> dict:
     disconnected = 0
     within = 0
     last_tree, codes_of_tree = None, Counter()
-    for t, I, nbr, mate in _candidates(b, p, "raw", tally):
+    for t, I, nbr, mate in iter_candidates(b, p, "raw", tally):
         if not _connected(b, p, nbr):
             disconnected += 1
             continue

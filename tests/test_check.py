@@ -230,11 +230,13 @@ def _turn_sides(pag, rng):
 
 def test_round_trip_ignores_turned_side_labels():
     rng = random.Random(1)
+    changed = 0
     for pag in _cell(8, 6) + _cell(2, 8):
         turned = _turn_sides(pag, rng)
-        assert turned.nbr != pag.nbr or pag.p == 0 or True
+        changed += turned.nbr != pag.nbr
         assert turned.code == pag.code
         assert from_networkx(*to_networkx(turned), pag.b).code == pag.code
+    assert changed > 0
 
 
 def test_embedding_is_clockwise_in_networkx_own_drawing():
