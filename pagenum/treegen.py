@@ -28,7 +28,8 @@ closes the top chord.  A closing chord ``(x, y)`` is rejected at once if
 
 These are all faces of degree <= 2: the face inside chord ``(x, y)`` has
 degree 1 + (chords directly inside) + (tree edges on the contour between
-them), and every face touching a spoke has a boundary edge and two spokes.
+them), and every face touching a spoke has a boundary edge and two spokes
+(the root's edge to ``b`` counts as one).
 Every candidate left is a PAG with a marked spanning tree of its inner
 multigraph, and every such pair arises once, so a PAG is produced as often
 as its inner multigraph has spanning trees.
@@ -38,7 +39,9 @@ Modes of :func:`iter_pags_tree`: ``"raw"`` (every candidate), ``"dedup"``
 in the paper) and ``"canonical-tree"`` (a candidate is kept only if its tree
 is the breadth-first spanning tree from ``I(b)``, scanning each patch's
 darts counter-clockwise from its entry dart, the root entered from ``b``;
-this is a test on each chord, see :func:`_tree_info`).
+on the tree's own breadth-first order this is a test on each chord: each
+end's node must be discovered before the other end's dart is read, see
+:func:`_tree_info`).
 """
 from __future__ import annotations
 
