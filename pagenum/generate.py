@@ -82,12 +82,10 @@ def iter_codes(b: int, p: int, prefix=(), split_depth=None):
             yield from _search(b, p, value, None)
 
 
-_MASKS = {}  # per (b, K, Q): feasibility masks of regions met, by their darts and gaps
-_PAIRS = {}  # closings of regions met, as pairs of darts
-_MOVES = {}  # gluing moves of a region from its first dart, with the regions they leave
+_REGIONS = {}  # per (b, K, Q): the regions met so far, by their darts and gaps
 
 
-def _moves(it, gp, b, Q, mask_of):
+def _moves(it, gp, b, Q, region_of):
     """The gluings of the walk's first dart ``it[0]`` that leave fillable
     regions: ``(partner, new regions, their summed feasibility mask)`` in
     increasing partner value (no loop, no odd side, closed sides are faces)."""
@@ -103,11 +101,11 @@ def _moves(it, gp, b, Q, mask_of):
                 if not closes(side_gaps):
                     break
             else:
-                mask = mask_of(side_items, side_gaps)
-                if not mask:
+                region = region_of(side_items, side_gaps)
+                if not region[2]:
                     break
-                combined = sumset(combined, mask, Q)
-                new.append((side_items, side_gaps, mask))
+                combined = sumset(combined, region[2], Q)
+                new.append(region)
         else:
             moves.append((y, new, combined))
     return moves
@@ -115,26 +113,29 @@ def _moves(it, gp, b, Q, mask_of):
 
 def _search(b, p, prefix, split_depth):
     """Run G below ``prefix``; a list of codes, or of ("prefix"|"code", ...)
-    items when ``split_depth`` is given."""
+    items when ``split_depth`` is given.
+
+    A region is a tuple ``(darts, gaps, feasibility mask, memo)``; one object
+    per distinct region (per cell and process), whose memo keeps, per first
+    dart, the rotated walk, its gluing moves and its grown successors.
+    """
     Q = p - 1
     K = min(EXACT, Q)
     out = []
     code = [-1] * (4 * p)
     code[0] = 0
-    items, gaps = initial_region(b)
-    masks = _MASKS.setdefault((b, K, Q), {})
-    moves_cache = _MOVES.setdefault((b, K, Q), {})
-    if len(masks) > 2_000_000:
-        masks.clear()
+    known = _REGIONS.setdefault((b, K, Q), {})
+    if len(known) > 2_000_000:
+        known.clear()
 
-    def mask_of(items, gaps):
+    def region_of(items, gaps):
         key = (items, gaps)
-        m = masks.get(key)
-        if m is None:
-            m = masks[key] = feasible_mask(items, gaps, b, K, Q)
-        return m
+        reg = known.get(key)
+        if reg is None:
+            reg = known[key] = (items, gaps, feasible_mask(items, gaps, b, K, Q), {})
+        return reg
 
-    regions = [(items, gaps, mask_of(items, gaps))]
+    regions = [region_of(*initial_region(b))]
     if not regions[0][2] >> Q & 1:
         return out
     npatch = [1]
@@ -145,14 +146,11 @@ def _search(b, p, prefix, split_depth):
     def close_all():
         """No patch left: every region closes by gluing alone."""
         combos = [()]
-        for items, gaps, _ in regions:
-            key = (items, gaps)
-            pairs = _PAIRS.get(key)
+        for items, gaps, _, memo in regions:
+            pairs = memo.get(-1)
             if pairs is None:
-                pairs = [tuple((items[i], items[j]) for i, j in m) for m in closings(*shape(items, gaps, b))]
-                if len(_PAIRS) > 1_000_000:
-                    _PAIRS.clear()
-                _PAIRS[key] = pairs
+                pairs = memo[-1] = [tuple((items[i], items[j]) for i, j in m)
+                                    for m in closings(*shape(items, gaps, b))]
             combos = [c + m for c in combos for m in pairs]
         found = []
         for combo in combos:
@@ -185,28 +183,23 @@ def _search(b, p, prefix, split_depth):
                 out.append(wrap(tuple(code)))
             return
         x = b + pos
-        t = pos >> 2
         for ri, reg in enumerate(regions):
             if x in reg[0]:
                 break
-        items, gaps, _ = reg
-        i = items.index(x)
-        it = items[i:] + items[:i]
-        gp = gaps[i:] + gaps[:i]
-        n = len(it)
+        memo = reg[3]
+        entry = memo.get(x)
+        if entry is None:
+            items, gaps = reg[0], reg[1]
+            i = items.index(x)
+            it, gp = items[i:] + items[:i], gaps[i:] + gaps[:i]
+            entry = memo[x] = (it, gp, _moves(it, gp, b, Q, region_of), {})
+        it, gp, moves, grown = entry
         spare = p - np_
         others = 1
         for rj, other in enumerate(regions):
             if rj != ri:
                 others = sumset(others, other[2], Q)
         want = prefix[depth] if depth < n_prefix else None
-        key = (it, gp)
-        moves = moves_cache.get(key)
-        if moves is None:
-            moves = _moves(it, gp, b, Q, mask_of)
-            if len(moves_cache) > 1_000_000:
-                moves_cache.clear()
-            moves_cache[key] = moves
         for y, new, combined in moves:
             if want is not None and y != want:
                 continue
@@ -225,12 +218,13 @@ def _search(b, p, prefix, split_depth):
                 code[y - b] = -1
         v0 = b + 4 * np_
         if spare > 0 and (want is None or want == v0):
-            nit, ngp = grow(it, gp, (v0 + 3, v0 + 2, v0 + 1))
-            mask = mask_of(nit, ngp)
-            if sumset(others, mask, Q) >> (spare - 1) & 1:
+            succ = grown.get(np_)
+            if succ is None:
+                succ = grown[np_] = region_of(*grow(it, gp, (v0 + 3, v0 + 2, v0 + 1)))
+            if sumset(others, succ[2], Q) >> (spare - 1) & 1:
                 code[pos] = v0
                 code[4 * np_] = x
-                regions[ri] = (nit, ngp, mask)
+                regions[ri] = succ
                 npatch[0] = np_ + 1
                 path.append(v0)
                 rec(pos + 1, depth + 1)
