@@ -151,7 +151,7 @@ def _bounds(c, M, eta):
     """Rigorous (lower, upper) bounds of the exact coefficients."""
     if M is None:
         return c, c
-    r = (eta * (1 + 4 * U)) * M + ABS
+    r = (eta * (1 + 8 * U)) * M + ABS
     return np.nextafter(c - r, -np.inf), np.nextafter(c + r, np.inf)
 
 
@@ -162,7 +162,7 @@ def det_bernstein(C, space, exact=False, with_error=False):
     c, M, eta = _coefficients(np.asarray(C)[None], space, exact)
     if not with_error:
         return c[0]
-    err = np.zeros(c.shape[1:]) if M is None else (eta * (1 + 4 * U)) * M[0] + ABS
+    err = np.zeros(c.shape[1:]) if M is None else (eta * (1 + 8 * U)) * M[0] + ABS
     return c[0], err
 
 
@@ -247,7 +247,13 @@ class Certificate:
 
 def certify(nets, space, max_depth=8, exact=False, sample_grid=101,
             max_cells=200_000, max_exact=32):
-    """Certify det J > 0 on all patches ``nets`` (p, n+1, n+1, 2) or one patch."""
+    """Certify det J > 0 on all patches ``nets`` (p, n+1, n+1, 2) or one patch.
+
+    "certified-regular": every Bezier cell has all coefficient lower bounds
+    > 0, so det J >= min_det_lower_bound > 0 on each closed patch.
+    "certified-singular": some patch has a point with det J <= 0 proven
+    (``witness``).  "undecided": cells remained at ``max_depth`` (or
+    ``max_cells``).  Cells are halved in u and v by de Casteljau."""
     nets = _as_nets(nets)
     p, d, ex = len(nets), space.degree, _extraction(space)
     m, br = 2 * d, ex.breaks

@@ -41,7 +41,7 @@ def geometry_files(shared_dir):
     return files
 
 
-def polygon(points, degree=1):
+def polygon(points):
     """Segments of degree 1 along a closed polygon (one segment an edge)."""
     pts = [np.asarray(p, float) for p in points]
     return [np.array([pts[k], pts[(k + 1) % len(pts)]]) for k in range(len(pts))]

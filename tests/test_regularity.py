@@ -189,4 +189,14 @@ def test_float_never_contradicts_exact(seed, scale):
     a, b = certify(C, space, max_depth=4), certify(C, space, max_depth=4, exact=True)
     if a.status != UNDECIDED and b.status != UNDECIDED:
         assert a.status == b.status
-    assert a.min_det_lower_bound <= b.min_det_lower_bound + 1e-12 or a.depth != b.depth
+    for cert in (a, b):
+        assert cert.min_det_lower_bound <= cert.min_det + 1e-12
+
+
+def test_split_is_de_casteljau():
+    from paramopt.regularity import _split
+    rng = np.random.default_rng(5)
+    c = rng.standard_normal((1, 4, 4))
+    (left, right), s, t = _split(c, 1), 0.3, 0.7
+    assert bernstein_eval(left[0], s, t) == pytest.approx(bernstein_eval(c[0], s / 2, t))
+    assert bernstein_eval(right[0], s, t) == pytest.approx(bernstein_eval(c[0], (1 + s) / 2, t))
