@@ -54,3 +54,33 @@ def test_show_and_damaged_file(tmp_path, capsys):
     path.write_bytes(path.read_bytes()[:-200])
     assert main(["-q", "show", str(path), "1"]) == 2
     assert "truncated" in capsys.readouterr().err
+
+
+def test_show_png(tmp_path):
+    path = tmp_path / "c.jsonl"
+    png = tmp_path / "pag.png"
+    assert main(["-q", "catalog", "8", "5", "-o", str(path)]) == 0
+    assert main(["-q", "show", str(path), "3", "--png", str(png)]) == 0
+    assert png.read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+
+
+def test_convert_round_trip(tmp_path, reference_catalogs):
+    from pagenum.catalog import read_catalog, read_header
+
+    jsonl = tmp_path / "top4.jsonl"
+    assert main(["-q", "convert", str(reference_catalogs / "Top4.xml"), str(jsonl)]) == 0
+    header = read_header(jsonl)
+    assert header["order"] == "authors-rows"
+    recs = read_catalog(jsonl, verify_codes=True)
+    # every authors' row got one of our ids; duplicates point to an earlier row of the same PAG
+    assert all(r["our_id"] for r in recs)
+    by_row = {(r["p"], r["id"]): r for r in recs}
+    for r in recs:
+        if r["duplicate_of"]:
+            assert by_row[(r["p"], r["duplicate_of"])]["code"] == r["code"]
+    xml = tmp_path / "back.xml"
+    assert main(["-q", "convert", str(jsonl), str(xml)]) == 0
+    again = tmp_path / "again.jsonl"
+    assert main(["-q", "convert", str(xml), str(again)]) == 0
+    assert [r["code"] for r in read_catalog(again)] == [r["code"] for r in recs]
+    assert main(["-q", "convert", str(jsonl), str(tmp_path / "x.txt")]) == 2
