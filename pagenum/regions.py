@@ -183,13 +183,14 @@ def feasible_mask(items, gaps, b, exact, qmax):
     exactly ``q`` new patches: decided exactly for ``q <= exact`` by the
     filling polynomial, and by :func:`lower_bound` above (an over-estimate,
     so nothing that can be completed is ever cut)."""
-    poly = filling_polynomial(*shape(items, gaps, b), exact)
+    lb = lower_bound(len(items), sum(gaps))
     mask = 0
-    for q, c in enumerate(poly):
-        if c:
-            mask |= 1 << q
+    if lb <= exact:
+        for q, c in enumerate(filling_polynomial(*shape(items, gaps, b), exact)):
+            if c:
+                mask |= 1 << q
     if qmax > exact:
-        lb = max(lower_bound(len(items), sum(gaps)), exact + 1)
+        lb = max(lb, exact + 1)
         if lb <= qmax:
             mask |= ((2 << qmax) - 1) & ~((1 << lb) - 1)
     return mask
