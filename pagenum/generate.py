@@ -29,6 +29,7 @@ from .regions import BOUNDARY_EDGE, closes, closings, feasible_mask, filling_pol
 
 
 EXACT = 2  # the oracle is exact for regions that get at most this many patches
+MASK_BITS = 15  # feasibility masks cover 0..MASK_BITS new patches
 STREAM_DEPTH = 4  # codes are produced shard by shard, prefixes this deep
 
 
@@ -119,8 +120,10 @@ def _search(b, p, prefix, split_depth):
     per distinct region (per cell and process), whose memo keeps, per first
     dart, the rotated walk, its gluing moves and its grown successors.
     """
-    Q = p - 1
-    K = min(EXACT, Q)
+    # Masks run to MASK_BITS patches whatever p is (only bits <= p - 1 are ever
+    # read), so the regions met, their moves and masks serve every cell of this b.
+    Q = max(p - 1, MASK_BITS)
+    K = EXACT
     out = []
     code = [-1] * (4 * p)
     code[0] = 0
@@ -136,7 +139,7 @@ def _search(b, p, prefix, split_depth):
         return reg
 
     regions = [region_of(*initial_region(b))]
-    if not regions[0][2] >> Q & 1:
+    if not regions[0][2] >> (p - 1) & 1:
         return out
     npatch = [1]
     path = []
