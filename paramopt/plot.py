@@ -8,7 +8,8 @@
   ``b+1+j`` when the PAG is known, else ``j``);
 * right, det J shaded per patch (``pcolormesh`` of the sampled det J, one
   colour scale for all patches with a colour bar; red below 0 when the
-  parameterization folds), the knot lines and the boundary;
+  parameterization folds, with the samples where det J < 0 and the curve
+  det J = 0 drawn in red on top), the knot lines and the boundary;
 * the PAG (``pagenum.draw.draw_pag``) on an inset axes, when it is given;
 * a title with the certificate (status, rigorous lower bound of det J, min
   scaled Jacobian) when one is given or the solution carries one.
@@ -119,6 +120,12 @@ def draw_det(mp, ax, samples=61):
         for line in _iso_lines(mp, j)[0]:
             ax.plot(*line.T, color="white", lw=0.5, alpha=0.8)
         ax.plot(*_outline(mp, j).T, color="black", lw=0.6)
+    for xy, d in grids:  # folds on top: a folded part may lie under another part
+        neg = d < 0
+        if neg.any():
+            ax.plot(xy[neg][:, 0], xy[neg][:, 1], ".", color="red", ms=1.5)
+            if not neg.all():
+                ax.contour(xy[..., 0], xy[..., 1], d, levels=[0.0], colors="red", linewidths=1.0)
     _draw_boundary(mp, ax)
     _frame(ax)
     return mappable
