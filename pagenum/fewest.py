@@ -11,8 +11,9 @@ vertex ``k-1`` of :func:`pagenum.darts.quad_layout`.  Write ``i = p - b/2 + 1``
 for the number of interior layout vertices (``proofs/euler.md``) and ``c`` for
 the number of convex corners.
 
-There is no closed form (the table for ``b <= 10`` rules out every simple one
-tried, see the proof), so this is an exact algorithm:
+No closed form is known (already for ``b = 8`` two patterns with the same
+numbers of ``c`` and ``n`` and the same runs need 4 and 5 patches), so this is
+an exact algorithm:
 
 1. **Quad/star dissections** (:func:`star_dissection`).  Dissect the convex
    ``b``-gon of the corners by non-crossing diagonals into quadrilaterals and
@@ -310,10 +311,13 @@ def lemma1_patches(b: int) -> int:
 
 
 def fewest_bounds(nonconvex) -> FewestBounds:
-    nc = _flags(nonconvex)
+    """The bounds of Corollary 6 of ``proofs/fewest_patches.md`` (no search)."""
+    return _bounds(_flags(nonconvex), star_dissection(nonconvex)[0])
+
+
+def _bounds(nc, s):
     b = len(nc)
     c = b - sum(nc)
-    s, _ = star_dissection(nc)
     base = b // 2 - 1
     lower = base + (s if s <= 1 else max(2, 4 - c))
     upper = min(base + s, lemma1_patches(b)) if s < INF else lemma1_patches(b)
@@ -355,8 +359,8 @@ def fewest_patches(nonconvex, cache=None):
     needed only where the bounds differ; for large ``b`` it can be long."""
     nc = _flags(nonconvex)
     b = len(nc)
-    bounds = fewest_bounds(nc)
     s, pieces = star_dissection(nc)
+    bounds = _bounds(nc, s)
     forbidden = _mask(nc)
     for p in range(bounds.lower, bounds.upper):
         code = _first_valid(b, p, forbidden, cache)

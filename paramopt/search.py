@@ -3,18 +3,21 @@
 For each PAG meeting condition (2) the three steps of §3 run (structure §3.1,
 linear start (5) §3.2, Gauss-Newton on (6) §3.3), then our regularity
 certificate; the result is the certified-regular candidate with the smallest
-(6), ties (within ``tie_rtol``) broken by (p, our id).  The work is spread in
-batches over any :class:`concurrent.futures.Executor` (a process pool, or
-``dask.distributed.Client.get_executor()``); results are collected by index,
-so they do not depend on the executor or the number of workers.
+(6), ties (within ``tie_rtol``) broken by (p, our id).  Candidates are solved
+in groups of ``group`` consecutive PAGs (in (p, id) order), one group a task,
+over any :class:`concurrent.futures.Executor` (a process pool, or
+``dask.distributed.Client.get_executor()``); results are collected by index
+and the groups do not depend on the executor, so neither does the result.
 
-``engine="fast"`` (default) runs the same algorithms as :func:`paramopt.solve.solve`
-on small dense per-patch blocks (the Gauss-Newton normal matrix is assembled
-from 2(n+1)^2-square patch blocks, the linear parts of (5)/(6) are constant
-blocks cached per spline space); it agrees with ``engine="reference"`` (which
-calls ``solve`` itself) up to rounding.  ``screen=K`` (beyond the paper, which
-leaves it as future work): rank all candidates by (6) at the linear start and
-run Gauss-Newton on the K lowest only.
+``engine="fast"`` (default) runs the algorithms of :func:`paramopt.solve.solve`
+(undamped steps, or its Levenberg-Marquardt rules) in lockstep over a group:
+the Gauss-Newton normal matrix is assembled from dense patch blocks, the
+linear parts of (5)/(6) are constant blocks cached per spline space.  It
+agrees with ``engine="reference"`` (``solve`` itself) to rounding; in the
+step mode it stops once a step is below ``step_tol`` |x| (status
+"converged"; the remaining steps change nothing at that level).
+``screen=K`` (beyond the paper, which leaves it as future work): rank all
+candidates by (6) at the linear start and run Gauss-Newton on the K lowest.
 """
 from __future__ import annotations
 
@@ -27,6 +30,7 @@ from concurrent.futures import FIRST_COMPLETED, ProcessPoolExecutor, wait
 from dataclasses import dataclass, field
 
 import numpy as np
+from scipy.linalg import lapack
 from tqdm import tqdm
 
 from pagenum.canonical import from_code
@@ -42,8 +46,9 @@ from .solve import START_WEIGHTS, MultiPatch, Solution, solve
 from .structure import ControlStructure
 from .validity import load_geometry
 
-MAX_P_GENERATE = 12  # (12, 12) alone has 1.1 million PAGs; beyond, pass a catalog
+MAX_P_GENERATE = 12  # the cell (12, 12) alone has 1.1 million PAGs; beyond, pass a catalog
 SCREENED_OUT = "screened-out"
+NONLINEAR = ("orthogonality", "skewness", "area")
 
 
 class SearchError(ValueError):
@@ -52,7 +57,7 @@ class SearchError(ValueError):
 
 @dataclass
 class Candidate:
-    """One valid PAG and its result; ``objective`` None where screened out."""
+    """One valid PAG and its result (``objective`` None where screened out)."""
 
     index: int
     b: int
@@ -71,19 +76,14 @@ class Candidate:
     status: str = ""
     solution: Solution | None = None
 
-    @property
-    def label(self):
-        return f"({self.b}|{self.p}|{self.id})"
-
-    @property
-    def regular(self):
-        return self.regularity.get("status") == "certified-regular"
+    label = property(lambda self: f"({self.b}|{self.p}|{self.id})")
+    regular = property(lambda self: self.regularity.get("status") == "certified-regular")
 
 
 @dataclass
 class SearchResult:
-    """``best``: the chosen candidate (with its ``solution``), None if no
-    candidate is certified regular; ``candidates`` in (p, id) order."""
+    """``best``: the chosen candidate with its ``solution`` (None if no candidate
+    is certified regular); ``candidates``: every valid PAG in (p, id) order."""
 
     best: Candidate | None
     candidates: list
@@ -98,113 +98,115 @@ class SearchResult:
         return None if self.best is None else self.best.solution.multipatch
 
     def __str__(self):
-        best = "none certified regular" if self.best is None else (
-            f"best {self.best.label}" + (f" = authors' {self.best.authors_id}" if self.best.authors_id else "")
-            + f", (6) = {self.best.objective:.6g}")
+        c = self.best
+        best = "none certified regular" if c is None else (
+            f"best {c.label}" + (f" = authors' {c.authors_id}" if c.authors_id else "") + f", (6) = {c.objective:.6g}")
         return f"{self.valid_pags} valid PAGs (p <= {self.p_max}), {best}, {self.time_s:.2f} s"
 
 
 # ------------------------------------------------------------------ fast engine
-_DD = ((1, 0), (0, 1), (2, 0), (1, 1), (0, 2))
-
-
-class _Kernel:
-    """Per spline space and weights: basis matrices on the Gauss points (as in
-    :class:`paramopt.functionals.Functionals`) and the constant patch blocks
-    of the linear functionals."""
-
-    def __init__(self, space, weights, start_weights):
-        x, w = space.gauss_points()
-        B = [space.basis(x, nu) for nu in range(3)]
-        self.N2, self.m2 = (space.n + 1) ** 2, x.size ** 2
-        self.K = np.vstack([np.kron(B[du], B[dv]) for du, dv in _DD])  # (5 m^2, N^2)
-        self.sw = np.sqrt(np.outer(w, w)).ravel()
-        self.W = self.sw ** 2
-        Ku, Kv, Kuu, Kuv, Kvv = np.split(self.K, 5)
-        gram = lambda A: A.T @ (self.W[:, None] * A)  # noqa: E731
-        Ml, Mu = gram(Ku) + gram(Kv), gram(Kuu) + 2 * gram(Kuv) + gram(Kvv)
-        blk = lambda w: np.kron(np.eye(2), w.get("length", 0.0) * Ml + w.get("uniformity", 0.0) * Mu)  # noqa: E731
-        self.weights, self.H_lin, self.H_start = weights, blk(weights), blk(start_weights)
-        self.Ku, self.Kv = Ku, Kv
-        self.nonlinear = [(n, math.sqrt(weights[n])) for n in ("orthogonality", "skewness", "area") if n in weights]
-
-    def derivatives(self, nets):
-        """(5, p, m^2, 2): g_u, g_v, g_uu, g_uv, g_vv at the Gauss points."""
-        G = np.matmul(self.K, nets.reshape(len(nets), self.N2, 2))
-        return G.reshape(len(nets), 5, self.m2, 2).transpose(1, 0, 2, 3)
-
-    def terms(self, G):
-        """The five unweighted functionals of :mod:`paramopt.functionals`."""
-        gu, gv, guu, guv, gvv = G
-        W = self.W
-        P = np.sum(gu * gv, axis=-1)
-        U, V = np.sum(gu * gu, axis=-1), np.sum(gv * gv, axis=-1)
-        det = gu[..., 0] * gv[..., 1] - gu[..., 1] * gv[..., 0]
-        sq = lambda a: float(np.sum(W[:, None] * a * a)) if a.ndim == 3 else float(np.sum(W * a * a))  # noqa: E731
-        with np.errstate(divide="ignore", invalid="ignore"):
-            skew = P * P / (U * V)
-        return {"length": sq(gu) + sq(gv), "uniformity": sq(guu) + 2 * sq(guv) + sq(gvv),
-                "orthogonality": sq(P), "skewness": sq(skew), "area": sq(det)}
-
-    def value(self, nets):
-        t = self.terms(self.derivatives(nets))
-        return float(sum(lam * t[n] for n, lam in self.weights.items()))
-
-    def system(self, nets):
-        """``(F, H, g)``: (6), patch blocks of J^T J (p, L, L) and of J^T r (p, L)."""
-        G = self.derivatives(nets)
-        gu, gv = G[0], G[1]
-        sw = self.sw[None, :, None]
-        rows, cols = [], []
-        for name, s in self.nonlinear:
-            P = np.sum(gu * gv, axis=-1, keepdims=True)
-            if name == "orthogonality":
-                r, cu, cv = sw * P, sw * gv, sw * gu
-            elif name == "area":
-                r = sw * (gu[..., :1] * gv[..., 1:] - gu[..., 1:] * gv[..., :1])
-                cu = sw * np.concatenate([gv[..., 1:], -gv[..., :1]], axis=-1)
-                cv = sw * np.concatenate([-gu[..., 1:], gu[..., :1]], axis=-1)
-            else:
-                U, V = np.sum(gu * gu, axis=-1, keepdims=True), np.sum(gv * gv, axis=-1, keepdims=True)
-                f = 2 * sw * P / (U * V)
-                r, cu, cv = sw * P * P / (U * V), f * (gv - (P / U) * gu), f * (gu - (P / V) * gv)
-            rows.append(s * r[..., 0])
-            # d r_a / d C[ij, c] = cu[a, c] Ku[a, ij] + cv[a, c] Kv[a, ij]; columns (c, ij)
-            cols.append((s * cu[..., None] * self.Ku[None, :, None, :] + s * cv[..., None] * self.Kv[None, :, None, :]
-                         ).reshape(len(nets), self.m2, -1))
-        H = np.broadcast_to(self.H_lin, (len(nets),) + self.H_lin.shape)
-        g = _cmajor(nets) @ self.H_lin
-        if rows:
-            r, J = np.concatenate(rows, axis=1), np.concatenate(cols, axis=1)
-            JT = J.transpose(0, 2, 1)
-            H, g = H + JT @ J, g + (JT @ r[..., None])[..., 0]
-        t = self.terms(G)
-        return float(sum(lam * t[n] for n, lam in self.weights.items())), H, g
-
-
 def _cmajor(a):
     """Patch-local coordinates ordered (xy, i, j): the order of the patch blocks."""
     return np.asarray(a).reshape(len(a), -1, 2).transpose(0, 2, 1).reshape(len(a), -1)
 
 
-class _Assembly:
-    """Scatter of patch blocks to the free coordinates of one control structure."""
+class _Kernel:
+    """Per spline space and weights: the basis on the Gauss points (the rule of
+    :class:`paramopt.functionals.Functionals`), and the constant patch blocks
+    ``kron(I_2, M)`` of the linear functionals Q_l, Q_u of (5) and (6)."""
 
-    def __init__(self, structure):
-        S = structure
-        self.p, self.shape = S.p, (S.p, S.n + 1, S.n + 1, 2)
+    def __init__(self, space, weights, start_weights):
+        x, w = space.gauss_points()
+        B = [space.basis(x, nu) for nu in range(3)]
+        self.N2, self.m2 = (space.n + 1) ** 2, x.size ** 2
+        self.K = np.vstack([np.kron(B[du], B[dv]) for du, dv in ((1, 0), (0, 1), (2, 0), (1, 1), (0, 2))])
+        self.sw = np.sqrt(np.outer(w, w)).ravel()
+        self.W = W = self.sw ** 2
+        Ku, Kv, Kuu, Kuv, Kvv = np.split(self.K, 5)
+        gram = lambda A: A.T @ (W[:, None] * A)  # noqa: E731
+        Ml, Mu = gram(Ku) + gram(Kv), gram(Kuu) + 2 * gram(Kuv) + gram(Kvv)
+        blk = lambda w: np.kron(np.eye(2), w.get("length", 0.0) * Ml + w.get("uniformity", 0.0) * Mu)  # noqa: E731
+        self.weights, self.H_lin, self.H_start = weights, blk(weights), blk(start_weights)
+        self.lam = {n: math.sqrt(weights[n]) * self.sw for n in NONLINEAR if n in weights}
+        Phi = np.stack([Ku, Kv], axis=1)                                      # (m^2, s, N^2)
+        self.Phi = Phi.reshape(-1, self.N2)
+        self.T = (Phi[:, :, None, :, None] * Phi[:, None, :, None, :]).reshape(4 * self.m2, -1)
+
+    def derivatives(self, nets):
+        """(5, P, m^2, 2): g_u, g_v, g_uu, g_uv, g_vv of P patches at the Gauss points."""
+        G = np.matmul(self.K, nets.reshape(len(nets), self.N2, 2))
+        return G.reshape(len(nets), 5, self.m2, 2).transpose(1, 0, 2, 3)
+
+    def terms(self, nets):
+        """The five unweighted functionals of one multi-patch (as :meth:`Functionals.value`)."""
+        G = self.derivatives(nets)
+        (ux, uy), (vx, vy) = np.moveaxis(G[0], -1, 0), np.moveaxis(G[1], -1, 0)
+        P, U, V = ux * vx + uy * vy, ux * ux + uy * uy, vx * vx + vy * vy
+        with np.errstate(divide="ignore", invalid="ignore"):
+            X = np.stack([U + V, P, P * P / (U * V), ux * vy - uy * vx])
+        q = (X[:1].sum(axis=1) @ self.W).tolist() + ((X[1:] ** 2).sum(axis=1) @ self.W).tolist()
+        lin = ((G[2:] ** 2).sum(axis=(1, 3)) @ self.W).tolist()
+        return {"length": q[0], "uniformity": lin[0] + 2 * lin[1] + lin[2], "orthogonality": q[1],
+                "skewness": q[2], "area": q[3]}
+
+    def system(self, nets, jac=True):
+        """Per patch: (6) ``(P,)`` and, if ``jac``, the blocks of J^T J ``(P, L, L)`` and J^T r ``(P, L)``."""
+        G = self.derivatives(nets)
+        (ux, uy), (vx, vy) = np.moveaxis(G[0], -1, 0), np.moveaxis(G[1], -1, 0)
+        P = ux * vx + uy * vy
+        R, E = [], []  # residuals; their partials by (xy, s) = (x, u), (x, v), (y, u), (y, v), s = g_u, g_v
+        for name, s in self.lam.items():
+            if name == "orthogonality":
+                R.append(s * P)
+                E.append((s * vx, s * ux, s * vy, s * uy))
+            elif name == "area":
+                R.append(s * (ux * vy - uy * vx))
+                E.append((s * vy, -s * uy, -s * vx, s * ux))
+            else:  # skewness: r = cos^2 = P^2 / (U V)
+                U, V = ux * ux + uy * uy, vx * vx + vy * vy
+                cs = P / (U * V)
+                f, a, b = 2 * s * cs, P / U, P / V
+                R.append(s * P * cs)
+                E.append((f * (vx - a * ux), f * (ux - b * vx), f * (vy - a * uy), f * (uy - b * vy)))
+        n, loc, N2, m2 = len(nets), _cmajor(nets), self.N2, self.m2
+        g = loc @ self.H_lin
+        F = (loc * g).sum(axis=1)
+        if R:
+            r = np.array(R)                                             # (nf, P, m^2)
+            F = F + (r * r).transpose(1, 0, 2).reshape(n, -1).sum(axis=1)
+        if not jac:
+            return F
+        if not R:
+            return F, np.broadcast_to(self.H_lin, (n,) + self.H_lin.shape), g
+        # J^T J = sum_a B_a^T Q_a B_a, Q_a = sum_f e_f e_f^T (4 x 4 in (xy, s)), B_a = the basis
+        # derivatives at a: blocks xx, xy, yy in one product with the constant T[a s t, i j]
+        e = np.array(E)
+        ex, ey = e[:, :2, :, :, None], e[:, 2:, :, :, None]            # (nf, s, P, m^2, 1)
+        Q = np.stack([(ex[:, :, None] * ex[:, None]).sum(0), (ex[:, :, None] * ey[:, None]).sum(0),
+                      (ey[:, :, None] * ey[:, None]).sum(0)])[..., 0]   # (3, s, t, P, m^2)
+        Hb = (Q.transpose(3, 0, 4, 1, 2).reshape(n * 3, m2 * 4) @ self.T).reshape(n, 3, N2, N2)
+        H = np.empty((n, 2 * N2, 2 * N2))
+        H[:, :N2, :N2], H[:, :N2, N2:], H[:, N2:, N2:] = Hb[:, 0], Hb[:, 1], Hb[:, 2]
+        H[:, N2:, :N2] = Hb[:, 1].transpose(0, 2, 1)
+        w = (r[:, None] * e).sum(0).reshape(2, 2, n, m2).transpose(2, 0, 3, 1).reshape(n * 2, m2 * 2)
+        return F, H + self.H_lin, g + (w @ self.Phi).reshape(n, 2 * N2)
+
+
+class _Assembly:
+    """Scatter of patch blocks to the free coordinates of one control structure (§3.1)."""
+
+    def __init__(self, S):
+        self.p, self.shape, self.nv = S.p, (S.p, S.n + 1, S.n + 1, 2), 2 * S.n_free
         f = S.free_of[S.index.reshape(-1)]
         var = np.where(f[:, None] >= 0, 2 * f[:, None] + np.arange(2), -1).reshape(S.p, -1)
-        self.nv = nv = 2 * S.n_free
         self.c = np.asarray(S.c, dtype=float)
         self.gsel = np.flatnonzero(var.ravel() >= 0)
         self.gidx = var.ravel()[self.gsel]
         var = _cmajor(var)
         self.bsel = np.flatnonzero(var.ravel() >= 0)
         self.bidx = var.ravel()[self.bsel]
-        pair = (var[:, :, None] >= 0) & (var[:, None, :] >= 0)
-        self.hsel = np.flatnonzero(pair.ravel())
-        self.hidx = (var[:, :, None] * nv + var[:, None, :]).ravel()[self.hsel]
+        self.hsel = np.flatnonzero(((var[:, :, None] >= 0) & (var[:, None, :] >= 0)).ravel())
+        self.hidx = (var[:, :, None] * self.nv + var[:, None, :]).ravel()[self.hsel]
 
     def nets(self, x):
         v = self.c.copy()
@@ -213,91 +215,166 @@ class _Assembly:
 
     def assemble(self, H, g):
         nv = self.nv
-        H = np.bincount(self.hidx, np.ravel(H)[self.hsel], nv * nv).reshape(nv, nv)
-        return H, np.bincount(self.bidx, np.ravel(g)[self.bsel], nv)
+        return (np.bincount(self.hidx, np.ravel(H)[self.hsel], nv * nv).reshape(nv, nv),
+                np.bincount(self.bidx, np.ravel(g)[self.bsel], nv))
 
 
 def _linsolve(H, rhs):
+    """Cholesky (the normal matrices are SPD as a rule), else LU; NaN if singular."""
+    c, info = lapack.dpotrf(H, lower=False, clean=False)
+    if info == 0:
+        return lapack.dpotrs(c, rhs, lower=False)[0]
     try:
         return np.linalg.solve(H, rhs)
     except np.linalg.LinAlgError:
         return np.full_like(rhs, np.nan)
 
 
-def _start(kernel, asm):
-    """Linear start (5): ``(A^T H A) x = -A^T H c`` from the patch blocks."""
-    H = np.broadcast_to(kernel.H_start, (asm.p,) + kernel.H_start.shape)
-    K, Hc = asm.assemble(H, _cmajor(asm.c.reshape(asm.p, -1)) @ kernel.H_start)
-    return _linsolve(K, -Hc) if asm.nv else np.zeros(0)
+class _Group:
+    """Candidates evaluated together: one kernel call for all their patches."""
+
+    def __init__(self, kernel, asms):
+        self.kernel, self.asms = kernel, asms
+
+    def start(self, j):
+        """Linear start (5): ``(A^T H A) x = -A^T H c`` from the patch blocks."""
+        a, Hs = self.asms[j], self.kernel.H_start
+        K, Hc = a.assemble(np.broadcast_to(Hs, (a.p,) + Hs.shape), _cmajor(a.c.reshape(a.p, -1)) @ Hs)
+        return _linsolve(K, -Hc) if a.nv else np.zeros(0)
+
+    def evaluate(self, idx, xs, jac=True):
+        """(6) of candidates ``idx`` at ``xs`` and, if ``jac``, their (H, g)."""
+        asms = [self.asms[j] for j in idx]
+        out = self.kernel.system(np.concatenate([a.nets(x) for a, x in zip(asms, xs)]), jac)
+        Fp = out[0] if jac else out
+        cut = np.cumsum([0] + [a.p for a in asms])
+        F = np.add.reduceat(Fp, cut[:-1]).tolist()
+        if not jac:
+            return F
+        return F, [a.assemble(out[1][s:e], out[2][s:e]) for a, s, e in zip(asms, cut[:-1], cut[1:])]
 
 
-def _gauss_newton(kernel, asm, x, steps, max_iter, ftol=1e-12, xtol=1e-10, gtol=1e-10, mu0=1e-4):
-    """``steps`` undamped steps, or Levenberg-Marquardt as
-    :func:`paramopt.gauss_newton.gauss_newton` (method "lm", same rules)."""
-    F, Hl, gl = kernel.system(asm.nets(x))
-    res = GNResult(x=x, history=[F])
-    if steps is not None:
-        for _ in range(steps):
-            H, g = asm.assemble(Hl, gl)
-            res.n_solves += 1
+def _plain(group, xs, steps, step_tol):
+    """``steps`` undamped Gauss-Newton steps each (the authors' scheme), in lockstep."""
+    F, HG = group.evaluate(range(len(xs)), xs)
+    res = [GNResult(x=x, history=[f], status="" if steps > 0 else "fixed_steps") for x, f in zip(xs, F)]
+    active, HG = [j for j in range(len(xs)) if steps > 0], dict(enumerate(HG))
+    while active:
+        go, stop = [], []
+        for j in active:
+            r, (H, g) = res[j], HG.pop(j)
+            r.n_solves += 1
             delta = _linsolve(H, -g)
             if not np.all(np.isfinite(delta)):
-                res.status = "singular"
-                break
-            x = x + delta
-            res.iterations += 1
-            if res.iterations < steps:
-                F, Hl, gl = kernel.system(asm.nets(x))
-            else:
-                F = kernel.value(asm.nets(x))
-            res.history.append(F)
-        res.x, res.status = x, res.status or "fixed_steps"
-        return res
-    mu, nu = mu0, 2.0
-    H, g = asm.assemble(Hl, gl)
-    while True:
-        res.gradient_norm = 2 * float(np.abs(g).max(initial=0.0))
-        if res.gradient_norm <= gtol * (1 + F):
-            res.status = "gtol"
-            break
-        if res.iterations == max_iter:
-            res.status = "max_iter"
-            break
-        D = np.diag(H).copy()
-        D = np.maximum(D, 1e-12 * max(D.max(initial=0.0), 1e-300))
-        while True:
-            res.n_solves += 1
-            delta = _linsolve(H + mu * np.diag(D), -g)
-            pred = -(2 * g @ delta + delta @ (H @ delta))
-            F_try = kernel.value(asm.nets(x + delta)) if np.all(np.isfinite(delta)) else np.inf
-            if np.isfinite(F_try) and F_try < F and pred > 0:
-                mu *= max(1 / 3, 1 - (2 * (F - F_try) / pred - 1) ** 3)
-                nu = 2.0
-                break
-            mu, nu = mu * nu, nu * 2
-            if np.linalg.norm(delta) <= xtol * (np.linalg.norm(x) + xtol):
-                res.status = "xtol"
-            elif mu > 1e20:
-                res.status = "stalled"
-            if res.status:
-                break
-        if res.status:
-            break
-        x_old, x = x, x + delta
-        F_new, Hl, gl = kernel.system(asm.nets(x))
-        H, g = asm.assemble(Hl, gl)
-        res.iterations += 1
-        res.history.append(F_new)
-        decrease, F = F - F_new, F_new
-        if decrease <= ftol * F:
-            res.status = "ftol"
-        elif np.linalg.norm(delta) <= xtol * (np.linalg.norm(x_old) + xtol):
-            res.status = "xtol"
-        if res.status:
-            res.gradient_norm = 2 * float(np.abs(g).max(initial=0.0))
-            break
-    res.x = x
+                r.status = "singular"
+                continue
+            r.x = r.x + delta
+            r.iterations += 1
+            if np.linalg.norm(delta) <= step_tol * np.linalg.norm(r.x):
+                r.status = "converged"
+            elif r.iterations == steps:
+                r.status = "fixed_steps"
+            (stop if r.status else go).append(j)
+        if stop:
+            for j, f in zip(stop, group.evaluate(stop, [res[j].x for j in stop], jac=False)):
+                res[j].history.append(f)
+        if go:
+            F, systems = group.evaluate(go, [res[j].x for j in go])
+            for j, f, hg in zip(go, F, systems):
+                res[j].history.append(f)
+                HG[j] = hg
+        active = go
     return res
+
+
+def _lm(group, xs, max_iter, ftol=1e-12, xtol=1e-10, gtol=1e-10, mu0=1e-4):
+    """Levenberg-Marquardt with the rules of :func:`paramopt.gauss_newton.gauss_newton`, in lockstep."""
+    n = len(xs)
+    F, HG = group.evaluate(range(n), xs)
+    res = [GNResult(x=x, history=[f]) for x, f in zip(xs, F)]
+    st = [{"F": f, "H": H, "g": g, "mu": mu0, "nu": 2.0, "D": None} for f, (H, g) in zip(F, HG)]
+    active = list(range(n))
+    while active:
+        trials = []
+        for j in active:
+            r, s = res[j], st[j]
+            if s["D"] is None:  # a new outer iteration
+                r.gradient_norm = 2 * float(np.abs(s["g"]).max(initial=0.0))
+                if r.gradient_norm <= gtol * (1 + s["F"]):
+                    r.status = "gtol"
+                elif r.iterations == max_iter:
+                    r.status = "max_iter"
+                if r.status:
+                    continue
+                D = np.diag(s["H"]).copy()
+                s["D"] = np.maximum(D, 1e-12 * max(D.max(initial=0.0), 1e-300))
+            r.n_solves += 1
+            delta = _linsolve(s["H"] + np.diag(s["mu"] * s["D"]), -s["g"])
+            pred = -(2 * s["g"] @ delta + delta @ (s["H"] @ delta))
+            trials.append((j, delta, pred))
+        finite = [t for t in trials if np.all(np.isfinite(t[1]))]
+        F_try = dict(zip([t[0] for t in finite], group.evaluate(
+            [t[0] for t in finite], [res[t[0]].x + t[1] for t in finite], jac=False))) if finite else {}
+        accepted = []
+        for j, delta, pred in trials:
+            r, s, Ft = res[j], st[j], F_try.get(j, np.inf)
+            if np.isfinite(Ft) and Ft < s["F"] and pred > 0:
+                s["mu"] *= max(1 / 3, 1 - (2 * (s["F"] - Ft) / pred - 1) ** 3)
+                s["nu"] = 2.0
+                accepted.append((j, delta))
+                continue
+            s["mu"], s["nu"] = s["mu"] * s["nu"], s["nu"] * 2
+            if np.linalg.norm(delta) <= xtol * (np.linalg.norm(r.x) + xtol):
+                r.status = "xtol"
+            elif s["mu"] > 1e20:
+                r.status = "stalled"
+        if accepted:
+            idx = [j for j, _ in accepted]
+            F, HG = group.evaluate(idx, [res[j].x + d for j, d in accepted])
+            for (j, delta), f, (H, g) in zip(accepted, F, HG):
+                r, s = res[j], st[j]
+                x_old, r.x = r.x, r.x + delta
+                r.iterations += 1
+                r.history.append(f)
+                decrease, s["F"], s["H"], s["g"], s["D"] = s["F"] - f, f, H, g, None
+                if decrease <= ftol * f:
+                    r.status = "ftol"
+                elif np.linalg.norm(delta) <= xtol * (np.linalg.norm(x_old) + xtol):
+                    r.status = "xtol"
+                if r.status:
+                    r.gradient_norm = 2 * float(np.abs(g).max(initial=0.0))
+        active = [j for j in active if not res[j].status]
+    return res
+
+
+def _fast_group(segments, space, pags, s, screen_only):
+    """Solutions (or start values, ``screen_only``) of a group of PAGs."""
+    t0 = time.perf_counter()
+    kernel = _cached(("kernel", space, tuple(s["weights"].items()), tuple(s["start_weights"].items())),
+                     lambda: _Kernel(space, s["weights"], s["start_weights"]))
+    structures = [ControlStructure(pag, segments, space) for pag in pags]
+    group = _Group(kernel, [_Assembly(S) for S in structures])
+    xs = [group.start(j) for j in range(len(pags))]
+
+    def value(x, a):  # the unweighted terms and (6), as solve() reports them
+        t = kernel.terms(a.nets(x))
+        return t, float(sum(s["weights"].get(k, 0.0) * t[k] for k in NAMES))
+
+    starts = [value(x, a) for x, a in zip(xs, group.asms)]
+    if screen_only:
+        dt = (time.perf_counter() - t0) / len(pags)
+        return [{"start_objective": v, "terms": t, "time_s": dt} for t, v in starts]
+    res = (_plain(group, xs, s["steps"], s["step_tol"]) if s["steps"] is not None else _lm(group, xs, s["max_iter"]))
+    share, out = (time.perf_counter() - t0) / len(pags), []
+    for S, a, r, (_, v0) in zip(structures, group.asms, res, starts):
+        t1 = time.perf_counter()
+        nets = a.nets(r.x)
+        terms, objective = value(r.x, a)
+        cert = certify(nets, space, max_depth=s["max_depth"])
+        mp = MultiPatch(space, nets, list(S.interfaces), list(S.boundary_sides))
+        out.append(Solution(mp, terms, objective, v0, s["weights"], s["start_weights"], cert, r.iterations,
+                            r.status, list(r.history), share + time.perf_counter() - t1))
+    return out
 
 
 # ------------------------------------------------------------------- workers
@@ -312,33 +389,7 @@ def _cached(key, make):
     return _CACHE[key]
 
 
-def _fast_solve(segments, space, pag, s, screen_only):
-    t0 = time.perf_counter()
-    wkey = lambda d: tuple(sorted(d.items()))  # noqa: E731
-    kernel = _cached(("kernel", space, wkey(s["weights"]), wkey(s["start_weights"])),
-                     lambda: _Kernel(space, s["weights"], s["start_weights"]))
-    structure = ControlStructure(pag, segments, space)
-    asm = _Assembly(structure)
-    x0 = _start(kernel, asm)
-    if screen_only:
-        nets = asm.nets(x0)
-        terms = kernel.terms(kernel.derivatives(nets))
-        value = float(sum(lam * terms[n] for n, lam in s["weights"].items()))
-        return {"start_objective": value, "terms": terms, "time_s": time.perf_counter() - t0}
-    start_value = kernel.value(asm.nets(x0))
-    res = _gauss_newton(kernel, asm, x0, s["steps"], s["max_iter"])
-    nets = asm.nets(res.x)
-    terms = kernel.terms(kernel.derivatives(nets))
-    objective = float(sum(s["weights"].get(n, 0.0) * terms[n] for n in NAMES))
-    cert = certify(nets, space, max_depth=s["max_depth"])
-    mp = MultiPatch(space, nets, list(structure.interfaces), list(structure.boundary_sides))
-    return Solution(mp, terms, objective, start_value, s["weights"], s["start_weights"], cert, res.iterations,
-                    res.status, list(res.history), time.perf_counter() - t0)
-
-
-def _solve_item(segments, space, pag, s, screen_only):
-    if s["engine"] == "fast" and (s["steps"] is not None or s["method"] == "lm"):
-        return _fast_solve(segments, space, pag, s, screen_only)
+def _reference(segments, space, pag, s, screen_only):
     fun = _cached(("functionals", space, pag.p), lambda: Functionals(space, pag.p))
     if screen_only:
         sol = solve((segments, space), pag, s["weights"], s["start_weights"], steps=0, functionals=fun)
@@ -347,18 +398,25 @@ def _solve_item(segments, space, pag, s, screen_only):
                  max_iter=s["max_iter"], functionals=fun, max_depth=s["max_depth"])
 
 
-def _run_batch(segments, space, settings, items, screen_only=False, worker=True):
-    """One task: a batch of ``(index, pag)``; the boundary is pickled once per batch."""
-    if worker and _CACHE.get("blas") != os.getpid():  # dask workers: once per process
+def _run_group(segments, space, settings, items, screen_only=False, worker=True):
+    """One task: a group of ``(index, pag)``; the boundary is pickled once per task."""
+    if worker and _CACHE.get("blas") != os.getpid():  # also for dask workers: once per process
         _CACHE["blas"] = os.getpid()
         blas_threads(1)
-    return [(i, _solve_item(segments, space, pag, settings, screen_only)) for i, pag in items]
+    idx, pags = [i for i, _ in items], [g for _, g in items]
+    if settings["engine"] == "fast" and (settings["steps"] is not None or settings["method"] == "lm"):
+        return list(zip(idx, _fast_group(segments, space, pags, settings, screen_only)))
+    return [(i, _reference(segments, space, g, settings, screen_only)) for i, g in items]
+
+
+_BLAS = [(f"{a}_get_num_threads{s}", f"{a}_set_num_threads{s}")
+         for a in ("scipy_openblas", "openblas") for s in ("64_", "", "_64_")]
 
 
 def blas_threads(n=None):
-    """Set (``n``) and return the previous thread counts of the OpenBLAS
-    libraries loaded (numpy's, scipy's).  Tiny dense solves run 5-50 times
-    slower threaded on a busy machine; the search runs them single-threaded."""
+    """Set (to ``n``) and return the previous thread counts of the OpenBLAS
+    libraries loaded (numpy's, scipy's): the search's tiny dense solves run
+    5-50 times slower threaded on a busy machine, so it runs them on one."""
     try:
         with open("/proc/self/maps") as fh:
             paths = sorted({ln.split()[-1] for ln in fh if "openblas" in ln.lower() and "/" in ln})
@@ -367,17 +425,13 @@ def blas_threads(n=None):
     prev = {}
     for path in paths:
         lib = ctypes.CDLL(path)
-        for get, put in _BLAS_SYMBOLS:
+        for get, put in _BLAS:
             if hasattr(lib, get) and hasattr(lib, put):
                 prev[path] = getattr(lib, get)()
                 if n is not None:
                     getattr(lib, put)(int(n[path] if isinstance(n, dict) else n))
                 break
     return prev
-
-
-_BLAS_SYMBOLS = [(f"{a}_get_num_threads{s}", f"{a}_set_num_threads{s}")
-                 for a in ("scipy_openblas", "openblas") for s in ("64_", "", "_64_")]
 
 
 def _worker_init():
@@ -395,23 +449,20 @@ def _nonconvex(B, corners):
     return flags
 
 
-def _generated(b, p_max, nonconvex):
-    """Valid ``(p, id, pag)`` cell by cell from generator G (our ids)."""
-    _check_generate(p_max)
-    for p in range(1, p_max + 1):
-        cell = []
-        for i, code in enumerate(iter_codes(b, p), 1):
-            pag = from_code(b, code)
-            if pag.is_valid_for(nonconvex):
-                cell.append((p, i, pag))
-        yield cell
-
-
 def _check_generate(p_max):
     if p_max > MAX_P_GENERATE:
         raise SearchError(f"p_max = {p_max} is too large to generate the PAGs on the fly (at most "
-                          f"{MAX_P_GENERATE}; (12, 12) alone has 1.1 million); pass catalog= with a "
+                          f"{MAX_P_GENERATE}; the cell (12, 12) alone has 1.1 million); pass catalog= with a "
                           "JSONL catalog written by 'pagenum catalog'")
+
+
+def _generated(b, p_max, nonconvex):
+    """Valid ``(p, id, pag)`` from generator G, in (p, our id) order."""
+    for p in range(1, p_max + 1):
+        for i, code in enumerate(iter_codes(b, p), 1):
+            pag = from_code(b, code)
+            if pag.is_valid_for(nonconvex):
+                yield p, i, pag
 
 
 def _from_catalogs(paths, b, p_max, nonconvex):
@@ -424,23 +475,23 @@ def _from_catalogs(paths, b, p_max, nonconvex):
                 seen[(rec["p"], rec["id"])] = pag if pag.is_valid_for(nonconvex) else None
     if not seen:
         raise SearchError(f"the catalog(s) {[str(p) for p in paths]} hold no PAG with b = {b} and p <= {p_max}")
-    yield [(p, i, g) for (p, i), g in sorted(seen.items()) if g is not None]
+    return [(p, i, g) for (p, i), g in sorted(seen.items()) if g is not None]
 
 
 def _no_valid_pag(b, p_max, nonconvex):
     pattern = "".join("N" if f else "C" for f in nonconvex)
     msg = (f"no PAG with p <= {p_max} is valid for the corner pattern {pattern} "
-           f"(corners 1..{b}; N = non-convex, C = convex; condition (2))")
+           f"(corners 1..{b}, N non-convex, C convex; condition (2))")
     try:
         from pagenum.fewest import fewest_patches
-        need = fewest_patches(nonconvex)
-        msg += f"; the fewest patches a valid PAG needs is {need}: use p_max >= {need}"
     except ImportError:
-        msg += "; try a larger p_max"
-    return SearchError(msg)
+        return SearchError(msg + "; try a larger p_max")
+    need = fewest_patches(nonconvex)
+    return SearchError(msg + f"; a valid PAG needs at least {need} patches: use p_max >= {need}")
 
 
 def _authors_ids(cands, b, authors):
+    """The authors' rows (b|p|row) of each candidate (b <= 10, their catalogs)."""
     if authors is False or b > 10 or authors_catalog_path(b) is None:
         return
     from pagenum.reconcile import AuthorsIndex
@@ -450,65 +501,61 @@ def _authors_ids(cands, b, authors):
         c.authors_id = c.authors_ids[0] if c.authors_ids else None
 
 
-def _chunk(n, workers, chunksize):
-    return chunksize or max(1, min(32, math.ceil(n / (4 * max(1, workers)))))
+def _dispatch(executor, size, items, payload, screen_only, bar):
+    """Solve ``(index, pag)`` items, groups of ``size`` submitted as they fill; results by index."""
+    out, futures, group = {}, [], []
 
+    def flush():
+        if executor is None:
+            res = _run_group(*payload, group, screen_only, worker=False)
+            out.update(res)
+            bar.update(len(res))
+        else:
+            futures.append(executor.submit(_run_group, *payload, list(group), screen_only))
+        group.clear()
 
-def _dispatch(executor, workers, chunksize, cells, payload, screen_only, progress, desc):
-    """Solve cells of ``(index, pag)`` lists; results by index."""
-    out, futures = {}, []
-    bar = tqdm(desc=desc, disable=not progress, unit="PAG", leave=False)
+    def collect(block):
+        nonlocal futures
+        done, pending = wait(futures, timeout=None if block else 0, return_when=FIRST_COMPLETED)
+        for f in done:
+            res = f.result()
+            out.update(res)
+            bar.update(len(res))
+        futures = list(pending)
+
     try:
-        for cell in cells:
-            bar.total = (bar.total or 0) + len(cell)
-            bar.refresh()
-            k = _chunk(len(cell), workers, chunksize)
-            for j in range(0, len(cell), k):
-                batch = cell[j:j + k]
-                if executor is None:
-                    out.update(_run_batch(*payload, batch, screen_only, worker=False))
-                    bar.update(len(batch))
-                else:
-                    futures.append(executor.submit(_run_batch, *payload, batch, screen_only))
-            pending = {f for f in futures if not f.done()}
-            for f in set(futures) - pending:
-                _collect(f, out, bar)
-            futures = list(pending)
+        for item in items:
+            group.append(item)
+            if len(group) == size:
+                flush()
+                if futures:
+                    collect(False)
+        if group:
+            flush()
         while futures:
-            done, pending = wait(futures, return_when=FIRST_COMPLETED)
-            for f in done:
-                _collect(f, out, bar)
-            futures = list(pending)
+            collect(True)
     except BaseException:
         for f in futures:
             f.cancel()
         raise
-    finally:
-        bar.close()
     return out
-
-
-def _collect(future, out, bar):
-    res = future.result()
-    out.update(res)
-    bar.update(len(res))
 
 
 def search(boundary, p_max=None, weights=None, start_weights=None, corners="geometry", catalog=None,
            workers=None, executor=None, screen=None, steps=None, progress=True, method="lm",
-           engine="fast", max_iter=100, max_depth=8, authors=None, chunksize=None, tie_rtol=1e-9,
-           keep_solutions=False):
-    """Search all PAGs with p <= ``p_max`` valid for ``boundary`` (§3).
+           engine="fast", max_iter=100, max_depth=8, authors=None, group=16, tie_rtol=1e-9,
+           keep_solutions=False, step_tol=1e-12):
+    """Search all PAGs with p <= ``p_max`` valid for ``boundary`` (§3); a :class:`SearchResult`.
 
-    ``boundary``: a :class:`~paramopt.boundary.Boundary`, path or geometry
-    name; ``weights``/``start_weights`` of (6)/(5) (default the boundary's
+    ``boundary``: a :class:`~paramopt.boundary.Boundary`, path or geometry name;
+    ``weights``/``start_weights``: of (6)/(5) (default the boundary's
     ``weights``/``initial_weights``); ``corners``: "geometry", "groups" (the
     authors' corner_groups) or b flags (True = non-convex); ``catalog``: None
-    (generate), or JSONL catalog path(s); ``workers``: processes of the
-    default pool (1: in-process); ``executor``: any Executor instead;
-    ``steps``/``method``/``max_iter``: as :func:`paramopt.solve.solve`;
-    ``screen``: K, see the module doc; ``keep_solutions``: keep every
-    candidate's Solution (else only the best's).
+    (generate on the fly) or JSONL catalog path(s); ``workers``: processes of
+    the default pool (1: in-process); ``executor``: any Executor instead;
+    ``steps``/``method``/``max_iter``/``max_depth``: as :func:`paramopt.solve.solve`;
+    ``screen``: K, see the module doc; ``authors``: False skips the authors'
+    ids; ``keep_solutions``: keep every candidate's Solution, not only the best's.
     """
     t0 = time.perf_counter()
     B = load_geometry(boundary)
@@ -519,7 +566,7 @@ def search(boundary, p_max=None, weights=None, start_weights=None, corners="geom
     if not p_max:
         raise SearchError("p_max is not given and the boundary has none")
     if catalog is None:
-        _check_generate(p_max)  # before any work
+        _check_generate(p_max)
     if engine not in ("fast", "reference"):
         raise ValueError(f"engine must be 'fast' or 'reference', got {engine!r}")
     nonconvex = _nonconvex(B, corners)
@@ -527,39 +574,36 @@ def search(boundary, p_max=None, weights=None, start_weights=None, corners="geom
     start_weights = normalize_weights(start_weights if start_weights is not None
                                       else meta.get("initial_weights") or START_WEIGHTS)
     settings = {"weights": weights, "start_weights": start_weights, "steps": steps, "method": method,
-                "engine": engine, "max_iter": max_iter, "max_depth": max_depth}
+                "engine": engine, "max_iter": max_iter, "max_depth": max_depth, "step_tol": step_tol}
     payload = (B.control_points, B.space, settings)
-    workers = workers or os.cpu_count() or 1
+    source = _generated(b, p_max, nonconvex) if catalog is None else _from_catalogs(catalog, b, p_max, nonconvex)
+    cands = []
+
+    def numbered(items):  # candidates numbered in (p, id) order as they come
+        for p, i, pag in items:
+            cands.append(Candidate(len(cands), b, p, i, pag, weights=weights))
+            yield len(cands) - 1, pag
+
     own = None
+    workers = workers or os.cpu_count() or 1
     if executor is None and workers > 1:
         executor = own = ProcessPoolExecutor(max_workers=workers, initializer=_worker_init)
-    cands, blas = [], (blas_threads(1) if executor is None else None)
-
-    def cells(source):  # number the candidates in (p, id) order as they come
-        for cell in source:
-            items = []
-            for p, i, pag in cell:
-                cands.append(Candidate(len(cands), b, p, i, pag, weights=weights))
-                items.append((len(cands) - 1, pag))
-            yield items
-
-    source = (_generated(b, p_max, nonconvex) if catalog is None else _from_catalogs(catalog, b, p_max, nonconvex))
-    name = B.name or "search"
+    blas = blas_threads(1) if executor is None else None
+    bar = tqdm(desc=B.name or "search", disable=not progress, unit="PAG", leave=False)
     try:
         if screen is None:
-            results = _dispatch(executor, workers, chunksize, cells(source), payload, False, progress, name)
+            results = _dispatch(executor, group, numbered(source), payload, False, bar)
         else:
-            starts = _dispatch(executor, workers, chunksize, cells(source), payload, True, progress,
-                               f"{name}: screening")
+            starts = _dispatch(executor, group, numbered(source), payload, True, bar)
             ranked = sorted(starts, key=lambda i: (starts[i]["start_objective"], cands[i].p, cands[i].id))
             chosen = sorted(ranked[:max(0, int(screen))])
-            results = _dispatch(executor, workers, chunksize, [[(i, cands[i].pag) for i in chosen]], payload,
-                                False, progress, f"{name}: solving {len(chosen)}")
+            bar.set_description(f"{B.name or 'search'}: {len(chosen)} screened in")
+            results = _dispatch(executor, group, [(i, cands[i].pag) for i in chosen], payload, False, bar)
             for i, r in starts.items():
                 if i not in results:
                     c = cands[i]
-                    c.start_objective, c.terms, c.time_s, c.status = r["start_objective"], r["terms"], r["time_s"], \
-                        SCREENED_OUT
+                    c.start_objective, c.terms, c.time_s, c.status = (r["start_objective"], r["terms"],
+                                                                      r["time_s"], SCREENED_OUT)
                     c.regularity = {"status": SCREENED_OUT, "min_det": None, "min_scaled_jacobian": None}
     except BaseException:
         if own is not None:
@@ -567,6 +611,7 @@ def search(boundary, p_max=None, weights=None, start_weights=None, corners="geom
             own = None
         raise
     finally:
+        bar.close()
         if own is not None:
             own.shutdown(wait=True)
         if blas:
@@ -583,10 +628,9 @@ def search(boundary, p_max=None, weights=None, start_weights=None, corners="geom
     if regular:
         low = min(c.objective for c in regular)
         best = min((c for c in regular if c.objective <= low + tie_rtol * abs(low)), key=lambda c: (c.p, c.id))
-    if not keep_solutions:
-        for c in cands:
-            if c is not best:
-                c.solution = None
+    for c in cands:
+        if not keep_solutions and c is not best:
+            c.solution = None
     _authors_ids(cands, b, authors)
     return SearchResult(best, cands, len(cands), time.perf_counter() - t0, nonconvex, p_max,
                         None if screen is None else int(screen))

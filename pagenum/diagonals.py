@@ -1,0 +1,626 @@
+"""Closed forms along the diagonals ``i = p - b/2 + 1`` (issue 3, statement 8).
+
+Write ``b = 2n``, so a PAG of the diagonal ``i`` has ``p = n - 1 + i`` patches
+and ``i`` interior layout vertices.  With ``X(n) = C(3n-3, n-2)``:
+
+====  ==========================================  =========
+ i    number of PAGs of ``(2n, n - 1 + i)``       status
+====  ==========================================  =========
+ 0    ``C(3n-3, n-1) / (2n-1)`` (Fuss-Catalan)    proved
+ 1    ``(n-2)/n * X(n)``  (``= 2 C(3n-3, n-3)``)  proved
+ 2    ``(n-2)/2 * X(n)``  (``= n C(3n-3, n-3)``)  proved
+ 3    ``(n-2)(n+3)/6 * X(n)``                     proved (finite kernel list)
+ 4    ``(n+2)(n^2+5n-8)/24 * X(n)``               proved (computer kernel list)
+ 5    ``(n^4+16n^3+71n^2+116n-180)/120 * X(n)``   proved (computer kernel list)
+====  ==========================================  =========
+
+for every ``n >= 2`` (``n = 1``, ``b = 2``, gives 0 for ``i = 1..5``).  Proof:
+``proofs/diagonals.md``.  The method, implemented here independently of
+generator G:
+
+1. **Bridge decomposition.**  The bridges of the inner graph cut a PAG into
+   *cores* (2-edge-connected pieces, or single patches) carrying ``2k``
+   *stubs* (spokes or bridge ends).  With ``c(k, j)`` the number of cores with
+   ``2k`` stubs and ``j`` bounded faces, rooted at a stub, the generating
+   function ``B(t, u) = 1 + B * C(t B^2)``, ``C(s) = sum c(k,j) u^j s^(k-1)``,
+   has ``[t^(n-1) u^i] B`` = number of PAGs of ``(2n, n-1+i)``
+   (:func:`independent_counts`), and by Lagrange inversion
+   ``= [s^(n-1) u^i] (1 - C(s))^-(2n-1) / (2n-1)`` (:func:`derived_ratio`).
+2. **Cores by kernels.**  ``j = 0``: one patch (``c(2,0) = 1``); ``j = 1``: a
+   cycle (``c(k,1) = 2``, ``k >= 3``); ``j >= 2``: suppressing the degree-2
+   patches leaves a plane *kernel* with degrees 3 and 4 and
+   ``V3 + 2 V4 = 2j - 2``.  :func:`rooted_kernel_maps` lists every rooted plane
+   map of that kind (canonical construction, all genera, then Euler's
+   formula); :func:`kernel_series` counts the ways to subdivide its outer
+   edges, which gives ``Omega_j(s) = sum_k c(k,j) s^k / k`` as an exact
+   rational function (:func:`omega_terms`).
+
+:func:`diagonal_rows` puts the closed forms beside the counts of generator G
+(listing every PAG) and of the core decomposition; :func:`write_diagonal_table`
+writes ``tables/diagonals.{md,csv}`` (``pagenum diagonals``).
+"""
+from __future__ import annotations
+
+import csv
+import io
+import os
+from collections import defaultdict
+from fractions import Fraction
+from functools import lru_cache
+from math import comb
+
+from .catalog import atomic_output
+
+I_PROVED = 5  # closed forms are known (and proved) for i = 0..I_PROVED
+DEFAULT_N_MAX = 8  # b = 16: listing i <= 3 with G takes about 20 s on one core
+DEFAULT_N_EXT = 30  # core decomposition and closed forms only, beyond n_max
+LIST_LIMIT = 300_000  # the table lists the cells of i = 4, 5 with G up to this size
+
+# R_i(n) with  count = R_i(n) * C(3n-3, n-2);  as (numerator, denominator) callables
+_RATIO = {
+    0: lambda n: Fraction(1, n - 1),
+    1: lambda n: Fraction(n - 2, n),
+    2: lambda n: Fraction(n - 2, 2),
+    3: lambda n: Fraction((n - 2) * (n + 3), 6),
+    4: lambda n: Fraction((n + 2) * (n * n + 5 * n - 8), 24),
+    5: lambda n: Fraction(n ** 4 + 16 * n ** 3 + 71 * n ** 2 + 116 * n - 180, 120),
+}
+
+FORMULAS = {
+    0: "C(3n-3, n-1)/(2n-1)  (Fuss-Catalan, = C(3n-3, n-2)/(n-1))",
+    1: "(n-2)/n * C(3n-3, n-2)  (= 2 C(3n-3, n-3))",
+    2: "(n-2)/2 * C(3n-3, n-2)  (= n C(3n-3, n-3))",
+    3: "(n-2)(n+3)/6 * C(3n-3, n-2)",
+    4: "(n+2)(n^2+5n-8)/24 * C(3n-3, n-2)",
+    5: "(n^4+16n^3+71n^2+116n-180)/120 * C(3n-3, n-2)",
+}
+
+
+def diagonal_cell(i: int, n: int):
+    """The cell ``(b, p)`` of diagonal ``i`` with ``b = 2n``."""
+    return 2 * n, n - 1 + i
+
+
+def fuss_catalan(p: int) -> int:
+    """Ternary trees with ``p`` nodes: ``C(3p, p) / (2p + 1)``."""
+    return comb(3 * p, p) // (2 * p + 1)
+
+
+def _binom(a, k):
+    return comb(a, k) if 0 <= k <= a else 0
+
+
+def closed_form(i: int, n: int) -> int:
+    """The closed form of diagonal ``i`` at ``b = 2n`` (``0 <= i <= 5``, ``n >= 1``,
+    and ``n >= 2`` for ``i = 0`` where ``p = n - 1`` must be positive)."""
+    if i not in _RATIO:
+        raise ValueError(f"i = {i}: closed forms are known for i = 0..{I_PROVED} only")
+    if n < 1 or (i == 0 and n < 2):
+        raise ValueError(f"n = {n}: the cell (2n, n-1+i) needs b >= 2 and p >= 1")
+    if i == 0:
+        return fuss_catalan(n - 1)
+    x = _binom(3 * n - 3, n - 2)
+    if x == 0:
+        return 0
+    value = _RATIO[i](n) * x
+    if value.denominator != 1:
+        raise ArithmeticError(f"closed form of diagonal {i} not an integer at n = {n}: {value}")
+    return int(value)
+
+
+# ---------------------------------------------------------------------------
+# Kernels: rooted plane maps with vertex degrees 3 and 4
+# ---------------------------------------------------------------------------
+
+
+def _all_rooted_maps(budget):
+    """Every rooted map (any genus, connected) whose vertices have degree 3
+    (cost 1) or 4 (cost 2), total cost ``budget``, as ``(vert, sigma, alpha)``.
+
+    Canonical construction: the root vertex gets darts ``0..d-1`` in rotation
+    order; darts are decided in increasing order, each either glued to a later
+    open dart or to a new vertex, whose darts are numbered next, starting at
+    the glued one, in rotation order.  The labelling a rooted map receives this
+    way is determined by the map, so each rooted map appears exactly once.
+    """
+    vert, sigma, alpha = [], [], []
+    out = []
+
+    def new_vertex(deg):
+        base = len(vert)
+        v = vert[-1] + 1 if vert else 0
+        for r in range(deg):
+            vert.append(v)
+            sigma.append(base + (r + 1) % deg)
+            alpha.append(-1)
+        return base
+
+    def drop(deg):
+        del vert[-deg:], sigma[-deg:], alpha[-deg:]
+
+    def rec(d, used):
+        n = len(alpha)
+        while d < n and alpha[d] >= 0:
+            d += 1
+        if d == n:
+            if used == budget:
+                out.append((tuple(vert), tuple(sigma), tuple(alpha)))
+            return
+        for e in range(d + 1, n):
+            if alpha[e] < 0:
+                alpha[d], alpha[e] = e, d
+                rec(d + 1, used)
+                alpha[d] = alpha[e] = -1
+        for deg, cost in ((3, 1), (4, 2)):
+            if used + cost <= budget:
+                base = new_vertex(deg)
+                alpha[d], alpha[base] = base, d
+                rec(d + 1, used + cost)
+                alpha[d] = -1
+                drop(deg)
+
+    for deg, cost in ((3, 1), (4, 2)):
+        if cost <= budget:
+            new_vertex(deg)
+            rec(0, cost)
+            drop(deg)
+    return out
+
+
+def map_faces(sigma, alpha):
+    """Faces of a map as orbits of ``d -> sigma(alpha(d))``: ``(face_of, faces)``."""
+    face_of = [-1] * len(sigma)
+    faces = []
+    for d in range(len(sigma)):
+        if face_of[d] < 0:
+            walk = []
+            x = d
+            while face_of[x] < 0:
+                face_of[x] = len(faces)
+                walk.append(x)
+                x = sigma[alpha[x]]
+            faces.append(walk)
+    return face_of, faces
+
+
+@lru_cache(maxsize=None)
+def rooted_kernel_maps(j: int):
+    """The rooted *plane* maps with degrees 3 and 4 and ``V3 + 2 V4 = 2j - 2``
+    (the candidate kernels of cores with ``j >= 2`` bounded faces); the outer
+    face is the face of the root dart 0."""
+    if j < 2:
+        raise ValueError("kernels exist for j >= 2 (j = 0: one patch, j = 1: a cycle)")
+    out = []
+    for vert, sigma, alpha in _all_rooted_maps(2 * j - 2):
+        _, faces = map_faces(sigma, alpha)
+        if (vert[-1] + 1) - len(alpha) // 2 + len(faces) == 2:
+            out.append((vert, sigma, alpha))
+    return tuple(out)
+
+
+def kernel_series(vert, sigma, alpha):
+    """Subdivisions of one rooted kernel into cores.
+
+    Returns ``None`` if no core has this kernel, else ``(terms, v3, outer)``:
+    ``terms[(m, r)]`` is the number of choices of edge classes (length 1, 2 or
+    >= 3 for each outer edge) whose generating function is ``z^m (1-z)^-r``,
+    ``z`` marking the added degree-2 patches; ``v3`` the number of degree-3
+    kernel vertices (one stub each) and ``outer`` the degree of the outer face.
+    Conditions (``proofs/diagonals.md``): no bridge; every degree-3 vertex on
+    the outer face exactly once; only outer edges are subdivided; a loop has
+    length >= 2; every bounded face has degree >= 3.
+    """
+    face_of, faces = map_faces(sigma, alpha)
+    outer = face_of[0]
+    if any(face_of[d] == face_of[alpha[d]] for d in range(len(alpha))):
+        return None  # a bridge
+    deg = defaultdict(int)
+    for v in vert:
+        deg[v] += 1
+    on_outer = defaultdict(int)
+    for d in faces[outer]:
+        on_outer[vert[d]] += 1
+    if any(deg[v] == 3 and on_outer[v] != 1 for v in deg):
+        return None  # a degree-3 patch whose stub cannot reach the boundary
+    bounded = {f: t for t, f in enumerate(f for f in range(len(faces)) if f != outer)}
+    states = {((0,) * len(bounded), (0, 0)): 1}
+    for d in range(len(alpha)):
+        e = alpha[d]
+        if e < d:
+            continue
+        is_outer = face_of[d] == outer or face_of[e] == outer
+        loop = vert[d] == vert[e]
+        if not is_outer:
+            if loop:
+                return None  # an inner loop stays a loop of the inner graph
+            options = ((1, 0, 0),)
+        else:
+            options = ((2, 1, 0), (3, 2, 1)) if loop else ((1, 0, 0), (2, 1, 0), (3, 2, 1))
+        new = defaultdict(int)
+        for (caps, (m, r)), c in states.items():
+            for length, dm, dr in options:
+                cc = list(caps)
+                for x in (d, e):
+                    if face_of[x] != outer:
+                        t = bounded[face_of[x]]
+                        cc[t] = min(3, cc[t] + length)
+                new[(tuple(cc), (m + dm, r + dr))] += c
+        states = new
+    terms = defaultdict(int)
+    for (caps, mono), c in states.items():
+        if all(x >= 3 for x in caps):
+            terms[mono] += c
+    if not terms:
+        return None
+    v3 = sum(1 for v in deg if deg[v] == 3)
+    return dict(terms), v3, len(faces[outer])
+
+
+@lru_cache(maxsize=None)
+def omega_terms(j: int):
+    """``Omega_j(s) = sum_k c(k, j) s^k / k`` as ``{(m, r): a}`` meaning
+    ``sum a s^m (1-s)^-r`` (exact fractions); ``j >= 2``.
+
+    Each rooted kernel contributes ``2 / outer * s^(v3/2) * (its series)``:
+    summed over the rootings of one kernel this is ``2 / |Aut|`` times the
+    labelled count, and ``c(k, j) = 2k * sum over cores 1/|Aut|``.
+    """
+    total = defaultdict(Fraction)
+    for m in rooted_kernel_maps(j):
+        res = kernel_series(*m)
+        if res is None:
+            continue
+        terms, v3, outer = res
+        for (mm, r), c in terms.items():
+            total[(mm + v3 // 2, r)] += Fraction(2 * c, outer)
+    return dict(total)
+
+
+def kernel_census(j: int):
+    """How many rooted plane candidate kernels there are and how many carry cores."""
+    maps = rooted_kernel_maps(j)
+    return len(maps), sum(1 for m in maps if kernel_series(*m) is not None)
+
+
+def core_count(k: int, j: int) -> int:
+    """``c(k, j)``: cores with ``2k`` stubs and ``j`` bounded faces, rooted at a stub."""
+    if j == 0:
+        return 1 if k == 2 else 0
+    if j == 1:
+        return 2 if k >= 3 else 0
+    total = Fraction(0)
+    for (m, r), a in omega_terms(j).items():
+        t = k - m
+        if t < 0:
+            continue
+        total += a * (comb(t + r - 1, r - 1) if r > 0 else (t == 0))
+    value = k * total
+    if value.denominator != 1:
+        raise ArithmeticError(f"c({k}, {j}) = {value} is not an integer")
+    return int(value)
+
+
+def independent_counts(n_max: int, i_max: int = I_PROVED):
+    """PAG counts ``{(i, n): count}`` for ``0 <= i <= i_max``, ``1 <= n <= n_max``
+    (``b = 2n``, ``p = n - 1 + i``; ``(0, 1)`` is left out), from the bridge
+    decomposition ``B = 1 + sum_{k,j} c(k,j) u^j t^(k-1) B^(2k-1)`` with the
+    core counts of :func:`core_count`.  Shares nothing with generator G."""
+    if not 0 <= i_max <= I_PROVED:
+        raise ValueError(f"i_max = {i_max}: the kernel lists are built for i <= {I_PROVED}")
+    w = i_max + 1  # u-polynomials truncated at degree i_max
+    cores = {k: [core_count(k, j) for j in range(w)] for k in range(1, n_max + 1)}
+    if any(cores[1]):
+        raise AssertionError("a core with 2 stubs needs more interior vertices than i_max")
+
+    def mul(x, y):
+        z = [0] * w
+        for a, xa in enumerate(x):
+            if xa:
+                for c in range(w - a):
+                    z[a + c] += xa * y[c]
+        return z
+
+    one = [1] + [0] * i_max
+    B = [one]
+    powers = {}  # q -> coefficients of B^q known so far
+
+    def power_coeff(q, r):
+        # J.C.P. Miller: F = B^q, B_0 = 1:  r F_r = sum_{s=1}^r ((q+1) s - r) B_s F_{r-s}
+        F = powers.setdefault(q, [one])
+        while len(F) <= r:
+            m = len(F)
+            acc = [0] * w
+            for s_ in range(1, m + 1):
+                f = (q + 1) * s_ - m
+                if f:
+                    term = mul(B[s_], F[m - s_])
+                    for a in range(w):
+                        acc[a] += f * term[a]
+            for a in range(w):
+                if acc[a] % m:
+                    raise ArithmeticError("power series coefficient not integral")
+                acc[a] //= m
+            F.append(acc)
+        return F[r]
+
+    for m in range(1, n_max):
+        acc = [0] * w
+        for k in range(2, m + 2):
+            ck = cores[k]
+            if not any(ck):
+                continue
+            term = mul(ck, power_coeff(2 * k - 1, m - k + 1))
+            for a in range(w):
+                acc[a] += term[a]
+        B.append(acc)
+    return {(i, n): B[n - 1][i] for n in range(1, n_max + 1) for i in range(w) if (i, n) != (0, 1)}
+
+
+# ---------------------------------------------------------------------------
+# Symbolic side: the closed forms from the kernels (sympy)
+# ---------------------------------------------------------------------------
+
+
+def core_series_symbolic(j: int):
+    """``C_j(s) = sum_k c(k, j) s^(k-1)`` as a sympy rational function."""
+    import sympy as sp
+
+    s = sp.Symbol("s")
+    if j == 0:
+        return s
+    if j == 1:
+        return 2 * s ** 2 / (1 - s)
+    omega = sum(sp.Rational(a.numerator, a.denominator) * s ** m / (1 - s) ** r
+                for (m, r), a in omega_terms(j).items())
+    return sp.factor(sp.diff(omega, s))
+
+
+def _gamma_ratio(x, a):
+    """``Gamma(x + a) / Gamma(x)`` for an integer ``a`` (sympy)."""
+    import sympy as sp
+
+    return sp.rf(x, a) if a >= 0 else 1 / sp.rf(x + a, -a)
+
+
+def derived_ratio(i: int):
+    """``(R, n0)``: the Lagrange-inversion count of diagonal ``i``,
+    ``[s^(n-1) u^i] (1 - s - sum_j u^j C_j(s))^-(2n-1) / (2n-1)``, divided by
+    ``C(3n-3, n-2)`` and simplified to a rational function ``R`` of the sympy
+    symbol ``n``.  The coefficient extraction behind it is valid for
+    ``n >= n0``; smaller ``n`` are compared exactly (tests, table)."""
+    import sympy as sp
+
+    s, n = sp.symbols("s n")
+    N = 2 * n - 1
+    series = {}  # j -> (numerator Poly in s, a) with C_j = numerator / (1-s)^a
+    for j in range(1, i + 1):
+        num, den = sp.fraction(sp.factor(core_series_symbolic(j)))
+        a = sp.degree(den, s)
+        const = sp.cancel(den / (1 - s) ** a)
+        series[j] = (sp.Poly(num, s) * sp.Poly(1 / const, s, domain="QQ"), a)
+    # powers[m][q] = [u^q] X^m as {a: Poly}, X = sum_j u^j C_j
+    one = sp.Poly(1, s, domain="QQ")
+    powers = [{0: {0: one}}]
+    for m in range(1, i + 1):
+        level = {}
+        for q_prev, parts in powers[m - 1].items():
+            for j, (pj, aj) in series.items():
+                q = q_prev + j
+                if q > i:
+                    continue
+                slot = level.setdefault(q, {})
+                for a, poly in parts.items():
+                    slot[a + aj] = slot.get(a + aj, sp.Poly(0, s, domain="QQ")) + poly * pj
+        powers.append(level)
+    total = 0
+    n0 = 2
+    for m in range(0, i + 1):
+        parts = powers[m].get(i)
+        if not parts:
+            continue
+        weight = sp.expand_func(sp.binomial(N + m - 1, m)) / N
+        for a, poly in parts.items():
+            for (bb,), coeff in poly.terms():
+                n0 = max(n0, bb + 1)
+                # [s^(n-1)] s^bb (1-s)^-(N+m+a) = C(3n-3+e, n-1-bb), e = m+a-bb, over C(3n-3, n-2)
+                e = m + a - bb
+                ratio = (_gamma_ratio(3 * n - 2, e) * _gamma_ratio(n - bb, bb - 1)
+                         / _gamma_ratio(2 * n, e + bb - 1))
+                total += coeff * weight * ratio
+    return sp.factor(sp.cancel(sp.together(total))), n0
+
+
+def stated_ratio(i: int):
+    """The closed form's ratio ``R_i(n)`` (count / ``C(3n-3, n-2)``) as sympy."""
+    import sympy as sp
+
+    n = sp.Symbol("n")
+    return {
+        0: 1 / (n - 1),
+        1: (n - 2) / n,
+        2: (n - 2) / 2,
+        3: (n - 2) * (n + 3) / 6,
+        4: (n + 2) * (n ** 2 + 5 * n - 8) / 24,
+        5: (n ** 4 + 16 * n ** 3 + 71 * n ** 2 + 116 * n - 180) / 120,
+    }[i]
+
+
+# ---------------------------------------------------------------------------
+# Inner-graph bridges of a PAG (to check the core counts against G)
+# ---------------------------------------------------------------------------
+
+
+def inner_bridges(pag) -> int:
+    """Number of bridges of the inner graph (patches, patch-patch sides)."""
+    b, p = pag.b, pag.p
+    edges = []
+    for t, row in enumerate(pag.nbr):
+        for side, v in enumerate(row):
+            if v > b:
+                u = v - b - 1
+                if (t, side) < (u, pag.mate[t][side]):
+                    edges.append((t, u))
+    bridges = 0
+    for skip in range(len(edges)):
+        adj = defaultdict(list)
+        for e, (x, y) in enumerate(edges):
+            if e != skip:
+                adj[x].append(y)
+                adj[y].append(x)
+        seen = {0}
+        stack = [0]
+        while stack:
+            x = stack.pop()
+            for y in adj[x]:
+                if y not in seen:
+                    seen.add(y)
+                    stack.append(y)
+        bridges += len(seen) < p
+    return bridges
+
+
+# ---------------------------------------------------------------------------
+# Table
+# ---------------------------------------------------------------------------
+
+COLUMNS = ["i", "n", "b", "p", "closed_form", "generator_G", "cores", "agree"]
+
+
+def enumerated_count(b: int, p: int, workers: int = 1, progress=None) -> int:
+    """Number of PAGs of ``(b, p)`` by listing them all with generator G."""
+    from .shards import iter_codes_sharded
+
+    return sum(1 for _ in iter_codes_sharded(b, p, workers, progress=progress))
+
+
+def _cells(n_lo, n_hi, i_max, i_min=0):
+    return [(i, n) for i in range(i_min, i_max + 1) for n in range(n_lo, n_hi + 1) if (i, n) != (0, 1)]
+
+
+def diagonal_rows(n_max: int = DEFAULT_N_MAX, i_max: int = 3, *, i_min: int = 0, list_limit=None,
+                  workers: int = 1, progress=None, independent=None):
+    """One row per diagonal ``i_min <= i <= i_max`` and ``n = 1..n_max``
+    (``n >= 2`` for ``i = 0``): the closed form, the count of generator G
+    (every PAG listed; left empty where the closed form exceeds ``list_limit``),
+    the count of the core decomposition, and whether they agree.
+    ``progress(k)`` is called with the number of PAGs listed since its last call."""
+    if n_max < 2:
+        raise ValueError("n_max must be at least 2 (b = 4)")
+    if not 0 <= i_min <= i_max <= I_PROVED:
+        raise ValueError(f"need 0 <= i_min <= i_max <= {I_PROVED}")
+    indep = independent if independent is not None else independent_counts(n_max, i_max)
+    rows = []
+    for i, n in _cells(1, n_max, i_max, i_min):
+        b, p = diagonal_cell(i, n)
+        closed = closed_form(i, n)
+        listed = ""
+        if list_limit is None or closed <= list_limit:
+            listed = enumerated_count(b, p, workers, progress)
+        values = {closed, indep[(i, n)]} | ({listed} if listed != "" else set())
+        rows.append({"i": i, "n": n, "b": b, "p": p, "closed_form": closed, "generator_G": listed,
+                     "cores": indep[(i, n)], "agree": "yes" if len(values) == 1 else "NO"})
+    return rows
+
+
+def extension_rows(n_lo: int, n_hi: int, i_max: int = I_PROVED, independent=None):
+    """Rows beyond the reach of listing: closed form beside the core count."""
+    indep = independent if independent is not None else independent_counts(n_hi, i_max)
+    rows = []
+    for i, n in _cells(n_lo, n_hi, i_max):
+        b, p = diagonal_cell(i, n)
+        closed = closed_form(i, n)
+        rows.append({"i": i, "n": n, "b": b, "p": p, "closed_form": closed, "generator_G": "",
+                     "cores": indep[(i, n)], "agree": "yes" if closed == indep[(i, n)] else "NO"})
+    return rows
+
+
+def _csv(rows):
+    out = io.StringIO()
+    writer = csv.DictWriter(out, COLUMNS, lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    return out.getvalue()
+
+
+def _markdown(rows, ext, command, n_max, i_max, n_top):
+    bad = [r for r in rows + ext if r["agree"] != "yes"]
+    out = ["# Closed forms along the diagonals i = p - b/2 + 1", "",
+           f"Generated by `{command}`; do not edit by hand. Proofs: `proofs/diagonals.md`.", "",
+           "b = 2n boundary segments, p = n - 1 + i patches, i interior layout vertices (each of valence >= 3).",
+           "*G*: generator G, every PAG listed and counted. *cores*: the bridge decomposition of the inner "
+           "graph into cores, counted through their kernels (`pagenum.diagonals`, shares nothing with G).", "",
+           "| i | closed form, for n >= 2 |", "|---|---|"]
+    for i in range(I_PROVED + 1):
+        out.append(f"| {i} | {FORMULAS[i]} |")
+    out += ["", f"## Listed with generator G (n <= {n_max})", "",
+            f"Every cell with i <= {i_max} is listed; for larger i only the cells listed in reasonable time "
+            "(G is `-` elsewhere).", ""]
+    for i in sorted({r["i"] for r in rows}):
+        out += [f"### i = {i}", "", "| n | b | p | closed form | G | cores | agree |", "|---|---|---|---|---|---|---|"]
+        for r in rows:
+            if r["i"] == i:
+                listed = r["generator_G"] if r["generator_G"] != "" else "-"
+                out.append(f"| {r['n']} | {r['b']} | {r['p']} | {r['closed_form']} | {listed} | "
+                           f"{r['cores']} | {r['agree']} |")
+        out.append("")
+    if ext:
+        out += [f"## Core decomposition against the closed forms (n = 1..{n_top}, i <= {I_PROVED})", "",
+                "Each entry is the common value of both; a disagreement would read `cores != closed form`.", "",
+                "| n | b | " + " | ".join(f"i = {i}" for i in range(I_PROVED + 1)) + " |",
+                "|---|---|" + "---|" * (I_PROVED + 1)]
+        by = {(r["i"], r["n"]): r for r in ext}
+        for n in range(1, n_top + 1):
+            cells = []
+            for i in range(I_PROVED + 1):
+                r = by.get((i, n))
+                if r is None:
+                    cells.append("-")
+                elif r["agree"] == "yes":
+                    cells.append(str(r["cores"]))
+                else:
+                    cells.append(f"{r['cores']} != {r['closed_form']}")
+            out.append(f"| {n} | {2 * n} | " + " | ".join(cells) + " |")
+        out.append("")
+    n_listed = sum(1 for r in rows if r["generator_G"] != "")
+    out.append(f"Cells compared: {n_listed} listed with G, {len(ext)} by the core decomposition; "
+               f"disagreements: {len(bad)}.")
+    out.append("")
+    return "\n".join(out)
+
+
+def write_diagonal_table(out_dir="tables", n_max: int = DEFAULT_N_MAX, *, i_max: int = 3,
+                         n_ext: int = DEFAULT_N_EXT, workers: int = 1, quiet: bool = False, command=None,
+                         list_limit: int = LIST_LIMIT):
+    """Write ``diagonals.md`` and ``diagonals.csv`` into ``out_dir`` (atomically).
+
+    Generator G lists the cells ``n <= n_max``, ``i <= i_max``, and those of
+    ``i_max < i <= 5`` with at most ``list_limit`` PAGs; the core
+    decomposition is compared with the closed forms for ``i <= 5`` and
+    ``n <= max(n_max, n_ext)``.  A tqdm bar counts the PAGs listed (``quiet``
+    turns it off).  Returns ``(rows, ext)`` as written to the CSV (``ext``
+    rows have an empty ``generator_G``).
+    """
+    from tqdm import tqdm
+
+    if command is None:
+        command = f"pagenum diagonals --n-max {n_max}"
+    n_top = max(n_max, n_ext)
+    indep = independent_counts(n_top, I_PROVED)
+    more = [(i, n) for i, n in _cells(1, n_max, I_PROVED, i_max + 1) if closed_form(i, n) <= list_limit]
+    expected = sum(closed_form(i, n) for i, n in _cells(1, n_max, i_max) + more)
+    with tqdm(total=expected, desc=f"diagonals (G, n <= {n_max})", unit=" PAG", disable=quiet, leave=False,
+              mininterval=0.5) as bar:
+        rows = diagonal_rows(n_max, i_max, workers=workers, progress=bar.update, independent=indep)
+        if i_max < I_PROVED:
+            rows += diagonal_rows(n_max, I_PROVED, i_min=i_max + 1, list_limit=list_limit, workers=workers,
+                                  progress=bar.update, independent=indep)
+    ext = extension_rows(1, n_top, I_PROVED, indep)
+    os.makedirs(out_dir, exist_ok=True)
+    md = _markdown(rows, ext, command, n_max, i_max, n_top)
+    listed = {(r["i"], r["n"]) for r in rows}
+    csv_rows = sorted(rows + [r for r in ext if (r["i"], r["n"]) not in listed], key=lambda r: (r["i"], r["n"]))
+    with atomic_output(os.path.join(out_dir, "diagonals.csv")) as fh:
+        fh.write(_csv(csv_rows))
+    with atomic_output(os.path.join(out_dir, "diagonals.md")) as fh:
+        fh.write(md)
+    return rows, ext
