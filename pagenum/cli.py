@@ -115,6 +115,21 @@ def cmd_table(args):
         print(f"wrote {path}")
 
 
+def cmd_fewest(args):
+    from .fewest import write_fewest_table
+
+    print(f"wrote {write_fewest_table(args.out_dir, b_max=args.b_max)}")
+
+
+def cmd_diagonals(args):
+    from .diagonals import write_diagonal_table
+
+    kw = {} if args.n_max is None else {"n_max": args.n_max}
+    out = write_diagonal_table(args.out_dir, workers=args.workers, quiet=args.quiet, **kw)
+    for path in out if isinstance(out, (list, tuple)) else [out]:
+        print(f"wrote {path}")
+
+
 def build_parser():
     ap = argparse.ArgumentParser(prog="pagenum", description="Exact enumeration of patch adjacency graphs (PAGs).")
     ap.add_argument("-q", "--quiet", action="store_true", help="no progress bars")
@@ -145,6 +160,17 @@ def build_parser():
     c.add_argument("--workers", type=int, default=1)
     c.add_argument("--out-dir", default="tables")
     c.set_defaults(func=cmd_table)
+
+    c = sub.add_parser("fewest", help="regenerate tables/fewest_patches.md (least p per corner pattern)")
+    c.add_argument("--b-max", type=int, default=10)
+    c.add_argument("--out-dir", default="tables")
+    c.set_defaults(func=cmd_fewest)
+
+    c = sub.add_parser("diagonals", help="regenerate tables/diagonals.{md,csv} (closed forms along i = const)")
+    c.add_argument("--n-max", type=int, default=None, help="largest n = b/2 listed by generator G")
+    c.add_argument("--workers", type=int, default=1)
+    c.add_argument("--out-dir", default="tables")
+    c.set_defaults(func=cmd_diagonals)
 
     c = sub.add_parser("show", help="print one PAG of a catalog file (and draw it)")
     c.add_argument("file")

@@ -457,12 +457,18 @@ def _check_generate(p_max):
 
 
 def _generated(b, p_max, nonconvex):
-    """Valid ``(p, id, pag)`` from generator G, in (p, our id) order."""
+    """Valid ``(p, id, pag)`` from generator G, in (p, our id) order.  Condition
+    (2) is read off the code (segment k meets patch t where code[4t + r] = k - 1,
+    :mod:`pagenum.canonical`) before the PAG is built."""
+    corners = [k for k, f in enumerate(nonconvex) if f]
     for p in range(1, p_max + 1):
         for i, code in enumerate(iter_codes(b, p), 1):
-            pag = from_code(b, code)
-            if pag.is_valid_for(nonconvex):
-                yield p, i, pag
+            patch = [0] * b
+            for q, c in enumerate(code):
+                if c < b:
+                    patch[c] = q >> 2
+            if all(patch[k] != patch[(k + 1) % b] for k in corners):
+                yield p, i, from_code(b, code)
 
 
 def _from_catalogs(paths, b, p_max, nonconvex):
