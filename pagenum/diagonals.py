@@ -9,9 +9,9 @@ and ``i`` interior layout vertices.  With ``X(n) = C(3n-3, n-2)``:
  0    ``C(3n-3, n-1) / (2n-1)`` (Fuss-Catalan)    proved
  1    ``(n-2)/n * X(n)``  (``= 2 C(3n-3, n-3)``)  proved
  2    ``(n-2)/2 * X(n)``  (``= n C(3n-3, n-3)``)  proved
- 3    ``(n-2)(n+3)/6 * X(n)``                     proved (finite kernel list)
- 4    ``(n+2)(n^2+5n-8)/24 * X(n)``               proved (computer kernel list)
- 5    ``(n^4+16n^3+71n^2+116n-180)/120 * X(n)``   proved (computer kernel list)
+ 3    ``(n-2)(n+3)/6 * X(n)``                     proved (four kernels)
+ 4    ``(n+2)(n^2+5n-8)/24 * X(n)``               computer-assisted proof
+ 5    ``(n^4+16n^3+71n^2+116n-180)/120 * X(n)``   computer-assisted proof
 ====  ==========================================  =========
 
 for every ``n >= 2`` (``n = 1``, ``b = 2``, gives 0 for ``i = 1..5``).  Proof:
@@ -56,7 +56,7 @@ DEFAULT_N_MAX = 8  # b = 16: listing i <= 3 with G takes about 20 s on one core
 DEFAULT_N_EXT = 30  # core decomposition and closed forms only, beyond n_max
 LIST_LIMIT = 300_000  # the table lists the cells of i = 4, 5 with G up to this size
 
-# R_i(n) with  count = R_i(n) * C(3n-3, n-2);  as (numerator, denominator) callables
+# R_i(n), the count divided by C(3n-3, n-2), as exact fractions
 _RATIO = {
     0: lambda n: Fraction(1, n - 1),
     1: lambda n: Fraction(n - 2, n),

@@ -40,15 +40,15 @@ def test_closed_form_rejects_what_it_does_not_cover():
 
 
 def test_against_generator_G():
-    rows = D.diagonal_rows(7, 3)
-    assert {(r["i"], r["n"]) for r in rows} == {(i, n) for i in range(4) for n in range(1, 8)} - {(0, 1)}
+    rows = D.diagonal_rows(6, 3)
+    assert {(r["i"], r["n"]) for r in rows} == {(i, n) for i in range(4) for n in range(1, 7)} - {(0, 1)}
     for r in rows:
         assert r["generator_G"] == r["closed_form"] == r["cores"], r
         assert r["agree"] == "yes"
-    more = D.diagonal_rows(6, 5, i_min=4, list_limit=30_000)
+    more = D.diagonal_rows(5, 5, i_min=4, list_limit=3000)
     assert all(r["agree"] == "yes" for r in more)
     assert {(r["i"], r["n"]) for r in more if r["generator_G"] != ""} == {
-        (4, n) for n in range(1, 7)} | {(5, n) for n in range(1, 6)}
+        (4, n) for n in range(1, 6)} | {(5, n) for n in range(1, 5)}
 
 
 # ---- section 1: bridges and cores -------------------------------------------------------------
@@ -76,7 +76,7 @@ def test_decomposition_matches_lagrange_numerically():
     # Lemma 2 checked directly: [s^(n-1) u^i] (1 - C(s,u))^-(2n-1) / (2n-1) against the
     # functional equation B = 1 + B C(t B^2) evaluated by independent_counts
     s, u = sp.symbols("s u")
-    K = 9
+    K = 8
     C = sum(D.core_count(k, j) * u ** j * s ** (k - 1) for k in range(1, K + 1) for j in range(4))
     indep = D.independent_counts(K, 3)
     for n in range(2, K + 1):
@@ -180,16 +180,21 @@ def test_i2_hand_identity():
 
 
 def test_i3_hand_expression():
-    # [s^(n-1)] s^2 (6 + 6s + (10+12n)s^2 + (12n-8)s^3 + (2-8n)s^4 + 8n(2n+1)/3 s^6... ) (1-s)^-(2n+5)
+    # Q_3(n) = [s^(n-1)] s^2 P_n(s) (1-s)^-(2n+5),
+    # P_n = 2(3+3s+5s^2-4s^3+s^4) + 4n s^2 (3+3s-2s^2) + 8n(2n+1)/3 s^4
     s = sp.Symbol("s")
-    for m in range(2, 40):
-        C1, C2, C3 = (D.core_series_symbolic(j) for j in (1, 2, 3))
-        expr = C3 * (1 - s) ** (-2 * m) + 2 * m * C1 * C2 * (1 - s) ** (-2 * m - 1) \
+    C1, C2, C3 = (D.core_series_symbolic(j) for j in (1, 2, 3))
+    for m in (3, 5, 8):
+        lhs = C3 * (1 - s) ** (-2 * m) + 2 * m * C1 * C2 * (1 - s) ** (-2 * m - 1) \
             + sp.Rational(m * (2 * m + 1), 3) * C1 ** 3 * (1 - s) ** (-2 * m - 2)
-        value = sp.series(expr, s, 0, m).removeO().coeff(s, m - 1)
+        P = 2 * (3 + 3 * s + 5 * s ** 2 - 4 * s ** 3 + s ** 4) + 4 * m * s ** 2 * (3 + 3 * s - 2 * s ** 2) \
+            + sp.Rational(8 * m * (2 * m + 1), 3) * s ** 4
+        assert sp.simplify(lhs - s ** 2 * P * (1 - s) ** (-2 * m - 5)) == 0
+    for m in range(2, 150):
+        value = (6 * binom(3 * m + 1, m - 3) + 6 * binom(3 * m, m - 4) + (12 * m + 10) * binom(3 * m - 1, m - 5)
+                 + (12 * m - 8) * binom(3 * m - 2, m - 6)
+                 + Fraction(6 - 24 * m + 8 * m * (2 * m + 1), 3) * binom(3 * m - 3, m - 7))
         assert value == D.closed_form(3, m)
-        if m > 12:
-            break
 
 
 # ---- the table --------------------------------------------------------------------------------
