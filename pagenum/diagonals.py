@@ -55,6 +55,7 @@ I_PROVED = 5  # closed forms are known (and proved) for i = 0..I_PROVED
 DEFAULT_N_MAX = 8  # b = 16: listing i <= 3 with G takes about 20 s on one core
 DEFAULT_N_EXT = 30  # core decomposition and closed forms only, beyond n_max
 LIST_LIMIT = 300_000  # the table lists the cells of i = 4, 5 with G up to this size
+SHARD_FROM = 100_000  # cells with fewer PAGs are listed in-process even when workers > 1
 
 # R_i(n), the count divided by C(3n-3, n-2), as exact fractions
 _RATIO = {
@@ -515,7 +516,8 @@ def diagonal_rows(n_max: int = DEFAULT_N_MAX, i_max: int = 3, *, i_min: int = 0,
         closed = closed_form(i, n)
         listed = ""
         if list_limit is None or closed <= list_limit:
-            listed = enumerated_count(b, p, workers, progress)
+            # a process pool only pays off for big cells
+            listed = enumerated_count(b, p, workers if closed >= SHARD_FROM else 1, progress)
         values = {closed, indep[(i, n)]} | ({listed} if listed != "" else set())
         rows.append({"i": i, "n": n, "b": b, "p": p, "closed_form": closed, "generator_G": listed,
                      "cores": indep[(i, n)], "agree": "yes" if len(values) == 1 else "NO"})
@@ -597,8 +599,7 @@ def write_diagonal_table(out_dir="tables", n_max: int = DEFAULT_N_MAX, *, i_max:
     ``i_max < i <= 5`` with at most ``list_limit`` PAGs; the core
     decomposition is compared with the closed forms for ``i <= 5`` and
     ``n <= max(n_max, n_ext)``.  A tqdm bar counts the PAGs listed (``quiet``
-    turns it off).  Returns ``(rows, ext)`` as written to the CSV (``ext``
-    rows have an empty ``generator_G``).
+    turns it off).  Returns the paths written, ``(md_path, csv_path)``.
     """
     from tqdm import tqdm
 
@@ -619,8 +620,10 @@ def write_diagonal_table(out_dir="tables", n_max: int = DEFAULT_N_MAX, *, i_max:
     md = _markdown(rows, ext, command, n_max, i_max, n_top)
     listed = {(r["i"], r["n"]) for r in rows}
     csv_rows = sorted(rows + [r for r in ext if (r["i"], r["n"]) not in listed], key=lambda r: (r["i"], r["n"]))
-    with atomic_output(os.path.join(out_dir, "diagonals.csv")) as fh:
+    md_path = os.path.join(out_dir, "diagonals.md")
+    csv_path = os.path.join(out_dir, "diagonals.csv")
+    with atomic_output(csv_path) as fh:
         fh.write(_csv(csv_rows))
-    with atomic_output(os.path.join(out_dir, "diagonals.md")) as fh:
+    with atomic_output(md_path) as fh:
         fh.write(md)
-    return rows, ext
+    return md_path, csv_path

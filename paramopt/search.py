@@ -128,9 +128,13 @@ class _Kernel:
         blk = lambda w: np.kron(np.eye(2), w.get("length", 0.0) * Ml + w.get("uniformity", 0.0) * Mu)  # noqa: E731
         self.weights, self.H_lin, self.H_start = weights, blk(weights), blk(start_weights)
         self.lam = {n: math.sqrt(weights[n]) * self.sw for n in NONLINEAR if n in weights}
-        Phi = np.stack([Ku, Kv], axis=1)                                      # (m^2, s, N^2)
-        self.Phi = Phi.reshape(-1, self.N2)
-        self.T = (Phi[:, :, None, :, None] * Phi[:, None, :, None, :]).reshape(4 * self.m2, -1)
+        self.Phi = np.stack([Ku, Kv], axis=1).reshape(-1, self.N2)          # (m^2 s, N^2)
+        # sum factorization of J^T J: d g_s / dC[ij] at (a1, a2) is U_s[a1, i] V_s[a2, j]
+        UV = {0: (B[1], B[0]), 1: (B[0], B[1])}                               # s = u, v
+        pair = lambda X, Y: (X[:, :, None] * Y[:, None, :]).reshape(len(X), -1)  # noqa: E731
+        self.CV = np.stack([pair(UV[s][1], UV[t][1]) for s in (0, 1) for t in (0, 1)])         # (st, a2, jl)
+        self.CU = np.concatenate([pair(UV[s][0], UV[t][0]) for s in (0, 1) for t in (0, 1)]).T  # (ik, st a1)
+        self.N, self.m = space.n + 1, x.size
 
     def derivatives(self, nets):
         """(5, P, m^2, 2): g_u, g_v, g_uu, g_uv, g_vv of P patches at the Gauss points."""
@@ -178,13 +182,16 @@ class _Kernel:
             return F
         if not R:
             return F, np.broadcast_to(self.H_lin, (n,) + self.H_lin.shape), g
-        # J^T J = sum_a B_a^T Q_a B_a, Q_a = sum_f e_f e_f^T (4 x 4 in (xy, s)), B_a = the basis
-        # derivatives at a: blocks xx, xy, yy in one product with the constant T[a s t, i j]
+        # J^T J = sum_a D_a^T Q_a D_a with Q_a = sum_f e_f e_f^T (4 x 4 in (xy, s)) and D_a the
+        # basis derivatives at a; blocks xx, xy, yy, summed over a2 and then over (s, t, a1)
         e = np.array(E)
-        ex, ey = e[:, :2, :, :, None], e[:, 2:, :, :, None]            # (nf, s, P, m^2, 1)
-        Q = np.stack([(ex[:, :, None] * ex[:, None]).sum(0), (ex[:, :, None] * ey[:, None]).sum(0),
-                      (ey[:, :, None] * ey[:, None]).sum(0)])[..., 0]   # (3, s, t, P, m^2)
-        Hb = (Q.transpose(3, 0, 4, 1, 2).reshape(n * 3, m2 * 4) @ self.T).reshape(n, 3, N2, N2)
+        ex, ey = e[:, :2, None], e[:, 2:, None]                        # (nf, s, 1, P, m^2)
+        Q = np.stack([(ex * ex.swapaxes(1, 2)).sum(0), (ex * ey.swapaxes(1, 2)).sum(0),
+                      (ey * ey.swapaxes(1, 2)).sum(0)], axis=2)        # (s, t, 3, P, m^2)
+        N, m = self.N, self.m
+        Y = np.matmul(Q.reshape(4, 3 * n * m, m), self.CV).reshape(4, 3 * n, m, N2)
+        Z = self.CU @ Y.transpose(0, 2, 1, 3).reshape(4 * m, 3 * n * N2)  # (ik, (3, P, jl))
+        Hb = Z.reshape(N, N, 3, n, N, N).transpose(3, 2, 0, 4, 1, 5).reshape(n, 3, N2, N2)
         H = np.empty((n, 2 * N2, 2 * N2))
         H[:, :N2, :N2], H[:, :N2, N2:], H[:, N2:, N2:] = Hb[:, 0], Hb[:, 1], Hb[:, 2]
         H[:, N2:, :N2] = Hb[:, 1].transpose(0, 2, 1)
