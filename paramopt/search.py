@@ -11,11 +11,12 @@ and the groups do not depend on the executor, so neither does the result.
 
 ``engine="fast"`` (default) runs the algorithms of :func:`paramopt.solve.solve`
 (undamped steps, or its Levenberg-Marquardt rules) in lockstep over a group:
-the Gauss-Newton normal matrix is assembled from dense patch blocks, the
-linear parts of (5)/(6) are constant blocks cached per spline space.  It
-agrees with ``engine="reference"`` (``solve`` itself) to rounding; in the
-step mode it stops once a step is below ``step_tol`` |x| (status
-"converged"; the remaining steps change nothing at that level).
+J^T J and J^T r come as dense patch blocks (sum factorization over the tensor
+Gauss rule), the linear parts of (5)/(6) are constant blocks cached per
+spline space, and the interior control points of every patch are eliminated
+patch by patch before the global solve.  It agrees with ``engine="reference"``
+(``solve`` itself) to rounding; in the step mode it stops once a step is
+below ``step_tol`` |x| (status "converged": the steps left change nothing).
 ``screen=K`` (beyond the paper, which leaves it as future work): rank all
 candidates by (6) at the linear start and run Gauss-Newton on the K lowest.
 """
@@ -34,7 +35,7 @@ from scipy.linalg import lapack
 from tqdm import tqdm
 
 from pagenum.canonical import from_code
-from pagenum.catalog import iter_records, pag_from_record
+from pagenum.catalog import iter_records, pag_from_record, read_header
 from pagenum.generate import iter_codes
 from pagenum.shared import authors_catalog_path
 
@@ -200,30 +201,54 @@ class _Kernel:
 
 
 class _Assembly:
-    """Scatter of patch blocks to the free coordinates of one control structure (§3.1)."""
+    """Scatter of patch blocks to the free coordinates of one control structure (§3.1).
+    Interior control points of a patch belong to it alone; the Gauss-Newton systems are
+    condensed onto the side points (static condensation, beyond the paper)."""
 
-    def __init__(self, S):
+    def __init__(self, S, interior):
         self.p, self.shape, self.nv = S.p, (S.p, S.n + 1, S.n + 1, 2), 2 * S.n_free
         f = S.free_of[S.index.reshape(-1)]
         var = np.where(f[:, None] >= 0, 2 * f[:, None] + np.arange(2), -1).reshape(S.p, -1)
         self.c = np.asarray(S.c, dtype=float)
         self.gsel = np.flatnonzero(var.ravel() >= 0)
         self.gidx = var.ravel()[self.gsel]
-        var = _cmajor(var)
+        self.var = var = _cmajor(var)
         self.bsel = np.flatnonzero(var.ravel() >= 0)
         self.bidx = var.ravel()[self.bsel]
         self.hsel = np.flatnonzero(((var[:, :, None] >= 0) & (var[:, None, :] >= 0)).ravel())
         self.hidx = (var[:, :, None] * self.nv + var[:, None, :]).ravel()[self.hsel]
+        side = np.setdiff1d(np.arange(var.shape[1]), interior)
+        self.vi, self.vb = var[:, interior], var[:, side]
+        self.sv = np.unique(self.vb[self.vb >= 0])                    # side variables
+        compact = np.full(self.nv + 1, -1)
+        compact[self.sv] = np.arange(self.sv.size)
+        cb = compact[self.vb]
+        self.tsel = np.flatnonzero(cb.ravel() >= 0)
+        self.tidx = cb.ravel()[self.tsel]
+        self.ssel = np.flatnonzero(((cb[:, :, None] >= 0) & (cb[:, None, :] >= 0)).ravel())
+        self.sidx = (cb[:, :, None] * self.sv.size + cb[:, None, :]).ravel()[self.ssel]
 
     def nets(self, x):
         v = self.c.copy()
         v[self.gsel] = x[self.gidx]
         return v.reshape(self.shape)
 
-    def assemble(self, H, g):
-        nv = self.nv
-        return (np.bincount(self.hidx, np.ravel(H)[self.hsel], nv * nv).reshape(nv, nv),
-                np.bincount(self.bidx, np.ravel(g)[self.bsel], nv))
+    def vector(self, g):
+        """The assembled vector of patch blocks ``g``."""
+        return np.bincount(self.bidx, np.ravel(g)[self.bsel], self.nv)
+
+    def matrix(self, H):
+        """The assembled matrix of patch blocks ``H``."""
+        return np.bincount(self.hidx, np.ravel(H)[self.hsel], self.nv ** 2).reshape(self.nv, self.nv)
+
+    def diag(self, H):
+        """The diagonal of the assembled matrix of patch blocks ``H``."""
+        return np.bincount(self.bidx, np.diagonal(H, axis1=1, axis2=2).ravel()[self.bsel], self.nv)
+
+    def quad(self, H, d):
+        """``d^T H d`` for the assembled matrix of patch blocks ``H``."""
+        loc = np.append(d, 0.0)[self.var]
+        return float(np.einsum("pi,pij,pj->", loc, H, loc))
 
 
 def _linsolve(H, rhs):
@@ -238,19 +263,23 @@ def _linsolve(H, rhs):
 
 
 class _Group:
-    """Candidates evaluated together: one kernel call for all their patches."""
+    """Candidates evaluated and solved together: one kernel call for all their patches."""
 
-    def __init__(self, kernel, asms):
-        self.kernel, self.asms = kernel, asms
+    def __init__(self, kernel, structures):
+        n = kernel.N
+        ij = [i * n + j for i in range(1, n - 1) for j in range(1, n - 1)]
+        self.I = np.array(ij + [kernel.N2 + k for k in ij], dtype=int)   # interior, (xy, i, j)
+        self.B = np.setdiff1d(np.arange(2 * kernel.N2), self.I)
+        self.kernel, self.asms = kernel, [_Assembly(S, self.I) for S in structures]
 
     def start(self, j):
         """Linear start (5): ``(A^T H A) x = -A^T H c`` from the patch blocks."""
         a, Hs = self.asms[j], self.kernel.H_start
-        K, Hc = a.assemble(np.broadcast_to(Hs, (a.p,) + Hs.shape), _cmajor(a.c.reshape(a.p, -1)) @ Hs)
+        K, Hc = a.matrix(np.broadcast_to(Hs, (a.p,) + Hs.shape)), a.vector(_cmajor(a.c.reshape(a.p, -1)) @ Hs)
         return _linsolve(K, -Hc) if a.nv else np.zeros(0)
 
     def evaluate(self, idx, xs, jac=True):
-        """(6) of candidates ``idx`` at ``xs`` and, if ``jac``, their (H, g)."""
+        """(6) of candidates ``idx`` at ``xs`` and, if ``jac``, their (patch blocks H, assembled g)."""
         asms = [self.asms[j] for j in idx]
         out = self.kernel.system(np.concatenate([a.nets(x) for a, x in zip(asms, xs)]), jac)
         Fp = out[0] if jac else out
@@ -258,7 +287,43 @@ class _Group:
         F = np.add.reduceat(Fp, cut[:-1]).tolist()
         if not jac:
             return F
-        return F, [a.assemble(out[1][s:e], out[2][s:e]) for a, s, e in zip(asms, cut[:-1], cut[1:])]
+        return F, [(out[1][s:e], a.vector(out[2][s:e])) for a, s, e in zip(asms, cut[:-1], cut[1:])]
+
+    def solve(self, items):
+        """Gauss-Newton steps ``-(H + diag(shift))^{-1} g`` for ``(j, H, g, shift or None)``:
+        the interior points of all patches eliminated at once, then one small solve each."""
+        if not items:
+            return []
+        asms = [self.asms[j] for j, *_ in items]
+        H = np.concatenate([it[1] for it in items])
+        I, B = self.I, self.B
+        Hii, Hib, Hbb = H[:, I[:, None], I], H[:, I[:, None], B], H[:, B[:, None], B]
+        for (_, _, _, shift), a, s in zip(items, asms, np.cumsum([0] + [a.p for a in asms])):
+            if shift is not None:
+                Hii[s:s + a.p, np.arange(I.size), np.arange(I.size)] += shift[a.vi]
+        gi = np.concatenate([g[a.vi] for (_, _, g, _), a in zip(items, asms)])
+        try:
+            X = np.linalg.solve(Hii, np.concatenate([Hib, gi[..., None]], axis=2))
+        except np.linalg.LinAlgError:
+            X = None
+        out, s = [], 0
+        for (_, Hl, g, shift), a in zip(items, asms):
+            e, s = s, s + a.p
+            if X is None:  # a singular interior block: the full system
+                K = a.matrix(Hl) + (0 if shift is None else np.diag(shift))
+                out.append(_linsolve(K, -g))
+                continue
+            XH, Xg, HbiT = X[e:s, :, :-1], X[e:s, :, -1], Hib[e:s].transpose(0, 2, 1)
+            m = a.sv.size
+            S = np.bincount(a.sidx, (Hbb[e:s] - HbiT @ XH).ravel()[a.ssel], m * m).reshape(m, m)
+            if shift is not None:
+                S[np.arange(m), np.arange(m)] += shift[a.sv]
+            r = g[a.sv] - np.bincount(a.tidx, (HbiT @ Xg[..., None]).ravel()[a.tsel], m)
+            d = np.zeros(a.nv + 1)
+            d[a.sv] = _linsolve(S, -r) if m else 0.0
+            d[a.vi] = -(Xg + (XH @ d[a.vb][..., None])[..., 0])
+            out.append(d[:-1])
+        return out
 
 
 def _plain(group, xs, steps, step_tol):
@@ -268,10 +333,9 @@ def _plain(group, xs, steps, step_tol):
     active, HG = [j for j in range(len(xs)) if steps > 0], dict(enumerate(HG))
     while active:
         go, stop = [], []
-        for j in active:
-            r, (H, g) = res[j], HG.pop(j)
+        for j, delta in zip(active, group.solve([(j, *HG.pop(j), None) for j in active])):
+            r = res[j]
             r.n_solves += 1
-            delta = _linsolve(H, -g)
             if not np.all(np.isfinite(delta)):
                 r.status = "singular"
                 continue
@@ -302,7 +366,7 @@ def _lm(group, xs, max_iter, ftol=1e-12, xtol=1e-10, gtol=1e-10, mu0=1e-4):
     st = [{"F": f, "H": H, "g": g, "mu": mu0, "nu": 2.0, "D": None} for f, (H, g) in zip(F, HG)]
     active = list(range(n))
     while active:
-        trials = []
+        trying = []
         for j in active:
             r, s = res[j], st[j]
             if s["D"] is None:  # a new outer iteration
@@ -313,12 +377,12 @@ def _lm(group, xs, max_iter, ftol=1e-12, xtol=1e-10, gtol=1e-10, mu0=1e-4):
                     r.status = "max_iter"
                 if r.status:
                     continue
-                D = np.diag(s["H"]).copy()
+                D = group.asms[j].diag(s["H"])
                 s["D"] = np.maximum(D, 1e-12 * max(D.max(initial=0.0), 1e-300))
             r.n_solves += 1
-            delta = _linsolve(s["H"] + np.diag(s["mu"] * s["D"]), -s["g"])
-            pred = -(2 * s["g"] @ delta + delta @ (s["H"] @ delta))
-            trials.append((j, delta, pred))
+            trying.append(j)
+        deltas = group.solve([(j, st[j]["H"], st[j]["g"], st[j]["mu"] * st[j]["D"]) for j in trying])
+        trials = [(j, d, -(2 * st[j]["g"] @ d + group.asms[j].quad(st[j]["H"], d))) for j, d in zip(trying, deltas)]
         finite = [t for t in trials if np.all(np.isfinite(t[1]))]
         F_try = dict(zip([t[0] for t in finite], group.evaluate(
             [t[0] for t in finite], [res[t[0]].x + t[1] for t in finite], jac=False))) if finite else {}
@@ -360,7 +424,7 @@ def _fast_group(segments, space, pags, s, screen_only):
     kernel = _cached(("kernel", space, tuple(s["weights"].items()), tuple(s["start_weights"].items())),
                      lambda: _Kernel(space, s["weights"], s["start_weights"]))
     structures = [ControlStructure(pag, segments, space) for pag in pags]
-    group = _Group(kernel, [_Assembly(S) for S in structures])
+    group = _Group(kernel, structures)
     xs = [group.start(j) for j in range(len(pags))]
 
     def value(x, a):  # the unweighted terms and (6), as solve() reports them
@@ -479,15 +543,19 @@ def _generated(b, p_max, nonconvex):
 
 
 def _from_catalogs(paths, b, p_max, nonconvex):
+    """Valid ``(p, id, pag)`` from JSONL catalogs (:mod:`pagenum.catalog`), which must cover p = 1..p_max."""
     paths = [paths] if isinstance(paths, (str, os.PathLike)) else list(paths)
+    cells = {int(p) for path in paths if read_header(path)["b"] == b for p in read_header(path)["cells"]}
+    missing = sorted(set(range(1, p_max + 1)) - cells)
+    if missing:
+        raise SearchError(f"the catalog(s) {[str(p) for p in paths]} have no cells (b = {b}, p) for p = {missing}; "
+                          f"write them with 'pagenum catalog {b} {p_max} -o FILE'")
     seen = {}
     for path in paths:
         for rec in iter_records(path):
             if rec["b"] == b and rec["p"] <= p_max and (rec["p"], rec["id"]) not in seen:
                 pag = pag_from_record(rec)
                 seen[(rec["p"], rec["id"])] = pag if pag.is_valid_for(nonconvex) else None
-    if not seen:
-        raise SearchError(f"the catalog(s) {[str(p) for p in paths]} hold no PAG with b = {b} and p <= {p_max}")
     return [(p, i, g) for (p, i), g in sorted(seen.items()) if g is not None]
 
 
@@ -499,7 +567,7 @@ def _no_valid_pag(b, p_max, nonconvex):
         from pagenum.fewest import fewest_patches
     except ImportError:
         return SearchError(msg + "; try a larger p_max")
-    need = fewest_patches(nonconvex)
+    need = fewest_patches(nonconvex)[0]  # pagenum.fewest: the least p with a valid PAG
     return SearchError(msg + f"; a valid PAG needs at least {need} patches: use p_max >= {need}")
 
 

@@ -1,5 +1,6 @@
 """paramopt.search: the search of §3 over all valid PAGs, on the paper's hexagon (§4.1, Table 1)
 and jet (Table 2); the same result for every executor; screening; errors."""
+import importlib.util
 from concurrent.futures import Executor, Future
 
 import numpy as np
@@ -121,6 +122,8 @@ def test_no_valid_pag_is_a_clear_error(hexagon):
         search(hexagon, p_max=2, corners=[True] * 6, workers=1, progress=False)
     msg = str(info.value)
     assert "p_max" in msg and "NNNNNN" in msg and "p <= 2" in msg
+    if importlib.util.find_spec("pagenum.fewest"):
+        assert "p_max >= 8" in msg  # pagenum.fewest: six non-convex corners need 8 patches
 
 
 def test_p_max_too_large_to_generate(hexagon):
@@ -153,3 +156,10 @@ def test_damped_mode_no_worse_than_25_steps(full, hexagon):
     assert damped.best.regular
     assert damped.best.objective <= full.best.objective * (1 + 1e-6)
     assert np.isfinite([c.objective for c in damped.candidates]).all()
+
+
+def test_catalog_must_cover_the_cells(hexagon, tmp_path):
+    path = tmp_path / "b6.jsonl"
+    write_catalog(path, 6, ((p, iter_codes(6, p)) for p in range(1, 5)))
+    with pytest.raises(SearchError, match=r"p = \[5, 6\]"):
+        search(hexagon, catalog=path, progress=False)
