@@ -12,6 +12,7 @@ import sys
 from tqdm import tqdm
 
 from .catalog import CatalogError, pag_from_record, read_catalog, read_header, write_catalog
+from .generate import check_cell
 from .pag import PAGError
 
 P_LIMIT = 14  # cells beyond this many patches are out of reach of a listing
@@ -22,13 +23,7 @@ class UsageError(Exception):
 
 
 def _cell(b, p):
-    if b < 2 or b % 2:
-        raise UsageError(
-            f"b = {b} is not allowed: a PAG exists only for an even number b >= 2 of boundary "
-            "segments (patch sides pair up, §2.1 and Lemma 1); give an even b"
-        )
-    if p < 1:
-        raise UsageError(f"p = {p} is not allowed: give at least one patch (p >= 1)")
+    check_cell(b, p)
     if p > P_LIMIT:
         raise UsageError(f"p = {p} is too large to list (limit {P_LIMIT}); choose a smaller p")
 

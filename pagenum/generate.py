@@ -42,7 +42,8 @@ def initial_region(b):
     return items, gaps
 
 
-def _check_cell(b, p):
+def check_cell(b, p):
+    """Raise ValueError naming the problem unless b is even, b >= 2, p >= 1."""
     if b < 2 or b % 2:
         raise ValueError(
             f"b = {b}: a PAG needs an even number b >= 2 of boundary segments "
@@ -55,7 +56,7 @@ def _check_cell(b, p):
 def count(b: int, p: int) -> int:
     """Number of PAGs of ``(b, p)``, from the region filling polynomial
     (no listing); checked against :func:`iter_codes` in the tests."""
-    _check_cell(b, p)
+    check_cell(b, p)
     items, gaps = initial_region(b)
     return filling_polynomial(*shape(items, gaps, b), p - 1)[p - 1]
 
@@ -71,7 +72,7 @@ def iter_codes(b: int, p: int, prefix=(), split_depth=None):
     The search itself is a plain recursion collecting into a list; streaming
     comes from running it shard by shard (prefixes ``STREAM_DEPTH`` deep).
     """
-    _check_cell(b, p)
+    check_cell(b, p)
     prefix = tuple(prefix)
     if split_depth is not None:
         yield from _search(b, p, prefix, split_depth)

@@ -85,12 +85,14 @@ def test_same_result_for_every_executor(full, hexagon):
 
 def test_jet_with_corner_groups(shared_dir):
     jet = Boundary.from_json(shared_dir / "geometries" / "jet.json")
-    result = search(jet, p_max=6, corners="groups", steps=STEPS, workers=1, progress=False, authors=False)
+    # screen=0: every valid PAG gets its structure and linear start, none Gauss-Newton
+    result = search(jet, corners="groups", screen=0, workers=1, progress=False, authors=False)
     flags = corner_flags(jet, "groups")
-    assert [(c.p, c.id) for c in result.candidates] == [(v.p, v.id) for v in valid_pags(flags, 6)]
-    assert len(valid_pags(flags, 7)) == jet.meta["paper_result"]["valid_pags"] == 100
-    geometry = search(jet, p_max=5, steps=0, workers=1, progress=False, authors=False)
-    assert geometry.valid_pags == len(valid_pags(corner_flags(jet, "geometry"), 5))
+    assert result.p_max == 7 and result.valid_pags == jet.meta["paper_result"]["valid_pags"] == 100
+    assert [(c.p, c.id) for c in result.candidates] == [(v.p, v.id) for v in valid_pags(flags, 7)]
+    assert result.best is None and all(c.status == SCREENED_OUT for c in result.candidates)
+    geometry = search(jet, screen=0, workers=1, progress=False, authors=False)
+    assert geometry.valid_pags == len(valid_pags(corner_flags(jet, "geometry"), 7)) == 42
 
 
 def test_catalog_input_gives_the_same_candidates(full, hexagon, tmp_path):
