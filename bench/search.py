@@ -7,6 +7,7 @@ Table 2): the number of valid PAGs, the wall time of the whole search (PAGs
 generated on the fly; the generation alone is timed separately, the paper's
 times exclude it), the CPU time of all processes, CPU per solve, the best
 PAG and its (6), beside the paper's numbers (time on an Intel i7-4500U).
+Every search and every generation runs in a fresh interpreter (cold caches).
 Mode ``25``: the authors' scheme (25 undamped Gauss-Newton steps, stopping
 early once a step is below 1e-12 |x|); ``damped``: our Levenberg-Marquardt.
 ``--profile``: cProfile of an in-process Flow Passage search of the p = 9 PAGs
@@ -18,9 +19,11 @@ import argparse
 import cProfile
 import io
 import itertools
+import multiprocessing
 import os
 import pstats
 import time
+from concurrent.futures import ProcessPoolExecutor
 
 from paramopt.corners import corner_flags
 from paramopt.search import _generated, search
@@ -35,20 +38,31 @@ def cpu():
     return t.user + t.system, t.children_user + t.children_system
 
 
-def generation_time(B, flags):
+def fresh(fn, *args):
+    """``fn(*args)`` in a new interpreter: no caches (e.g. generator G's regions) from earlier runs."""
+    with ProcessPoolExecutor(1, mp_context=multiprocessing.get_context("spawn")) as ex:
+        return ex.submit(fn, *args).result()
+
+
+def generation_time(name):
+    B = load_geometry(name)
     t0 = time.perf_counter()
-    n = sum(1 for _ in _generated(B.b, B.p_max, flags))
+    n = sum(1 for _ in _generated(B.b, B.p_max, corner_flags(B, "groups")))
     return n, time.perf_counter() - t0
+
+
+def timed_search(name, mode, workers):
+    (m0, c0), t0 = cpu(), time.perf_counter()
+    r = search(name, corners="groups", steps=25 if mode == "25" else None, workers=workers, progress=False)
+    wall = time.perf_counter() - t0
+    m1, c1 = cpu()
+    return r, wall, (m1 - m0) + (c1 - c0)
 
 
 def run(name, mode, workers):
     B = load_geometry(name)
-    flags = corner_flags(B, "groups")
-    (m0, c0), t0 = cpu(), time.perf_counter()
-    r = search(B, corners="groups", steps=25 if mode == "25" else None, workers=workers, progress=False)
-    wall = time.perf_counter() - t0
-    m1, c1 = cpu()
-    n_gen, t_gen = generation_time(B, flags)
+    r, wall, cpu_s = fresh(timed_search, name, mode, workers)
+    n_gen, t_gen = fresh(generation_time, name)
     assert n_gen == r.valid_pags
     paper = B.meta.get("paper_result") or {}
     n = (B.space.n + 1) ** 2
@@ -59,7 +73,7 @@ def run(name, mode, workers):
         "best": "-" if best is None else best.label + (f" = {best.authors_id}" if best.authors_id else ""),
         "paper_best": paper.get("best_pag"), "objective": None if best is None else best.objective,
         "paper_objective": paper.get("objective"), "wall": wall, "generation": t_gen,
-        "cpu": (m1 - m0) + (c1 - c0), "paper_time": paper.get("time_s"),
+        "cpu": cpu_s, "paper_time": paper.get("time_s"),
         "regular": sum(c.regular for c in r.candidates),
         "iterations": sum(c.iterations for c in r.candidates) / max(1, r.valid_pags),
     }
