@@ -87,7 +87,7 @@ def to_markdown(rows):
     for r in rows:
         diff = 100 * (r["objective_25"] - r["paper_objective"]) / r["paper_objective"]
         out.append(
-            f"| {r['geometry']} | {r['pag']} | (6\\|{r['pag'].split('|')[1]}\\|{r['our_id']}) | {r['paper_objective']} | "
+            f"| {r['geometry']} | {r['pag'].replace('|', chr(92) + '|')} | (6\\|{r['pag'].split('|')[1]}\\|{r['our_id']}) | {r['paper_objective']} | "
             f"{r['objective_25']:.1f} | {diff:+.2f} % | {'yes' if r['paper_regular'] else 'no'} | "
             f"{r['certificate_25']} | {r['objective_damped']:.1f} | {r['certificate_damped']} | "
             f"{'yes' if r['paper_optimal'] else 'no'} / {'yes' if r['our_optimal'] else 'no'} |")

@@ -27,7 +27,12 @@ EXAMPLES = ("jet", "hammer", "muffin", "car", "puzzle_piece_1", "puzzle_piece_2"
 
 
 def _label(b, c):
-    return f"({b}|{c.p}|{c.id})"
+    return f"({b}\\|{c.p}\\|{c.id})"
+
+
+def _md(text):
+    """A PAG id inside a Markdown table cell: its bars escaped."""
+    return str(text).replace("|", "\\|")
 
 
 def compute(examples=EXAMPLES, workers=1, quiet=True):
@@ -90,8 +95,8 @@ def to_markdown(rows):
         valid = f"{rows_txt if rows_txt is not None else '–'} / {t['ours_groups']} / {t['ours_geometry']}"
         out.append(
             f"| {r['paper_name']} | {r['b']} | {r['p_max']} | {r['cps']} | {valid} | {r['paper']['valid_pags']} | "
-            f"{_label(r['b'], best) if best else '–'} | {(best.authors_id or '–') if best else '–'} | "
-            f"{r['paper']['best_pag']} | {best.objective:.1f} | {r['paper']['objective']} | "
+            f"{_label(r['b'], best) if best else '–'} | {_md(best.authors_id or '–') if best else '–'} | "
+            f"{_md(r['paper']['best_pag'])} | {best.objective:.1f} | {r['paper']['objective']} | "
             f"{best.regularity['status'] if best else '–'} | {g.time_s:.1f} | {r['paper'].get('time_s', '')} |")
     out += ["", "## Corners from the geometry, our damped solver", "",
             "| example | valid PAGs | best PAG | authors' id | (6) | certificate | time (s) |", "|---|---|---|---|---|---|---|"]
@@ -99,7 +104,7 @@ def to_markdown(rows):
         g = r["geometric"]
         best = g.best
         out.append(f"| {r['paper_name']} | {g.valid_pags} | {_label(r['b'], best) if best else '–'} | "
-                   f"{(best.authors_id or '–') if best else '–'} | {best.objective:.1f} | "
+                   f"{_md(best.authors_id or '–') if best else '–'} | {best.objective:.1f} | "
                    f"{best.regularity['status']} | {g.time_s:.1f} |" if best else
                    f"| {r['paper_name']} | {g.valid_pags} | none regular | – | – | – | {g.time_s:.1f} |")
     out += ["", "## Where the best PAG differs from the paper's", ""]
