@@ -6,20 +6,18 @@ one-line message naming the problem and exit code 2, and no output file.
 from __future__ import annotations
 
 import argparse
-import os
 import sys
 
 from tqdm import tqdm
 
-from .catalog import CatalogError, pag_from_record, read_catalog, read_header, write_catalog
+from .catalog import pag_from_record, read_catalog, read_header, write_catalog
 from .generate import check_cell
-from .pag import PAGError
 
 P_LIMIT = 14  # cells beyond this many patches are out of reach of a listing
 
 
-class UsageError(Exception):
-    pass
+class UsageError(ValueError):
+    """Bad command-line input."""
 
 
 def _cell(b, p):
@@ -181,21 +179,27 @@ def build_parser():
     return ap
 
 
-def main(argv=None):
-    args = build_parser().parse_args(argv)
-    if getattr(args, "workers", 1) < 1:
-        print("pagenum: error: --workers must be at least 1", file=sys.stderr)
-        return 2
+def run_cli(prog, parser, argv=None):
+    """Parse ``argv`` and run ``args.func``: bad input (a ValueError or an
+    OSError) gets one line on stderr and exit code 2, Ctrl-C exit code 130.
+    Shared by the ``pagenum`` and ``paramopt`` commands."""
+    args = parser.parse_args(argv)
     try:
+        if getattr(args, "workers", 1) < 1:
+            raise UsageError("--workers must be at least 1")
         args.func(args)
-    except (UsageError, CatalogError, PAGError, ValueError, OSError) as exc:
-        msg = str(exc) if not isinstance(exc, OSError) else f"{exc.filename}: {exc.strerror}"
-        print(f"pagenum: error: {msg}", file=sys.stderr)
+    except (ValueError, OSError) as exc:
+        msg = f"{exc.filename}: {exc.strerror}" if isinstance(exc, OSError) and exc.strerror else str(exc)
+        print(f"{prog}: error: {msg}", file=sys.stderr)
         return 2
     except KeyboardInterrupt:
-        print("pagenum: interrupted; no partial output was left", file=sys.stderr)
+        print(f"{prog}: interrupted; no partial output was left", file=sys.stderr)
         return 130
     return 0
+
+
+def main(argv=None):
+    return run_cli("pagenum", build_parser(), argv)
 
 
 if __name__ == "__main__":

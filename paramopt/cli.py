@@ -16,6 +16,8 @@ import shutil
 import sys
 import tempfile
 
+from pagenum.cli import run_cli
+
 from .functionals import NAMES, canonical_name
 
 GEOMETRY_EXTENSIONS = (".json", ".xml")
@@ -92,8 +94,6 @@ def cmd_solve(args):
     p_max = args.p_max or boundary.meta.get("p_max")
     if not p_max:
         raise UsageError("the geometry names no p_max: give --p-max")
-    if args.workers < 1:
-        raise UsageError("--workers must be at least 1")
     result = search(boundary, p_max=p_max, weights=weights, start_weights=boundary.meta.get("initial_weights"),
                     corners=args.corners, workers=args.workers, screen=args.screen, steps=args.steps,
                     progress=not args.quiet)
@@ -191,16 +191,7 @@ def build_parser():
 
 
 def main(argv=None):
-    args = build_parser().parse_args(argv)
-    try:
-        args.func(args)
-    except (ValueError, OSError) as exc:
-        print(f"paramopt: error: {exc}", file=sys.stderr)
-        return 2
-    except KeyboardInterrupt:
-        print("paramopt: interrupted; no partial output was left", file=sys.stderr)
-        return 130
-    return 0
+    return run_cli("paramopt", build_parser(), argv)
 
 
 if __name__ == "__main__":
