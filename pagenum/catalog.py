@@ -97,6 +97,18 @@ def atomic_output(path, mode="w"):
         raise
 
 
+def csv_text(rows, columns) -> str:
+    """Rows (dicts) as CSV text with a header, ``\\n`` line ends (for the tables/ files)."""
+    import csv
+    import io
+
+    out = io.StringIO()
+    writer = csv.DictWriter(out, columns, lineterminator="\n")
+    writer.writeheader()
+    writer.writerows(rows)
+    return out.getvalue()
+
+
 def write_catalog(path, b: int, cells) -> dict:
     """Write a catalog of boundary size ``b``.
 

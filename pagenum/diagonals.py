@@ -41,14 +41,12 @@ writes ``tables/diagonals.{md,csv}`` (``pagenum diagonals``).
 """
 from __future__ import annotations
 
-import csv
-import io
 import os
 from fractions import Fraction
 from math import comb
 
-from .catalog import atomic_output
-from .kernels import (  # noqa: F401  (re-exported: the independent count lives there)
+from .catalog import atomic_output, csv_text
+from .kernels import (  # re-exported: the independent count lives there
     I_PROVED, core_count, core_series_symbolic, derived_ratio, independent_counts, inner_bridges,
     kernel_census, kernel_series, map_faces, omega_terms, rooted_kernel_maps, stated_ratio,
 )
@@ -167,11 +165,7 @@ def extension_rows(n_lo: int, n_hi: int, i_max: int = I_PROVED, independent=None
 
 
 def _csv(rows):
-    out = io.StringIO()
-    writer = csv.DictWriter(out, COLUMNS, lineterminator="\n")
-    writer.writeheader()
-    writer.writerows(rows)
-    return out.getvalue()
+    return csv_text(rows, COLUMNS)
 
 
 def _markdown(rows, ext, command, n_max, i_max, n_top):
@@ -257,3 +251,32 @@ def write_diagonal_table(out_dir="tables", n_max: int = DEFAULT_N_MAX, *, i_max:
     with atomic_output(md_path) as fh:
         fh.write(md)
     return md_path, csv_path
+
+
+__all__ = [
+    "COLUMNS",
+    "DEFAULT_N_EXT",
+    "DEFAULT_N_MAX",
+    "FORMULAS",
+    "I_PROVED",
+    "LIST_LIMIT",
+    "SHARD_FROM",
+    "closed_form",
+    "core_count",
+    "core_series_symbolic",
+    "derived_ratio",
+    "diagonal_cell",
+    "diagonal_rows",
+    "enumerated_count",
+    "extension_rows",
+    "fuss_catalan",
+    "independent_counts",
+    "inner_bridges",
+    "kernel_census",
+    "kernel_series",
+    "map_faces",
+    "omega_terms",
+    "rooted_kernel_maps",
+    "stated_ratio",
+    "write_diagonal_table",
+]

@@ -9,13 +9,11 @@ repeat an earlier row.  Every number in the files comes out of this module.
 """
 from __future__ import annotations
 
-import csv
-import io
 import os
 
 from tqdm import tqdm
 
-from .catalog import atomic_output
+from .catalog import atomic_output, csv_text
 from .gismo_xml import read_gismo_catalog
 from .reconcile import reconcile
 from .shards import iter_codes_sharded
@@ -57,11 +55,7 @@ def compute(b_range, p_range, t_limit=3000, workers=1, quiet=True):
 
 
 def to_csv(rows):
-    out = io.StringIO()
-    w = csv.DictWriter(out, COLUMNS, lineterminator="\n")
-    w.writeheader()
-    w.writerows(rows)
-    return out.getvalue()
+    return csv_text(rows, COLUMNS)
 
 
 def _functions(pag):

@@ -6,13 +6,9 @@ from scipy.interpolate import NdBSpline
 from paramopt.functionals import NAMES, Functionals
 from paramopt.linear_start import gram_matrix
 from paramopt.spline import SplineSpace
+from helpers import bilinear_net, greville
 
 SPACES = [SplineSpace.uniform(2, 4), SplineSpace(3, (0, 0, 0, 0, 0.3, 1, 1, 1, 1))]
-
-
-def greville(space):
-    d, t = space.degree, space.t
-    return np.array([t[i + 1:i + d + 1].mean() for i in range(space.n + 1)])
 
 
 def affine_net(space, M, shift=(0.0, 0.0)):
@@ -20,14 +16,6 @@ def affine_net(space, M, shift=(0.0, 0.0)):
     xi = greville(space)
     U, V = np.meshgrid(xi, xi, indexing="ij")
     return np.einsum("rc,cij->ijr", M, np.stack([U, V])) + np.asarray(shift)
-
-
-def bilinear_net(space, P00, P10, P01, P11):
-    xi = greville(space)
-    U, V = np.meshgrid(xi, xi, indexing="ij")
-    U, V = U[..., None], V[..., None]
-    return (np.asarray(P00) * (1 - U) * (1 - V) + np.asarray(P10) * U * (1 - V)
-            + np.asarray(P01) * (1 - U) * V + np.asarray(P11) * U * V)
 
 
 def random_nets(space, p, rng, noise=0.08):

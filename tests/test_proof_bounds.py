@@ -10,22 +10,13 @@ import sympy as sp
 
 from pagenum.ternary import count_ternary_trees
 from pagenum.treegen import iter_candidates, paper_bounds, tree_stats
+from helpers import even_gap_sequences as sequences
 
 CELLS = [(b, p) for b in range(2, 13, 2) for p in range(1, 8)]
 CELLS_8 = [(b, 8) for b in range(2, 13, 2)]
 
 
 # ------------------------------------------------------------ written afresh
-def sequences(n, k):
-    """Step 1, brute force: f_1 < ... < f_k in 1..n with every gap even."""
-    out = []
-    for f in combinations(range(1, n + 1), k):
-        cuts = (0,) + f + (n + 1,)
-        if all((hi - lo - 1) % 2 == 0 for lo, hi in zip(cuts, cuts[1:])):
-            out.append(f)
-    return out
-
-
 def gaps(n, f):
     cuts = (0,) + tuple(f) + (n + 1,)
     return [hi - lo - 1 for lo, hi in zip(cuts, cuts[1:])]

@@ -1,5 +1,4 @@
 """Check of proofs/parity.md: a PAG (or a valid MPP) needs an even b."""
-from itertools import combinations
 
 import pytest
 import sympy as sp
@@ -9,6 +8,7 @@ from pagenum.check import check_pag
 from pagenum.lemma1 import lemma1
 from pagenum.matchings import iter_gapped
 from pagenum.treegen import count_tree, iter_codes_tree, iter_pags_tree, tree_stats
+from helpers import even_gap_sequences as _even_gap_sequences
 
 ODD_B = range(1, 16, 2)
 
@@ -51,16 +51,6 @@ def test_generators_refuse_odd_b_with_a_reason(b):
             with pytest.raises(ValueError, match="even") as info:
                 call()
             assert f"b = {b}" in str(info.value) or f"b={b}" in str(info.value), name
-
-
-def _even_gap_sequences(n, k):
-    """Leaf sequences f_1 < ... < f_k in 1..n leaving only even gaps (brute force)."""
-    out = []
-    for f in combinations(range(1, n + 1), k):
-        cuts = (0,) + f + (n + 1,)
-        if all((hi - lo - 1) % 2 == 0 for lo, hi in zip(cuts, cuts[1:])):
-            out.append(f)
-    return out
 
 
 @pytest.mark.parametrize("b", [1, 3, 5, 7, 9])

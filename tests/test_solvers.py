@@ -9,6 +9,7 @@ from paramopt.functionals import Functionals
 from paramopt.gauss_newton import PAPER_WEIGHTS, LeastSquaresProblem, gauss_newton, plain_gauss_newton
 from paramopt.linear_start import gram_matrix, linear_start
 from paramopt.spline import SplineSpace
+from helpers import bilinear_net, greville
 
 
 class StandIn:
@@ -30,19 +31,6 @@ class StandIn:
 
     def nets(self, x):
         return (self.A @ x + self.c).reshape(self.template.shape)
-
-
-def greville(space):
-    d, t = space.degree, space.t
-    return np.array([t[i + 1:i + d + 1].mean() for i in range(space.n + 1)])
-
-
-def bilinear_net(space, P00, P10, P01, P11):
-    xi = greville(space)
-    U, V = np.meshgrid(xi, xi, indexing="ij")
-    U, V = U[..., None], V[..., None]
-    return (np.asarray(P00) * (1 - U) * (1 - V) + np.asarray(P10) * U * (1 - V)
-            + np.asarray(P01) * (1 - U) * V + np.asarray(P11) * U * V)
 
 
 def single_patch(space, net):
