@@ -106,6 +106,10 @@ def to_markdown(rows, recs, command):
 def _explanation(rows, recs):
     """The discrepancies, with a concrete duplicated pair and a missing PAG."""
     lines = []
+    if not recs or all(r["paper"] == "" for r in rows):
+        return ["The paper's text or the authors' catalogs were not found (../shared beside the checkout, or "
+                "$PAG_SHARED), so this run has nothing to compare with: the columns paper, rows, distinct, "
+                "missing and duplicates are empty. The counts themselves do not depend on them."]
     dup_cells = [(k, v) for k, v in sorted(recs.items()) if v[0].duplicates]
     miss_cells = [(k, v) for k, v in sorted(recs.items()) if v[0].missing]
     n_dup = sum(len(v[0].duplicates) for _, v in dup_cells)
