@@ -8,24 +8,10 @@ from pagenum.check import check_pag
 from pagenum.lemma1 import MIN_P_ALL_NONCONVEX, lemma1, smallest_valid
 
 
-@settings(max_examples=40, deadline=None)
-@given(st.integers(1, 100).map(lambda h: 2 * h))
-@example(2)
-@example(4)
-@example(6)
-@example(200)
-def test_lemma1_is_a_pag_valid_for_every_corner_pattern(b):
-    pag = lemma1(b)
-    assert pag.b == b
-    report = check_pag(pag)
-    assert report.ok, str(report)
-    assert pag.is_valid_for([True] * b)
-    assert all(pag.I[k] != pag.I[(k + 1) % b] for k in range(b))
-    if b > 4:
-        assert pag.p == b + b // 2
-        assert len(set(pag.I)) == b  # one outer patch per segment
-    else:
-        assert pag.p == MIN_P_ALL_NONCONVEX[b]
+def test_small_b_use_the_least_valid_pags():
+    # the random-b property test lives in tests/test_properties_validity.py
+    for b in (2, 4):
+        assert lemma1(b).p == MIN_P_ALL_NONCONVEX[b]
 
 
 @settings(max_examples=20, deadline=None)

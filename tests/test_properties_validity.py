@@ -112,7 +112,10 @@ def test_lemma1_random_even_b(b):
     assert report.ok, str(report)
     assert (pag.b, pag.p) == (b, {2: 6, 4: 5}.get(b, b + b // 2))
     assert pag.is_valid_for([True] * b)
+    assert all(pag.I[k] != pag.I[(k + 1) % b] for k in range(b))
     assert layout_valid(pag, [True] * b)
+    if b > 4:
+        assert len(set(pag.I)) == b  # one outer patch per segment
 
 
 @settings(max_examples=40, deadline=None)
