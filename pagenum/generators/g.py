@@ -21,26 +21,24 @@ regions can still be filled with the patches left: exactly decided by the
 region filling polynomials for up to ``EXACT`` patches a region, by an Euler
 bound beyond.  When no patch is left, the regions are closed at once by their
 cached non-crossing matchings.  Proof: ``proofs/generator_g.md``.
+
+With a corner pattern the same search runs under the rules of
+:mod:`pagenum.generators.valid`: condition (2) of §3 cuts a gluing the moment
+it is made, the oracle knows the pattern, and only valid PAGs come out, in the
+same order; :func:`iter_ranked_codes` adds each one's position in the full
+cell.  Proof: ``proofs/valid_generation.md``.
 """
 from __future__ import annotations
 
 from ..model.cells import check_cell
 from ..model.pag import PAG
-from .regions import BOUNDARY_EDGE, closes, closings, feasible_mask, filling_polynomial, grow, shape, split, sumset
+from .regions import closes, closings, feasible_mask, filling_polynomial, grow, initial_region, shape, split, sumset
+from .valid import PatternRules
 
 
 EXACT = 2  # the oracle is exact for regions that get at most this many patches
 MASK_BITS = 15  # feasibility masks cover 0..MASK_BITS new patches
 STREAM_DEPTH = 4  # codes are produced shard by shard, prefixes this deep
-
-
-def initial_region(b):
-    """The single region after patch 0 is hung at segment 1: its walk meets
-    the spoke edge 1-P0, P0's darts 3, 2, 1, the spoke edge and boundary edge
-    1->2, spoke 2, boundary edge 2->3, ..., spoke b, boundary edge b->1."""
-    items = (b + 3, b + 2, b + 1) + tuple(range(1, b))
-    gaps = (0, 0, 2 + BOUNDARY_EDGE) + (1 + BOUNDARY_EDGE,) * (b - 2) + (2 + BOUNDARY_EDGE,)
-    return items, gaps
 
 
 def count_filling(b: int, p: int) -> int:
@@ -54,27 +52,63 @@ def count_filling(b: int, p: int) -> int:
     return filling_polynomial(*shape(items, gaps, b), p - 1)[p - 1]
 
 
-def iter_codes(b: int, p: int, prefix=(), split_depth=None):
+def _rules(b, p, pattern):
+    if pattern is None:
+        return FullRules(b, p)
+    from ..model.corners import CornerPattern
+
+    return PatternRules(b, p, CornerPattern.parse(pattern, b), EXACT, max(p - 1, MASK_BITS))
+
+
+def iter_codes(b: int, p: int, prefix=(), split_depth=None, pattern=None):
     """Yield the canonical codes of all PAGs of ``(b, p)`` in increasing order.
 
     ``prefix``: only the codes whose first decisions (the partner values
     chosen, in order) are these.  ``split_depth``: instead of going deeper,
     yield ``("prefix", decisions)`` at that depth (and ``("code", code)`` for
     codes complete before it), in the same order; see :mod:`pagenum.generators.shards`.
+    ``pattern``: a :class:`~pagenum.model.corners.CornerPattern` (or its N/C
+    string): only the PAGs valid for it (condition (2)), never building another.
 
     The search itself is a plain recursion collecting into a list; streaming
     comes from running it shard by shard (prefixes ``STREAM_DEPTH`` deep).
     """
     check_cell(b, p)
-    prefix = tuple(prefix)
+    rules = _rules(b, p, pattern)
+    yield from _stream(b, p, tuple(prefix), split_depth, rules, False)
+
+
+def iter_ranked_codes(b: int, p: int, pattern, prefix=(), split_depth=None, stats=None):
+    """Yield ``(rank, code)`` for the PAGs of ``(b, p)`` valid for ``pattern``,
+    in catalog order; ``rank`` is the 0-based position of ``code`` in the FULL
+    cell (its catalog id minus 1), kept by adding up the full completion
+    counts of every branch the valid-only search leaves out.  ``split_depth``:
+    yield ``("prefix", decisions, rank of its first code)`` and ``("code",
+    (rank, code))`` items instead, as :func:`iter_codes`; ``stats``: a dict
+    that gets the numbers of branches ``entered`` and ``dead`` (no code below)."""
+    check_cell(b, p)
+    rules = _rules(b, p, pattern if pattern is not None else "C" * b)
+    yield from _stream(b, p, tuple(prefix), split_depth, rules, True, stats)
+
+
+def _stream(b, p, prefix, split_depth, rules, ranked, stats=None):
     if split_depth is not None:
-        yield from _search(b, p, prefix, split_depth)
+        yield from _search(b, p, prefix, split_depth, rules, ranked, stats=stats)
         return
-    for kind, value in _search(b, p, prefix, len(prefix) + STREAM_DEPTH):
-        if kind == "code":
-            yield value
+    for item in _search(b, p, prefix, len(prefix) + STREAM_DEPTH, rules, ranked, stats=stats):
+        if item[0] == "code":
+            yield item[1]
         else:
-            yield from _search(b, p, value, None)
+            yield from _search(b, p, item[1], None, rules, ranked, start=item[2] if ranked else None, stats=stats)
+
+
+def search_stats(b, p, pattern=None, ranked=False):
+    """``{"codes", "entered", "dead"}``: the codes G emits on ``(b, p)`` (valid
+    ones under ``pattern``) and how many branches it entered, and how many of
+    them held no code."""
+    stats = {"entered": 0, "dead": 0}
+    codes = _search(b, p, (), None, _rules(b, p, pattern), ranked, stats=stats)
+    return {"codes": len(codes), **stats}
 
 
 _REGIONS = {}  # per (b, K, Q): the regions met so far, by their darts and gaps
@@ -129,65 +163,139 @@ def gluing_moves(it, gp, b, Q, region_of):
     return moves
 
 
-def _search(b, p, prefix, split_depth):
-    """Run G below ``prefix``; a list of codes, or of ("prefix"|"code", ...)
-    items when ``split_depth`` is given.
+class FullRules:
+    """G's own rules (no pattern): plain regions, every gluing, every closing."""
 
-    A region is a tuple ``(darts, gaps, feasibility mask, memo)``; one object
-    per distinct region (per cell and process), whose memo keeps, per first
-    dart, the rotated walk, its gluing moves and its grown successors.
+    ranks = False
+
+    def __init__(self, b, p):
+        self.b = b
+        self.Q, self.region_of = region_memo(b, p)
+
+    def initial(self):
+        return self.region_of(*initial_region(self.b))
+
+    def entry(self, reg, x):
+        items, gaps = reg[0], reg[1]
+        i = items.index(x)
+        it, gp = items[i:] + items[:i], gaps[i:] + gaps[:i]
+        return it, gp, gluing_moves(it, gp, self.b, self.Q, self.region_of), {}, None, None
+
+    def grown(self, entry, v0):
+        return self.region_of(*grow(entry[0], entry[1], (v0 + 3, v0 + 2, v0 + 1)))
+
+    def closing_options(self, reg, every):
+        items, gaps, _, memo = reg[:4]
+        opts = memo.get(-1)
+        if opts is None:
+            opts = memo[-1] = [(tuple((items[i], items[j]) for i, j in m), True)
+                               for m in closings(*shape(items, gaps, self.b))]
+        return opts
+
+
+def _times(a, f, n):
+    """The product of two coefficient lists, up to degree ``n``."""
+    out = [0] * (n + 1)
+    for i in range(min(n, len(a) - 1) + 1):
+        x = a[i]
+        if x:
+            for j in range(min(n - i, len(f) - 1) + 1):
+                out[i + j] += x * f[j]
+    return out
+
+
+def _search(b, p, prefix, split_depth, rules, ranked=False, start=None, stats=None):
+    """Run G below ``prefix`` under ``rules``; a list of codes (``(rank, code)``
+    when ``ranked``), or of ("prefix"|"code", ...) items when ``split_depth`` is
+    given (a "prefix" item carries the rank of its first code when ``ranked``).
+
+    A region is a tuple ``(darts, gaps, feasibility mask, memo, ...)``; one
+    object per distinct region (per cell and process), whose memo keeps, per
+    first dart, the rotated walk, its gluing moves and its grown successors.
+    ``ranked``: ``rank[0]`` is the number of codes of the full cell before the
+    next one; a branch not entered adds its full completions (the product of
+    the plain filling polynomials of its regions), and ``start`` is the rank
+    at ``prefix`` (None: count the branches before the prefix too).
     """
-    Q, region_of = region_memo(b, p)
+    Q = rules.Q
     out = []
     code = [-1] * (4 * p)
     code[0] = 0
-
-    regions = [region_of(*initial_region(b))]
+    regions = [rules.initial()]
     if not regions[0][2] >> (p - 1) & 1:
         return out
     npatch = [1]
     path = []
-    wrap = (lambda c: c) if split_depth is None else (lambda c: ("code", c))
+    splitting = split_depth is not None
     n_prefix = len(prefix)
+    rank = [start or 0]
+    count_before = start is None
+
+    def emit(c):
+        if ranked:
+            c = (rank[0], c)
+            rank[0] += 1
+        out.append(("code", c) if splitting else c)
+
+    def full(reg):
+        f = reg[3].get("F")
+        if f is None:
+            f = reg[3]["F"] = rules.full_poly(reg[0], reg[1])
+        return f
 
     def close_all():
         """No patch left: every region closes by gluing alone."""
-        combos = [()]
-        for items, gaps, _, memo in regions:
-            pairs = memo.get(-1)
-            if pairs is None:
-                pairs = memo[-1] = [tuple((items[i], items[j]) for i, j in m)
-                                    for m in closings(*shape(items, gaps, b))]
-            combos = [c + m for c in combos for m in pairs]
+        combos = [((), True)]
+        for reg in regions:
+            opts = rules.closing_options(reg, ranked)
+            combos = [(c + m, ok and w) for c, ok in combos for m, w in opts]
         found = []
-        for combo in combos:
+        for combo, ok in combos:
             c = code[:]
             for u, v in combo:
                 if u >= b:
                     c[u - b] = v
                 if v >= b:
                     c[v - b] = u
-            found.append(tuple(c))
+            found.append((tuple(c), ok))
         found.sort()
-        out.extend(wrap(c) for c in found)
+        for c, ok in found:
+            if ok:
+                emit(c)
+            else:
+                rank[0] += 1
+
+    def descend(pos, depth):
+        if stats is None:
+            rec(pos, depth)
+            return
+        before = len(out)
+        rec(pos, depth)
+        stats["entered"] += 1
+        stats["dead"] += len(out) == before
 
     def rec(pos, depth):
         if depth == split_depth:
-            out.append(("prefix", tuple(path)))
+            out.append(("prefix", tuple(path), rank[0]) if ranked else ("prefix", tuple(path)))
+            if ranked:
+                acc = [1] + [0] * (p - npatch[0])
+                for reg in regions:
+                    acc = _times(acc, full(reg), p - npatch[0])
+                rank[0] += acc[-1]
             return
         np_ = npatch[0]
         if np_ == p and depth >= n_prefix:
             if regions:
                 close_all()
             else:
-                out.append(wrap(tuple(code)))
+                emit(tuple(code))
             return
         limit = 4 * np_
         while pos < limit and code[pos] >= 0:
             pos += 1
         if pos == limit:
             if np_ == p and not regions:
-                out.append(wrap(tuple(code)))
+                emit(tuple(code))
             return
         x = b + pos
         for ri, reg in enumerate(regions):
@@ -196,28 +304,34 @@ def _search(b, p, prefix, split_depth):
         memo = reg[3]
         entry = memo.get(x)
         if entry is None:
-            items, gaps = reg[0], reg[1]
-            i = items.index(x)
-            it, gp = items[i:] + items[:i], gaps[i:] + gaps[:i]
-            entry = memo[x] = (it, gp, gluing_moves(it, gp, b, Q, region_of), {})
-        it, gp, moves, grown = entry
+            entry = memo[x] = rules.entry(reg, x)
+        moves, grown, sides = entry[2], entry[3], entry[4]
         spare = p - np_
         others = 1
         for rj, other in enumerate(regions):
             if rj != ri:
                 others = sumset(others, other[2], Q)
         want = prefix[depth] if depth < n_prefix else None
-        for y, new, combined in moves:
-            if want is not None and y != want:
-                continue
-            if not sumset(others, combined, Q) >> spare & 1:
+        counting = ranked and (want is None or count_before)
+        if counting:
+            acc = [1] + [0] * spare
+            for rj, other in enumerate(regions):
+                if rj != ri:
+                    acc = _times(acc, full(other), spare)
+        for k, (y, new, combined) in enumerate(moves):
+            if want is not None and y != want or not sumset(others, combined, Q) >> spare & 1:
+                if counting and (want is None or y < want):
+                    part = acc
+                    for side in sides[k]:
+                        part = _times(part, rules.full_poly(*side), spare)
+                    rank[0] += part[spare]
                 continue
             code[pos] = y
             if y >= b:
                 code[y - b] = x
             regions[ri:ri + 1] = new
             path.append(y)
-            rec(pos + 1, depth + 1)
+            descend(pos + 1, depth + 1)
             path.pop()
             regions[ri:ri + len(new)] = [reg]
             code[pos] = -1
@@ -227,25 +341,28 @@ def _search(b, p, prefix, split_depth):
         if spare > 0 and (want is None or want == v0):
             succ = grown.get(np_)
             if succ is None:
-                succ = grown[np_] = region_of(*grow(it, gp, (v0 + 3, v0 + 2, v0 + 1)))
+                succ = grown[np_] = rules.grown(entry, v0)
             if sumset(others, succ[2], Q) >> (spare - 1) & 1:
                 code[pos] = v0
                 code[4 * np_] = x
                 regions[ri] = succ
                 npatch[0] = np_ + 1
                 path.append(v0)
-                rec(pos + 1, depth + 1)
+                descend(pos + 1, depth + 1)
                 path.pop()
                 npatch[0] = np_
                 regions[ri] = reg
                 code[pos] = -1
                 code[4 * np_] = -1
+            elif counting:
+                rank[0] += _times(acc, full(succ), spare - 1)[spare - 1]
 
     rec(1, 0)
     return out
 
 
-def iter_pags(b: int, p: int):
-    """Yield the PAGs of ``(b, p)`` (canonical labelling) in catalog order."""
-    for code in iter_codes(b, p):
+def iter_pags(b: int, p: int, pattern=None):
+    """Yield the PAGs of ``(b, p)`` (canonical labelling) in catalog order
+    (only those valid for ``pattern``, if given)."""
+    for code in iter_codes(b, p, pattern=pattern):
         yield PAG.from_code(b, code)

@@ -17,8 +17,8 @@ import random as _random
 
 from ..errors import CellError, PAGError
 from ..model.cells import check_cell
-from .g import count_filling, gluing_moves, initial_region, region_memo
-from .regions import filling_polynomial, grow, shape
+from .g import count_filling, gluing_moves, region_memo
+from .regions import filling_polynomial, grow, initial_region, shape
 
 
 def _product(polys, spare):

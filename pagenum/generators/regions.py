@@ -26,6 +26,15 @@ from functools import lru_cache
 BOUNDARY_EDGE = 1 << 8
 
 
+def initial_region(b):
+    """The single region after patch 0 is hung at segment 1: its walk meets
+    the spoke edge 1-P0, P0's darts 3, 2, 1, the spoke edge and boundary edge
+    1->2, spoke 2, boundary edge 2->3, ..., spoke b, boundary edge b->1."""
+    items = (b + 3, b + 2, b + 1) + tuple(range(1, b))
+    gaps = (0, 0, 2 + BOUNDARY_EDGE) + (1 + BOUNDARY_EDGE,) * (b - 2) + (2 + BOUNDARY_EDGE,)
+    return items, gaps
+
+
 def lower_bound(n, g):
     """Patches a region with ``n`` open darts and summed gap ``g`` still needs.
 
