@@ -237,10 +237,10 @@ def _search(b, p, prefix, split_depth, rules, ranked=False, start=None, stats=No
             rank[0] += 1
         out.append(("code", c) if splitting else c)
 
-    def full(reg):
-        f = reg[3].get("F")
+    def full(reg, n):
+        f = reg[3].get(("F", n))
         if f is None:
-            f = reg[3]["F"] = rules.full_poly(reg[0], reg[1])
+            f = reg[3][("F", n)] = rules.full_poly(reg[0], reg[1], n)
         return f
 
     def close_all():
@@ -280,7 +280,7 @@ def _search(b, p, prefix, split_depth, rules, ranked=False, start=None, stats=No
             if ranked:
                 acc = [1] + [0] * (p - npatch[0])
                 for reg in regions:
-                    acc = _times(acc, full(reg), p - npatch[0])
+                    acc = _times(acc, full(reg, p - npatch[0]), p - npatch[0])
                 rank[0] += acc[-1]
             return
         np_ = npatch[0]
@@ -317,13 +317,13 @@ def _search(b, p, prefix, split_depth, rules, ranked=False, start=None, stats=No
             acc = [1] + [0] * spare
             for rj, other in enumerate(regions):
                 if rj != ri:
-                    acc = _times(acc, full(other), spare)
+                    acc = _times(acc, full(other, spare), spare)
         for k, (y, new, combined) in enumerate(moves):
             if want is not None and y != want or not sumset(others, combined, Q) >> spare & 1:
                 if counting and (want is None or y < want):
                     part = acc
                     for side in sides[k]:
-                        part = _times(part, rules.full_poly(*side), spare)
+                        part = _times(part, rules.full_poly(*side, spare), spare)
                     rank[0] += part[spare]
                 continue
             code[pos] = y
@@ -355,7 +355,7 @@ def _search(b, p, prefix, split_depth, rules, ranked=False, start=None, stats=No
                 code[pos] = -1
                 code[4 * np_] = -1
             elif counting:
-                rank[0] += _times(acc, full(succ), spare - 1)[spare - 1]
+                rank[0] += _times(acc, full(succ, spare - 1), spare - 1)[spare - 1]
 
     rec(1, 0)
     return out

@@ -26,16 +26,10 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-from .regions import cap, closes, closings, grow, lower_bound, split
+from .regions import cap, closes, closings, filling_polynomial, grow, lower_bound, split
 
-_CAPPED = {}
-
-
-def _cap(g):
-    c = _CAPPED.get(g)
-    if c is None:
-        c = _CAPPED[g] = cap(g)
-    return c
+_CAPS = tuple(cap(g) for g in range(64 << 8))
+_cap = _CAPS.__getitem__
 
 
 def pattern_shape(items, gaps, forb, b, flags):
@@ -75,6 +69,8 @@ def pattern_shape(items, gaps, forb, b, flags):
 def _relabel(labels, gaps, cons):
     lab = {0: 0}
     new = tuple([lab.setdefault(v, len(lab)) for v in labels])
+    if not any(cons):
+        return new, tuple(map(_cap, gaps)), None
     out = []
     for v, c in zip(labels, cons):
         if v or not c:
@@ -89,7 +85,14 @@ def _relabel(labels, gaps, cons):
             c >>= 1
             k += 1
         out.append(r)
-    return new, tuple(map(_cap, gaps)), tuple(out)
+    return new, tuple(map(_cap, gaps)), tuple(out) if any(out) else None
+
+
+def _filling(labels, gaps, cons, qmax):
+    """:func:`pattern_filling`, or the plain (shared) filling polynomial where no constraint is left."""
+    if cons is None:
+        return filling_polynomial(labels, gaps, qmax)
+    return pattern_filling(labels, gaps, cons, qmax)
 
 
 def glue_constraints(labels, cons, j):
@@ -147,7 +150,7 @@ def pattern_filling(labels, gaps, cons, qmax):
                 if not closes(g):
                     break
             else:
-                f = pattern_filling(*_relabel(it, g, cs), qmax)
+                f = _filling(*_relabel(it, g, cs), qmax)
                 if not any(f):
                     break
                 polys.append(f)
@@ -166,7 +169,7 @@ def pattern_filling(labels, gaps, cons, qmax):
     if qmax >= 1:
         fresh = max(labels) + 1
         it, gp = grow(labels, gaps, (fresh, fresh, fresh))
-        sub = pattern_filling(*_relabel(it, gp, grow_constraints(labels, cons, fresh)), qmax - 1)
+        sub = _filling(*_relabel(it, gp, grow_constraints(labels, cons, fresh)), qmax - 1)
         for q in range(qmax):
             res[q + 1] += sub[q]
     return tuple(res)
@@ -199,7 +202,7 @@ def pattern_mask(key, exact, qmax):
     lb = lower_bound(len(labels), sum(gaps))
     mask = 0
     if lb <= exact:
-        for q, c in enumerate(pattern_filling(labels, gaps, cons, exact)):
+        for q, c in enumerate(_filling(labels, gaps, cons if any(cons) else None, exact)):
             if c:
                 mask |= 1 << q
     if qmax > exact:

@@ -120,6 +120,6 @@ class PatternRules:
                                 for m in ms]
         return opts
 
-    def full_poly(self, items, gaps):
-        """Coefficients ``0..p-1`` of the plain filling polynomial: the completions in the full cell."""
-        return filling_polynomial(*shape(items, gaps, self.b), self.p - 1)
+    def full_poly(self, items, gaps, qmax):
+        """Coefficients ``0..qmax`` of the plain filling polynomial: the completions in the full cell."""
+        return filling_polynomial(*shape(items, gaps, self.b), qmax)
