@@ -23,7 +23,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from .errors import CellError, PAGError
-from .generators.g import iter_codes
+from .generators.g import iter_codes, iter_ranked_codes
 from .generators.ranking import random_code, rank_code, unrank_code
 from .model.cells import check_cell, interior_vertices
 from .model.corners import CornerPattern
@@ -100,20 +100,71 @@ class Cell:
 
 @dataclass(frozen=True)
 class ValidCell:
-    """The PAGs of ``cell`` valid for ``pattern``, in catalog order."""
+    """The PAGs of ``cell`` valid for ``pattern``, in catalog order, generated
+    by G under the pattern (condition (2) during the construction,
+    ``proofs/valid_generation.md``): no invalid PAG is ever built.
+
+    >>> valid = Cell(8, 6).valid_for("NCCNCCNC")
+    >>> valid.cardinality() == sum(1 for _ in valid) == 17
+    True
+    >>> [k for k, _ in valid.ranked_codes()][:4]  # positions in the full cell
+    [39, 41, 42, 43]
+    """
 
     cell: Cell
     pattern: CornerPattern
 
     def codes(self):
-        return (code for code in self.cell.codes() if self.pattern.admits_code(code))
+        """The valid canonical codes, in catalog order."""
+        return iter_codes(self.cell.b, self.cell.p, pattern=self.pattern)
+
+    def ranked_codes(self):
+        """``(rank, code)`` pairs: ``rank`` is the 0-based position in the FULL
+        cell (the catalog id is ``rank + 1``), kept without listing the invalid PAGs."""
+        return iter_ranked_codes(self.cell.b, self.cell.p, self.pattern)
 
     def __iter__(self):
         for code in self.codes():
             yield PAG.from_code(self.cell.b, code)
 
     def cardinality(self) -> int:
+        """The number of valid PAGs: the valid-only search, counted without building a PAG."""
         return sum(1 for _ in self.codes())
+
+    def __contains__(self, pag) -> bool:
+        return pag in self.cell and self.pattern.admits_code(pag.code)
+
+    def full_rank(self, pag) -> int:
+        """0-based position of a valid PAG (or its code) in the full cell."""
+        code = pag.code if isinstance(pag, PAG) else tuple(pag)
+        if not self.pattern.admits_code(code):
+            raise PAGError(f"the PAG breaks condition (2) for the corner pattern {self.pattern}")
+        return self.cell.rank(pag)
+
+    def rank(self, pag) -> int:
+        """0-based position of a valid PAG among the valid ones (lists the valid codes up to it)."""
+        code = pag.code if isinstance(pag, PAG) else tuple(pag)
+        self.full_rank(code)
+        return next(k for k, c in enumerate(self.codes()) if c == code)
+
+    def unrank(self, k: int) -> PAG:
+        """The ``k``-th valid PAG (0-based; lists the valid codes up to it)."""
+        if not isinstance(k, int) or isinstance(k, bool) or k < 0:
+            raise CellError(f"rank {k!r} is not a whole number >= 0")
+        for j, code in enumerate(self.codes()):
+            if j == k:
+                return PAG.from_code(self.cell.b, code)
+        raise CellError(f"rank {k} is outside the {self.cardinality()} valid PAGs of {self!r}")
+
+    def random_element(self, rng=None) -> PAG:
+        """A uniformly random valid PAG (``rng``: a :class:`random.Random`, a seed or None)."""
+        import random
+
+        rng = rng if isinstance(rng, random.Random) else random.Random(rng)
+        n = self.cardinality()
+        if not n:
+            raise CellError(f"{self!r} holds no PAG")
+        return self.unrank(rng.randrange(n))
 
     def __repr__(self):
         return f"Cell(b={self.cell.b}, p={self.cell.p}).valid_for({str(self.pattern)!r})"

@@ -74,32 +74,33 @@ def iter_codes(b: int, p: int, prefix=(), split_depth=None, pattern=None):
     comes from running it shard by shard (prefixes ``STREAM_DEPTH`` deep).
     """
     check_cell(b, p)
-    rules = _rules(b, p, pattern)
-    yield from _stream(b, p, tuple(prefix), split_depth, rules, False)
+    yield from _stream(b, p, tuple(prefix), split_depth, _rules(b, p, pattern), False)
 
 
-def iter_ranked_codes(b: int, p: int, pattern, prefix=(), split_depth=None, stats=None):
+def iter_ranked_codes(b: int, p: int, pattern, prefix=(), split_depth=None, start=None, stats=None):
     """Yield ``(rank, code)`` for the PAGs of ``(b, p)`` valid for ``pattern``,
     in catalog order; ``rank`` is the 0-based position of ``code`` in the FULL
     cell (its catalog id minus 1), kept by adding up the full completion
-    counts of every branch the valid-only search leaves out.  ``split_depth``:
-    yield ``("prefix", decisions, rank of its first code)`` and ``("code",
-    (rank, code))`` items instead, as :func:`iter_codes`; ``stats``: a dict
-    that gets the numbers of branches ``entered`` and ``dead`` (no code below)."""
+    counts of every branch the valid-only search leaves out.  ``prefix``,
+    ``split_depth`` as :func:`iter_codes` (a "prefix" item carries the rank of
+    its first code as a third entry, ``("code", (rank, code))`` the codes
+    finished earlier); ``start``: that rank, if known (else the branches
+    before ``prefix`` are counted); ``stats``: a dict that gets the numbers of
+    branches ``entered`` and ``dead`` (no code below)."""
     check_cell(b, p)
     rules = _rules(b, p, pattern if pattern is not None else "C" * b)
-    yield from _stream(b, p, tuple(prefix), split_depth, rules, True, stats)
+    yield from _stream(b, p, tuple(prefix), split_depth, rules, True, stats, start)
 
 
-def _stream(b, p, prefix, split_depth, rules, ranked, stats=None):
+def _stream(b, p, prefix, split_depth, rules, ranked, stats=None, start=None):
     if split_depth is not None:
-        yield from _search(b, p, prefix, split_depth, rules, ranked, stats=stats)
+        yield from _search(b, p, prefix, split_depth, rules, ranked, start, stats)
         return
-    for item in _search(b, p, prefix, len(prefix) + STREAM_DEPTH, rules, ranked, stats=stats):
+    for item in _search(b, p, prefix, len(prefix) + STREAM_DEPTH, rules, ranked, start, stats):
         if item[0] == "code":
             yield item[1]
         else:
-            yield from _search(b, p, item[1], None, rules, ranked, start=item[2] if ranked else None, stats=stats)
+            yield from _search(b, p, item[1], None, rules, ranked, item[2] if ranked else None, stats)
 
 
 def search_stats(b, p, pattern=None, ranked=False):
@@ -193,17 +194,6 @@ class FullRules:
         return opts
 
 
-def _times(a, f, n):
-    """The product of two coefficient lists, up to degree ``n``."""
-    out = [0] * (n + 1)
-    for i in range(min(n, len(a) - 1) + 1):
-        x = a[i]
-        if x:
-            for j in range(min(n - i, len(f) - 1) + 1):
-                out[i + j] += x * f[j]
-    return out
-
-
 def _search(b, p, prefix, split_depth, rules, ranked=False, start=None, stats=None):
     """Run G below ``prefix`` under ``rules``; a list of codes (``(rank, code)``
     when ``ranked``), or of ("prefix"|"code", ...) items when ``split_depth`` is
@@ -236,12 +226,6 @@ def _search(b, p, prefix, split_depth, rules, ranked=False, start=None, stats=No
             c = (rank[0], c)
             rank[0] += 1
         out.append(("code", c) if splitting else c)
-
-    def full(reg, n):
-        f = reg[3].get(("F", n))
-        if f is None:
-            f = reg[3][("F", n)] = rules.full_poly(reg[0], reg[1], n)
-        return f
 
     def close_all():
         """No patch left: every region closes by gluing alone."""
@@ -278,10 +262,7 @@ def _search(b, p, prefix, split_depth, rules, ranked=False, start=None, stats=No
         if depth == split_depth:
             out.append(("prefix", tuple(path), rank[0]) if ranked else ("prefix", tuple(path)))
             if ranked:
-                acc = [1] + [0] * (p - npatch[0])
-                for reg in regions:
-                    acc = _times(acc, full(reg, p - npatch[0]), p - npatch[0])
-                rank[0] += acc[-1]
+                rank[0] += rules.full_count([r[:2] for r in regions], p - npatch[0])
             return
         np_ = npatch[0]
         if np_ == p and depth >= n_prefix:
@@ -314,17 +295,11 @@ def _search(b, p, prefix, split_depth, rules, ranked=False, start=None, stats=No
         want = prefix[depth] if depth < n_prefix else None
         counting = ranked and (want is None or count_before)
         if counting:
-            acc = [1] + [0] * spare
-            for rj, other in enumerate(regions):
-                if rj != ri:
-                    acc = _times(acc, full(other, spare), spare)
+            rest = [other[:2] for rj, other in enumerate(regions) if rj != ri]
         for k, (y, new, combined) in enumerate(moves):
             if want is not None and y != want or not sumset(others, combined, Q) >> spare & 1:
                 if counting and (want is None or y < want):
-                    part = acc
-                    for side in sides[k]:
-                        part = _times(part, rules.full_poly(*side, spare), spare)
-                    rank[0] += part[spare]
+                    rank[0] += rules.full_count(rest + sides[k], spare)
                 continue
             code[pos] = y
             if y >= b:
@@ -355,7 +330,7 @@ def _search(b, p, prefix, split_depth, rules, ranked=False, start=None, stats=No
                 code[pos] = -1
                 code[4 * np_] = -1
             elif counting:
-                rank[0] += _times(acc, full(succ, spare - 1), spare - 1)[spare - 1]
+                rank[0] += rules.full_count(rest + [succ[:2]], spare - 1)
 
     rec(1, 0)
     return out

@@ -195,18 +195,25 @@ def pattern_closings(labels, gaps, cons):
     return tuple(m for m in closings(labels, gaps) if admissible(labels, cons, m))
 
 
-def pattern_mask(key, exact, qmax):
+def pattern_mask(key, exact, qmax, plain=None):
     """Feasibility mask of a pattern shape: bit ``q`` exact for ``q <= exact``
-    (:func:`pattern_filling`), the Euler bound above (an over-estimate)."""
+    (:func:`pattern_filling`), from the plain filling polynomial for
+    ``exact < q <= plain`` (condition (2) ignored: an over-estimate), the Euler
+    bound above (an over-estimate)."""
     labels, gaps, cons = key
+    plain = exact if plain is None else max(plain, exact)
     lb = lower_bound(len(labels), sum(gaps))
     mask = 0
     if lb <= exact:
         for q, c in enumerate(_filling(labels, gaps, cons if any(cons) else None, exact)):
             if c:
                 mask |= 1 << q
-    if qmax > exact:
-        lb = max(lb, exact + 1)
+    if lb <= plain and plain > exact:
+        for q, c in enumerate(filling_polynomial(labels, gaps, plain)):
+            if c and q > exact:
+                mask |= 1 << q
+    if qmax > plain:
+        lb = max(lb, plain + 1)
         if lb <= qmax:
             mask |= ((2 << qmax) - 1) & ~((1 << lb) - 1)
     return mask

@@ -22,7 +22,9 @@ completions of the full cell.  Proof: ``proofs/valid_generation.md``.
 from __future__ import annotations
 
 from .pattern_regions import admissible, pattern_closings, pattern_mask, pattern_shape
-from .regions import closes, closings, filling_polynomial, grow, initial_region, shape, split, sumset
+from functools import lru_cache
+
+from .regions import closes, closings, filling_polynomial, grow, initial_region, lower_bound, shape, split, sumset
 
 _REGIONS = {}  # per (b, exact, Q, pattern mask): the regions met so far
 
@@ -35,8 +37,10 @@ class PatternRules:
 
     def __init__(self, b, p, pattern, exact, Q):
         self.b, self.p, self.Q, self.exact = b, p, Q, exact
+        import os
+        self.pexact = int(os.environ.get('PEXACT', exact))
         self.flags = pattern.flags
-        self.known = _REGIONS.setdefault((b, exact, Q, pattern.mask), {})
+        self.known = _REGIONS.setdefault((b, exact, Q, pattern.mask, self.pexact), {})
         if len(self.known) > 2_000_000:
             self.known.clear()
 
@@ -51,7 +55,7 @@ class PatternRules:
         key = (items, gaps, forb)
         reg = self.known.get(key)
         if reg is None:
-            mask = pattern_mask(pattern_shape(items, gaps, forb, b, self.flags), self.exact, self.Q)
+            mask = pattern_mask(pattern_shape(items, gaps, forb, b, self.flags), self.pexact, self.Q, self.exact)
             reg = self.known[key] = (items, gaps, mask, {}, forb)
         return reg
 
@@ -120,6 +124,28 @@ class PatternRules:
                                 for m in ms]
         return opts
 
-    def full_poly(self, items, gaps, qmax):
-        """Coefficients ``0..qmax`` of the plain filling polynomial: the completions in the full cell."""
-        return filling_polynomial(*shape(items, gaps, self.b), qmax)
+    def full_count(self, pieces, q):
+        """The completions of the full cell with ``q`` new patches over the
+        regions ``pieces`` (``(darts, gaps)`` each): ``[z^q]`` of the product of
+        their plain filling polynomials, each taken only to the degree the
+        others' Euler bounds leave."""
+        return product_coefficient(tuple(sorted(shape(it, gp, self.b) for it, gp in pieces)), q)
+
+
+@lru_cache(maxsize=1 << 20)
+def product_coefficient(shapes, q):
+    """``[z^q]`` of the product of the plain filling polynomials of region shapes."""
+    bounds = [lower_bound(len(labels), sum(gaps)) for labels, gaps in shapes]
+    total = sum(bounds)
+    if total > q:
+        return 0
+    acc = [1] + [0] * q
+    for (labels, gaps), lb in zip(shapes, bounds):
+        f = filling_polynomial(labels, gaps, q - total + lb)
+        nxt = [0] * (q + 1)
+        for i, a in enumerate(acc):
+            if a:
+                for j in range(min(q - i, len(f) - 1) + 1):
+                    nxt[i + j] += a * f[j]
+        acc = nxt
+    return acc[q]
