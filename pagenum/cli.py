@@ -12,6 +12,7 @@ import json
 import os
 import sys
 
+from .cli_pattern import count_valid, parse_pattern, pattern_arg, valid_ids
 from .commands import add_parsers
 from .cli_support import bounded_int, command_parser, run_cli
 from .errors import UsageError
@@ -70,6 +71,8 @@ METHOD_NAMES = {"formula": "the counting formula, no listing", "G": "generator G
 
 def cmd_count(args):
     check_cell(args.b, args.p)
+    if args.pattern is not None:
+        return count_valid(args, _cell)
     if args.method == "formula":
         from . import count
 
@@ -95,6 +98,7 @@ def cmd_count(args):
 
 
 def cmd_catalog(args):
+    from . import count
     from .generators.shards import iter_codes_sharded
     from .io.catalog import write_catalog
     from .io.outputs import check_file
@@ -103,19 +107,25 @@ def cmd_catalog(args):
     p_min = args.p_min if args.p_min is not None else args.p
     if not 1 <= p_min <= args.p:
         raise UsageError(f"--p-min {p_min} must lie in 1..{args.p}")
+    pattern = parse_pattern(args)
     check_file(args.output, args.force)
-    total = announce([(args.b, p) for p in range(p_min, args.p + 1)], args.yes, f"'pagenum catalog {args.b} {args.p}'",
-                     "G", args.workers, catalog=True)
+    cell_list = [(args.b, p) for p in range(p_min, args.p + 1)]
+    if pattern is None:
+        total = announce(cell_list, args.yes, f"'pagenum catalog {args.b} {args.p}'", "G", args.workers, catalog=True)
+    else:  # the valid-only listing: its bar runs over the full cells' positions
+        total = sum(count(b, p) for b, p in cell_list)
     bar = _progress(f"catalog b={args.b}", args.quiet, total)
 
     def cells():
         for p in range(p_min, args.p + 1):
             bar.set_description(f"catalog b={args.b} p={p}")
-            yield p, iter_codes_sharded(args.b, p, args.workers, progress=bar.update)
+            yield p, (iter_codes_sharded(args.b, p, args.workers, progress=bar.update) if pattern is None
+                      else valid_ids(args.b, p, pattern, args.workers, bar.update))
 
     with bar:
-        header = write_catalog(args.output, args.b, cells())
-    print(f"wrote {header['count']} PAGs ({', '.join(f'p={p}: {n}' for p, n in header['cells'].items())}) "
+        header = write_catalog(args.output, args.b, cells(), pattern=pattern)
+    valid = f" valid for {pattern} (ids: positions in the full cells)" if pattern is not None else ""
+    print(f"wrote {header['count']} PAGs{valid} ({', '.join(f'p={p}: {n}' for p, n in header['cells'].items())}) "
           f"to {args.output}")
 
 
@@ -129,10 +139,15 @@ def _find(path, p, ident):
         if len(cells) != 1:
             raise UsageError(f"{path} holds cells p = {', '.join(cells)}: say which with --p")
         p = int(cells[0])
-    if str(p) not in header["cells"] or not 1 <= ident <= header["cells"][str(p)]:
+    sparse = "pattern" in header  # the valid PAGs of a pattern keep their full-cell ids
+    if str(p) not in header["cells"] or not 1 <= ident <= (ident if sparse else header["cells"][str(p)]):
         have = header["cells"].get(str(p), 0)
         raise UsageError(f"{path} has no PAG ({header['b']}|{p}|{ident}): the cell p = {p} holds {have}")
-    return next(r for r in iter_records(path) if r["p"] == p and r["id"] == ident)
+    found = next((r for r in iter_records(path) if r["p"] == p and r["id"] == ident), None)
+    if found is None:
+        raise UsageError(f"{path} has no PAG ({header['b']}|{p}|{ident}): it holds only the PAGs valid for the "
+                         f"corner pattern {header['pattern']}")
+    return found
 
 
 def cmd_show(args):
@@ -259,6 +274,7 @@ def build_parser():
     _workers(c)
     _yes(c)
     c.add_argument("--json", action="store_true", help="print one JSON object instead")
+    pattern_arg(c, "count only the PAGs valid for it")
     c.set_defaults(func=cmd_count)
 
     c = sub.add_parser("catalog", help="write the catalog of cells (b, p_min..p) as JSON Lines")
@@ -268,6 +284,7 @@ def build_parser():
     _workers(c)
     _force(c, "catalog file")
     _yes(c)
+    pattern_arg(c, "write only the PAGs valid for it, with their ids in the full cell; the header records it")
     c.set_defaults(func=cmd_catalog)
 
     c = sub.add_parser("show", help="print one PAG of a catalog file (and draw it)")

@@ -72,13 +72,19 @@ def _dumps(obj) -> str:
     return json.dumps(obj, separators=(",", ":"), ensure_ascii=True)
 
 
-def write_catalog(path, b: int, cells) -> dict:
+def write_catalog(path, b: int, cells, pattern=None) -> dict:
     """Write a catalog of boundary size ``b``.
 
     ``cells``: iterable of ``(p, codes)`` with the codes of each cell in
     catalog order (e.g. from :func:`pagenum.generators.g.iter_codes`), streamed.
-    Returns the header.
+    ``pattern``: a corner pattern; then ``codes`` are ``(id, code)`` pairs of
+    the valid PAGs only, ``id`` the position in the full cell
+    (:func:`pagenum.generators.g.iter_ranked_codes` plus one), and the header
+    records the pattern.  Returns the header.
     """
+    if pattern is not None:
+        return write_records(path, b, ((p, (record(PAG.from_code(b, c), n, c) for n, c in items))
+                                       for p, items in cells), pattern=str(pattern))
     return write_records(path, b, ((p, (record(PAG.from_code(b, c), n, c) for n, c in enumerate(codes, 1)))
                                    for p, codes in cells))
 
@@ -160,12 +166,23 @@ def _check_digest(path, header):
 class _Order:
     """The order rules of a catalog body: cells in the header's order, ids
     1, 2, ... in each cell, codes increasing (catalog order) or, for the
-    authors' rows, duplicates pointing back at an earlier row of the same PAG."""
+    authors' rows, duplicates pointing back at an earlier row of the same PAG.
+    A catalog of the PAGs valid for a corner pattern (``"pattern"`` in the
+    header) keeps the full-cell ids: increasing, with gaps, and every PAG
+    valid for the pattern (condition (2))."""
 
     def __init__(self, path, header):
         self.path, self.header = path, header
         self.cells = [int(p) for p in header["cells"]]
         self.authors = header.get("order") == "authors-rows"
+        self.pattern = None
+        if "pattern" in header:
+            from ..model.corners import CornerPattern
+
+            self.pattern = CornerPattern.parse(header["pattern"])
+            if self.pattern.b != header["b"]:
+                raise CatalogError(f"{path}:1 (header): the pattern {header['pattern']} has "
+                                   f"{self.pattern.b} corners, b = {header['b']}")
         self.k, self.p, self.n, self.last, self.codes = -1, None, 0, None, {}
 
     def __call__(self, lineno, rec):
@@ -179,11 +196,18 @@ class _Order:
                 raise CatalogError(f"{where}: a PAG of p = {rec['p']} where the header's cells "
                                    f"{self.cells} allow only p in {later or 'none'}")
             self.k = self.cells.index(rec["p"], self.k + 1)
-            self.p, self.n, self.last, self.codes = rec["p"], 0, None, {}
+            self.p, self.n, self.last, self.codes, self.ident = rec["p"], 0, None, {}, 0
         self.n += 1
-        if rec["id"] != self.n:
-            raise CatalogError(f"{where}: id {rec['id']}, expected {self.n} (records out of order, missing or repeated)")
         code = tuple(rec["code"])
+        if self.pattern is not None:
+            if rec["id"] <= self.ident:
+                raise CatalogError(f"{where}: id {rec['id']} after id {self.ident} (records out of order or repeated)")
+            self.ident = rec["id"]
+            if not self.pattern.admits_code(code):
+                raise CatalogError(f"{where}: the PAG breaks condition (2) for the catalog's corner pattern "
+                                   f"{self.pattern}")
+        elif rec["id"] != self.n:
+            raise CatalogError(f"{where}: id {rec['id']}, expected {self.n} (records out of order, missing or repeated)")
         if self.authors:
             first = rec.get("duplicate_of")
             if first is not None and (first >= rec["id"] or self.codes.get(first) != code):

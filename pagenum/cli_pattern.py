@@ -1,0 +1,64 @@
+"""The ``--pattern`` option of ``pagenum count`` and ``pagenum catalog``: only the
+PAGs valid for a corner pattern (condition (2) of §3), listed by generator G
+under the pattern (:mod:`pagenum.generators.valid`), so no invalid PAG is built.
+
+A catalog of the valid PAGs keeps each one's id in the FULL cell (its 1-based
+catalog position, from :func:`pagenum.generators.g.iter_ranked_codes`) and
+records the pattern in its header (:mod:`pagenum.io.catalog`).
+"""
+from __future__ import annotations
+
+import json
+
+from .errors import UsageError
+
+
+def pattern_arg(c, what):
+    """Add ``--pattern`` to the sub-parser ``c``."""
+    c.add_argument("--pattern", metavar="NC...", default=None,
+                   help=f"a corner pattern, one letter per corner (N non-convex, C convex; letter k is the corner "
+                        f"between segments k and k+1): {what} (condition (2), generator G under the pattern)")
+
+
+def parse_pattern(args):
+    """The ``--pattern`` of a command, checked for ``args.b`` corners (None if not given)."""
+    if args.pattern is None:
+        return None
+    from .model.corners import CornerPattern
+
+    return CornerPattern.parse(args.pattern, args.b)
+
+
+def count_valid(args, check_listing):
+    """``pagenum count B P --pattern NC...``: the count is the last line (or one JSON object)."""
+    from tqdm import tqdm
+
+    from .generators.shards import iter_codes_sharded
+
+    pattern = parse_pattern(args)
+    if args.method == "T":
+        raise UsageError("--pattern counts with generator G under the pattern; leave out --method T")
+    check_listing(args.b, args.p)
+    with tqdm(desc=f"G b={args.b} p={args.p} {pattern}", unit=" PAG", disable=args.quiet, leave=False,
+              mininterval=0.5) as bar:
+        n = sum(1 for _ in iter_codes_sharded(args.b, args.p, args.workers, progress=bar.update, pattern=pattern))
+    if args.json:
+        print(json.dumps({"b": args.b, "p": args.p, "count": n, "method": "G", "pattern": str(pattern)}))
+        return
+    print(f"PAGs with b = {args.b} boundary segments and p = {args.p} patches valid for the corner pattern "
+          f"{pattern} (generator G under the pattern, condition (2) during the construction):")
+    print(n)
+
+
+def valid_ids(b, p, pattern, workers, update):
+    """``(full-cell id, code)`` of the PAGs of ``(b, p)`` valid for ``pattern``, in
+    catalog order; ``update`` advances a bar by the full-cell positions passed."""
+    from .generators.shards import iter_codes_sharded
+    from .theory.counting import count_cell
+
+    done = 0
+    for rank, code in iter_codes_sharded(b, p, workers, pattern=pattern, ranked=True):
+        update(rank + 1 - done)
+        done = rank + 1
+        yield rank + 1, code
+    update(count_cell(b, p) - done)
