@@ -37,6 +37,7 @@ from .valid import PatternRules
 
 
 EXACT = 2  # the oracle is exact for regions that get at most this many patches
+PATTERN_EXACT = 1  # ... and knows the corner pattern up to this many (bench/valid_generation.py)
 MASK_BITS = 15  # feasibility masks cover 0..MASK_BITS new patches
 STREAM_DEPTH = 4  # codes are produced shard by shard, prefixes this deep
 
@@ -57,7 +58,7 @@ def _rules(b, p, pattern):
         return FullRules(b, p)
     from ..model.corners import CornerPattern
 
-    return PatternRules(b, p, CornerPattern.parse(pattern, b), EXACT, max(p - 1, MASK_BITS))
+    return PatternRules(b, p, CornerPattern.parse(pattern, b), EXACT, max(p - 1, MASK_BITS), PATTERN_EXACT)
 
 
 def iter_codes(b: int, p: int, prefix=(), split_depth=None, pattern=None):

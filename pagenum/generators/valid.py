@@ -10,8 +10,8 @@ neighbour spoke across a non-convex corner is already on patch ``t``).  So
   (``I(k) = I(k+1)`` at a non-convex corner ``k``); gluing spoke ``s`` to
   ``t`` forbids ``t`` to the open neighbours of ``s`` across non-convex corners;
 * a region's feasibility mask comes from its pattern shape
-  (:func:`~pagenum.generators.pattern_regions.pattern_mask`): exact for up to
-  ``EXACT`` patches, the Euler bound beyond;
+  (:func:`~pagenum.generators.pattern_regions.pattern_mask`): exact under the
+  pattern for up to ``PATTERN_EXACT`` new patches, G's plain oracle beyond;
 * the final closings are those that keep condition (2).
 
 For the full-cell ranks the moves also keep the sides of every gluing that
@@ -31,14 +31,14 @@ _REGIONS = {}  # per (b, exact, Q, pattern mask): the regions met so far
 
 class PatternRules:
     """G's rules for the cell ``(b, p)`` under ``pattern`` (a
-    :class:`~pagenum.model.corners.CornerPattern`); ``exact``/``Q`` as in G."""
+    :class:`~pagenum.model.corners.CornerPattern`); ``exact``/``Q`` as in G;
+    masks know condition (2) for up to ``pattern_exact`` new patches (plain
+    filling polynomial up to ``exact`` beyond, then the Euler bound)."""
 
     ranks = True
 
-    def __init__(self, b, p, pattern, exact, Q):
-        self.b, self.p, self.Q, self.exact = b, p, Q, exact
-        import os
-        self.pexact = int(os.environ.get('PEXACT', exact))
+    def __init__(self, b, p, pattern, exact, Q, pattern_exact):
+        self.b, self.p, self.Q, self.exact, self.pexact = b, p, Q, exact, min(pattern_exact, exact)
         self.flags = pattern.flags
         self.known = _REGIONS.setdefault((b, exact, Q, pattern.mask, self.pexact), {})
         if len(self.known) > 2_000_000:
