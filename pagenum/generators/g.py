@@ -263,7 +263,7 @@ def _search(b, p, prefix, split_depth, rules, ranked=False, start=None, stats=No
         if depth == split_depth:
             out.append(("prefix", tuple(path), rank[0]) if ranked else ("prefix", tuple(path)))
             if ranked:
-                rank[0] += rules.full_count([r[:2] for r in regions], p - npatch[0])
+                rank[0] += rules.full_count([rules.shape_of(r) for r in regions], p - npatch[0])
             return
         np_ = npatch[0]
         if np_ == p and depth >= n_prefix:
@@ -296,7 +296,7 @@ def _search(b, p, prefix, split_depth, rules, ranked=False, start=None, stats=No
         want = prefix[depth] if depth < n_prefix else None
         counting = ranked and (want is None or count_before)
         if counting:
-            rest = [other[:2] for rj, other in enumerate(regions) if rj != ri]
+            rest = [rules.shape_of(other) for rj, other in enumerate(regions) if rj != ri]
         for k, (y, new, combined) in enumerate(moves):
             if want is not None and y != want or not sumset(others, combined, Q) >> spare & 1:
                 if counting and (want is None or y < want):
@@ -331,7 +331,7 @@ def _search(b, p, prefix, split_depth, rules, ranked=False, start=None, stats=No
                 code[pos] = -1
                 code[4 * np_] = -1
             elif counting:
-                rank[0] += rules.full_count(rest + [succ[:2]], spare - 1)
+                rank[0] += rules.full_count(rest + [rules.shape_of(succ)], spare - 1)
 
     rec(1, 0)
     return out

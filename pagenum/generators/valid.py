@@ -72,7 +72,7 @@ class PatternRules:
         """``(walk from x, gaps, moves, successors, sides, forbidden)``: the moves
         ``(partner, new regions, summed mask)`` of every gluing G would try
         (mask 0 where condition (2) or the oracle cuts it), in increasing
-        partner value; ``sides[k]``: the open sides of move ``k`` as ``(darts, gaps)``."""
+        partner value; ``sides[k]``: the plain shapes of the open sides of move ``k``."""
         b, flags = self.b, self.flags
         items, gaps, forb = reg[0], reg[1], reg[4]
         i = items.index(x)
@@ -96,7 +96,7 @@ class PatternRules:
                     if not closes(side_gaps):
                         break
                 else:
-                    open_sides.append((side_items, side_gaps))
+                    open_sides.append(shape(side_items, side_gaps, b))
                     if combined:
                         region = self.region_of(side_items, side_gaps, side_forb)
                         combined = sumset(combined, region[2], self.Q) if region[2] else 0
@@ -124,12 +124,19 @@ class PatternRules:
                                 for m in ms]
         return opts
 
-    def full_count(self, pieces, q):
-        """The completions of the full cell with ``q`` new patches over the
-        regions ``pieces`` (``(darts, gaps)`` each): ``[z^q]`` of the product of
-        their plain filling polynomials, each taken only to the degree the
-        others' Euler bounds leave."""
-        return product_coefficient(tuple(sorted(shape(it, gp, self.b) for it, gp in pieces)), q)
+    def shape_of(self, reg):
+        """The plain shape of a region (cached in its memo)."""
+        sh = reg[3].get("shape")
+        if sh is None:
+            sh = reg[3]["shape"] = shape(reg[0], reg[1], self.b)
+        return sh
+
+    @staticmethod
+    def full_count(shapes, q):
+        """The completions of the full cell with ``q`` new patches over regions
+        of the plain ``shapes``: ``[z^q]`` of the product of their plain filling
+        polynomials, each taken only to the degree the others' Euler bounds leave."""
+        return product_coefficient(tuple(sorted(shapes)), q)
 
 
 @lru_cache(maxsize=1 << 20)
