@@ -5,8 +5,9 @@ adjacency graphs*, §2.2 and Appendix A.  The subpackages read as the layers:
 
 * :mod:`pagenum.model`: a PAG (the five functions I, E, N, W, S and the
   mates), its canonical code, its dart form, faces and quad layout, condition (2);
-* :mod:`pagenum.generators`: generator G (production) and generator T (the
-  paper's Appendix A.2 method, the independent check), sharding, ranking;
+* :mod:`pagenum.generators`: generator G (production; under a corner pattern
+  it builds only the valid PAGs) and generator T (the paper's Appendix A.2
+  method, the independent check), sharding, ranking;
 * :mod:`pagenum.io`: catalogs (JSON Lines, the authors' G+Smo XML), networkx,
   pictures, atomic files;
 * :mod:`pagenum.theory`: exact counts without listing (the substitution over
@@ -19,7 +20,7 @@ See the README for the command line.
 """
 from .cell import Cell, ValidCell
 from .errors import CatalogError, CellError, PAGError, PagError, PatternError
-from .generators.g import iter_codes, iter_pags
+from .generators.g import iter_codes, iter_pags, iter_ranked_codes
 from .model import PAG, SIDES, CornerPattern, DartMap, QuadLayout, canonical_code, quad_layout
 from .theory.counting import count_cell
 from .theory.sampling import random_pag
@@ -39,6 +40,6 @@ def from_code(b: int, code) -> PAG:
 
 __all__ = [
     "PAG", "SIDES", "Cell", "ValidCell", "CornerPattern", "DartMap", "QuadLayout", "quad_layout",
-    "canonical_code", "from_code", "count", "iter_codes", "iter_pags", "random_pag",
+    "canonical_code", "from_code", "count", "iter_codes", "iter_pags", "iter_ranked_codes", "random_pag",
     "PagError", "CellError", "PAGError", "PatternError", "CatalogError",
 ]

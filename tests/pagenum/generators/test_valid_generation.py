@@ -4,12 +4,11 @@ full-cell rank is its position in the full catalog.
 
 The oracle is the full catalog of G without a pattern, filtered by
 :meth:`pagenum.model.corners.CornerPattern.admits_code` (condition (2) read off the finished
-code), and its positions.  Cells covered: every cell b <= 10, p <= 8 with five patterns each
+code), and its positions.  Cells covered: every cell b <= 10, p <= 8 and (2|4|6, 9) with five patterns each
 (all-convex, all-non-convex, three seeded random ones; two on the cells (8, 8), (10, 8) of more than
 1000 PAGs), (12, 5..7) with the Flow Passage pattern and a random one, (8, p = 4..7) with 40 random
 patterns (hypothesis); the slow test adds (12, 8), (12, 9) with the Flow Passage pattern and two
-random ones, and (8, 9), (10, 9) with two random ones.  Every cell of b <= 12, p <= 9 that is not
-empty is covered except (12, 1..4), which hold no PAG.
+random ones, and (8, 9), (10, 9) with two random ones: every cell b <= 12, p <= 9 that holds a PAG.
 """
 import random
 
@@ -43,7 +42,7 @@ def check(b, p, pattern):
     assert list(iter_ranked_codes(b, p, pattern)) == want, (b, p, str(pattern))
 
 
-SMALL = [(b, p) for b in range(2, 11, 2) for p in range(1, 9)]
+SMALL = [(b, p) for b in range(2, 11, 2) for p in range(1, 9)] + [(2, 9), (4, 9), (6, 9)]
 
 
 @pytest.mark.parametrize("b,p", SMALL)
