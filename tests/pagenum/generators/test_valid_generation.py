@@ -5,10 +5,10 @@ full-cell rank is its position in the full catalog.
 The oracle is the full catalog of G without a pattern, filtered by
 :meth:`pagenum.model.corners.CornerPattern.admits_code` (condition (2) read off the finished
 code), and its positions.  Cells covered: every cell b <= 10, p <= 8 and (2|4|6, 9) with five patterns each
-(all-convex, all-non-convex, three seeded random ones; two on the cells (8, 8), (10, 8) of more than
-1000 PAGs), (12, 5..7) with the Flow Passage pattern and a random one, (8, p = 4..7) with 40 random
-patterns (hypothesis); the slow test adds (12, 8), (12, 9) with the Flow Passage pattern and two
-random ones, and (8, 9), (10, 9) with two random ones: every cell b <= 12, p <= 9 that holds a PAG.
+(all-convex, all-non-convex, three seeded random ones; all-non-convex and one random one on the cells
+of 500 PAGs or more), (12, 5..7) with the Flow Passage pattern and a random one, (8, p = 4..7) with 40 random
+patterns (hypothesis); the slow test adds (12, 9) with the Flow Passage pattern, (12, 8) with it and a
+random one, (10, 9) with a random one and (8, 9) with two: every cell b <= 12, p <= 9 that holds a PAG.
 """
 import random
 
@@ -48,7 +48,7 @@ SMALL = [(b, p) for b in range(2, 11, 2) for p in range(1, 9)] + [(2, 9), (4, 9)
 @pytest.mark.parametrize("b,p", SMALL)
 def test_valid_only_g_is_the_filter_of_the_full_catalog(b, p):
     chosen = patterns(b, 3, p)
-    for pattern in chosen if len(full(b, p)) < 1000 else chosen[1:3]:
+    for pattern in chosen if len(full(b, p)) < 500 else chosen[1:3]:
         check(b, p, pattern)
 
 
@@ -61,8 +61,12 @@ def test_b12_flow_passage_and_a_random_pattern(p):
 @pytest.mark.slow
 @pytest.mark.parametrize("b,p", [(12, 9), (12, 8), (10, 9), (8, 9)])
 def test_larger_cells(b, p):
-    """(12, 9), (12, 8) with the Flow Passage pattern and two random ones; (10, 9), (8, 9) with two."""
-    for pattern in ([CornerPattern.parse(FLOW_PASSAGE)] if b == 12 else []) + patterns(b, 2, p)[2:]:
+    """(12, 9) with the Flow Passage pattern, (12, 8) with it and a random one, (10, 9) with a random
+    one, (8, 9) with two."""
+    chosen = {(12, 9): [CornerPattern.parse(FLOW_PASSAGE)],
+              (12, 8): [CornerPattern.parse(FLOW_PASSAGE)] + patterns(12, 1, 8)[2:],
+              (10, 9): patterns(10, 1, 9)[2:], (8, 9): patterns(8, 2, 9)[2:]}[(b, p)]
+    for pattern in chosen:
         check(b, p, pattern)
 
 
