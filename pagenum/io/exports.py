@@ -41,15 +41,17 @@ DIGITS = 12
 
 
 # ------------------------------------------------------------------ catalogs
-def _select(path, cells, p, ident):
-    """Check the ``--p`` / ``--id`` selection against the cells ``{p: count}``."""
+def _select(path, cells, p, ident, dense=True):
+    """Check the ``--p`` / ``--id`` selection against the cells ``{p: count}``
+    (``dense``: the ids of a cell are 1..count; not so in a catalog of the PAGs
+    valid for a corner pattern, whose ids are the full-cell ones)."""
     if p is None and ident is not None:
         if len(cells) != 1:
             raise UsageError(f"{path} holds cells p = {', '.join(map(str, cells))}: say which with --p")
         p = next(iter(cells))
     if p is not None and p not in cells:
         raise UsageError(f"{path} has no cell p = {p} (its cells: p = {', '.join(map(str, cells)) or 'none'})")
-    if ident is not None and not 1 <= ident <= cells[p]:
+    if ident is not None and dense and not 1 <= ident <= cells[p]:
         raise UsageError(f"{path} has no PAG with id {ident} in the cell p = {p}: it holds {cells[p]}")
     return p
 
@@ -77,7 +79,12 @@ def iter_catalog(path, p=None, ident=None):
     from .catalog import iter_records, pag_from_record, read_header
 
     header = read_header(path)
-    p = _select(path, {int(q): k for q, k in header["cells"].items()}, p, ident)
+    dense = "pattern" not in header
+    p = _select(path, {int(q): k for q, k in header["cells"].items()}, p, ident, dense)
+    if not dense and ident is not None and not any(r["p"] == p and r["id"] == ident
+                                                   for r in iter_records(path, verify_codes=False)):
+        raise UsageError(f"{path} has no PAG with id {ident} in the cell p = {p}: it holds only the PAGs valid "
+                         f"for the corner pattern {header['pattern']}")
     for rec in iter_records(path):
         if (p is None or rec["p"] == p) and (ident is None or rec["id"] == ident):
             yield pag_from_record(rec), rec["id"]

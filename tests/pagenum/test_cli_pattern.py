@@ -77,3 +77,15 @@ def test_bad_patterns_exit_2(tmp_path, args, words):
     assert out.returncode == 2, out.stderr
     assert words in out.stderr and len(out.stderr.strip().splitlines()) == 1 and not out.stdout
     assert not (tmp_path / "x.jsonl").exists()
+
+
+def test_export_by_full_cell_id(tmp_path, capsys):
+    part = tmp_path / "valid.jsonl"
+    assert main(["-q", "catalog", "8", "6", "--pattern", PATTERN, "-o", str(part)]) == 0
+    ids = [r["id"] for r in iter_records(part)]
+    missing = next(i for i in range(1, 100) if i not in ids)
+    assert main(["-q", "export", str(part), "graphml", "--id", str(ids[-1]), "-o", str(tmp_path / "g")]) == 0
+    assert [f.name for f in (tmp_path / "g").iterdir()] == [f"pag-8-6-{ids[-1]:06d}.graphml"]
+    capsys.readouterr()
+    assert main(["-q", "export", str(part), "graphml", "--id", str(missing), "-o", str(tmp_path / "h")]) == 2
+    assert "valid for the corner pattern" in capsys.readouterr().err and not (tmp_path / "h").exists()
