@@ -34,7 +34,7 @@ class Candidate:
     authors_ids: list = field(default_factory=list)
     solution: object = None
 
-    label = property(lambda self: f"({self.b}|{self.p}|{self.id})")
+    label = property(lambda self: f"({self.b}|{self.p}|{'?' if self.id is None else self.id})")
     authors_id = property(lambda self: self.authors_ids[0] if self.authors_ids else None)
     objective = property(lambda self: None if self.solution is None else self.solution.objective)
     regular = property(lambda self: self.solution is not None and self.solution.regular)
