@@ -139,66 +139,68 @@ def involute_angle(r_b, r):
 
 
 def gear_tooth():
-    """One tooth of a spur gear with its rim sector and the bore's keyway (b = 16)."""
+    """A two-tooth sector of a spur gear, from gap centre to gap centre, down to the bore (b = 16)."""
     m, z, alpha = 4.0, 20, math.radians(20)         # module mm, teeth, pressure angle
     r_p = m * z / 2
     r_b, r_a, r_f = r_p * math.cos(alpha), r_p + m, r_p - 1.25 * m
-    rho = 0.38 * m                                  # root fillet radius
-    r_i, key_w, key_t = 20.0, 6.0, 2.8              # bore radius, keyway width and hub depth (DIN 6885, 20 mm shaft)
-    top = math.pi / 2
+    rho = 0.25 * m                                  # root fillet radius
+    r_i = 25.0                                      # bore radius
+    pitch = 2 * math.pi / z
     psi_p = math.pi / (2 * z)                       # half tooth thickness angle at the pitch circle
-    psi = lambda r: psi_p + involute_angle(r_b, r_p) - involute_angle(r_b, r)  # noqa: E731
+    psi = lambda r: psi_p + involute_angle(r_b, r_p) - involute_angle(r_b, r) if r > r_b else psi_b  # noqa: E731
     psi_b = psi_p + involute_angle(r_b, r_p)
-    half_sector = math.pi / z
-    # right side (the left side is its mirror image in the y axis)
-    th_r = top - psi_b                              # radial flank below the base circle
     delta = math.asin(rho / (r_f + rho))
-    fc = (r_f + rho) * unit(th_r - delta)           # fillet centre
-    foot = math.sqrt((r_f + rho) ** 2 - rho ** 2) * unit(th_r)  # fillet touches the radial flank
-    a_root = th_r - delta
-    rr = np.linspace(r_b, r_a, 400)
-    inv_right = np.c_[rr * np.cos(top - np.array([psi(r) for r in rr])),
-                      rr * np.sin(top - np.array([psi(r) for r in rr]))]
-    f0 = math.atan2(-fc[1], -fc[0])                 # from the centre to the root-circle touch point
-    f1 = math.atan2(foot[1] - fc[1], foot[0] - fc[0])
-    if f1 > f0:  # clockwise around the centre: the material is outside the fillet circle
-        f1 -= 2 * math.pi
-    fillet_right = arc_points(fc, rho, f0, f1)
-    mirror = lambda P: np.c_[-P[:, 0], P[:, 1]][::-1]  # noqa: E731
-    flip = lambda v: np.array([v[0], -v[1]])  # noqa: E731  (mirrored and reversed: -(-vx, vy))
-    radial, root_dir = unit(th_r), unit(a_root + math.pi / 2)
-    tip_dir = inv_right[-1] - inv_right[-2]
-    tip0, tip1 = math.atan2(inv_right[-1, 1], inv_right[-1, 0]), math.pi - math.atan2(inv_right[-1, 1], inv_right[-1, 0])
-    y_key = math.sqrt(r_i ** 2 - (key_w / 2) ** 2)
-    a_key = math.atan2(y_key, key_w / 2)
+    foot_r = math.sqrt((r_f + rho) ** 2 - rho ** 2)  # the fillet touches the radial flank here
+
+    def tooth(centre):
+        """Right fillet, right flank, tip, left flank, left fillet of the tooth at angle ``centre``
+        (each a fitted segment), and the angles where the fillets meet the root circle."""
+        th_r, th_l = centre - psi_b, centre + psi_b
+        rr = np.r_[np.linspace(foot_r, r_b, 40, endpoint=False), np.linspace(r_b, r_a, 400)]
+        right = np.c_[rr * np.cos(centre - np.array([psi(r) for r in rr])),
+                      rr * np.sin(centre - np.array([psi(r) for r in rr]))]
+        left = np.c_[rr * np.cos(centre + np.array([psi(r) for r in rr])),
+                     rr * np.sin(centre + np.array([psi(r) for r in rr]))][::-1]
+        fc_r, fc_l = (r_f + rho) * unit(th_r - delta), (r_f + rho) * unit(th_l + delta)
+        a_r = math.atan2(-fc_r[1], -fc_r[0])        # fillet (clockwise around its centre) from the root circle
+        a_l = th_l - math.pi / 2                    # left fillet: from the flank foot
+        tip0 = math.atan2(right[-1, 1], right[-1, 0])
+        tip1 = math.atan2(left[0, 1], left[0, 0])
+        segs = [
+            arc(fc_r, rho, a_r, a_r - (math.pi / 2 - delta)),                                   # fillet (right)
+            curve(right, unit(th_r), right[-1] - right[-2]),                                    # flank (right)
+            arc((0, 0), r_a, tip0, tip1),                                                       # tip circle
+            curve(left, left[1] - left[0], -unit(th_l)),                                        # flank (left)
+            arc(fc_l, rho, a_l, a_l - (math.pi / 2 - delta)),                                   # fillet (left)
+        ]
+        return segs, th_r - delta, th_l + delta
+
+    c1, c2 = math.pi / 2 - pitch / 2, math.pi / 2 + pitch / 2
+    t1, r1, l1 = tooth(c1)
+    t2, r2, l2 = tooth(c2)
+    side_r, side_l = math.pi / 2 - pitch, math.pi / 2 + pitch   # gap centres
     segs = [
-        line(r_i * unit(top - half_sector), r_f * unit(top - half_sector)),                 # 1 sector side (right)
-        (arc((0, 0), r_f, top - half_sector, a_root)),                                 # 2 root circle (right)
-        curve(fillet_right, root_dir, radial),                                              # 3 root fillet (right)
-        line(foot, r_b * unit(th_r)),                                                       # 4 radial flank (right)
-        curve(inv_right, radial, tip_dir),                                                  # 5 involute flank (right)
-        (arc((0, 0), r_a, tip0, tip1)),                                                # 6 tip circle
-        curve(mirror(inv_right), flip(tip_dir), flip(radial)),                              # 7 involute flank (left)
-        line((-r_b * radial[0], r_b * radial[1]), (-foot[0], foot[1])),                     # 8 radial flank (left)
-        curve(mirror(fillet_right), flip(radial), flip(root_dir)),                          # 9 root fillet (left)
-        (arc((0, 0), r_f, math.pi - a_root, top + half_sector)),                       # 10 root circle (left)
-        line(r_f * unit(top + half_sector), r_i * unit(top + half_sector)),                 # 11 sector side (left)
-        (arc((0, 0), r_i, top + half_sector, math.pi - a_key)),                        # 12 bore (left)
-        line((-key_w / 2, y_key), (-key_w / 2, r_i + key_t)),                               # 13 keyway side (left)
-        line((-key_w / 2, r_i + key_t), (key_w / 2, r_i + key_t)),                          # 14 keyway bottom
-        line((key_w / 2, r_i + key_t), (key_w / 2, y_key)),                                 # 15 keyway side (right)
-        (arc((0, 0), r_i, a_key, top - half_sector)),                                  # 16 bore (right)
+        line(r_i * unit(side_r), r_f * unit(side_r)),                # 1 sector side (right), radial
+        arc((0, 0), r_f, side_r, r1),                                # 2 root circle
+        *t1,                                                         # 3-7 fillet, flank, tip, flank, fillet
+        arc((0, 0), r_f, l1, r2),                                    # 8 root circle between the teeth
+        *t2,                                                         # 9-13 fillet, flank, tip, flank, fillet
+        arc((0, 0), r_f, l2, side_l),                                # 14 root circle
+        line(r_f * unit(side_l), r_i * unit(side_l)),                # 15 sector side (left), radial
+        arc((0, 0), r_i, side_l, side_r),                            # 16 bore
     ]
     return segs, {
         "name": "gear_tooth",
-        "description": "One tooth of a spur gear (module 4 mm, 20 teeth, 20 deg pressure angle) with its rim "
-                       "sector down to the bore and the keyway: involute flanks, radial flanks below the base "
-                       "circle, root fillets, root and tip circles",
+        "description": "Two-tooth sector of a spur gear (module 4 mm, 20 teeth, 20 deg pressure angle), from gap "
+                       "centre to gap centre, down to the bore: involute flanks (radial below the base circle), "
+                       "root fillets, root, tip and bore circles",
         "units": "mm",
     }
 
 
 # ------------------------------------------------------------------------ ship
+X_SCALE = 0.35  # the profile drawn on a 104 m grid, compressed lengthwise to the proportions of a tug (36.4 m)
+
 def ship():
     """Side profile of a small cargo ship: bulbous bow, forecastle, deckhouse, funnel, transom (b = 20)."""
     def bez(P0, P1, P2, P3, n=400):
@@ -207,7 +209,7 @@ def ship():
         P = (1 - t) ** 3 * P0 + 3 * t * (1 - t) ** 2 * P1 + 3 * t ** 2 * (1 - t) * P2 + t ** 3 * P3
         return curve(P, P1 - P0, P3 - P2)
 
-    A = lambda *xy: np.array(xy, float)  # noqa: E731
+    A = lambda x, y: np.array([X_SCALE * x, y], float)  # noqa: E731
     keel_aft, keel_fwd, nose, neck = A(10, 0), A(88, 0), A(102.5, 3), A(99.5, 5.5)
     stem_top, skeg_top, transom_low = A(104, 14), A(7, 3), A(1, 6)
     segs = [

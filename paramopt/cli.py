@@ -23,6 +23,20 @@ from .errors import ParamoptError, UsageError
 positive = bounded_int(1, what="a whole number >= 1")
 
 
+def positive_seconds(text):
+    """An argparse type: a number of seconds > 0 (``--anytime``)."""
+    import argparse
+    import math
+
+    try:
+        value = float(text)
+    except ValueError:
+        value = math.nan
+    if not (math.isfinite(value) and value > 0):
+        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds > 0 (e.g. 120)")
+    return value
+
+
 def parse_weights(text) -> dict:
     """``length=1,area=5`` -> ``{name: value}`` (full names or one-letter
     aliases), each value checked; :func:`merged_weights` combines them with
@@ -154,8 +168,11 @@ def cmd_solve(args):
         print(f"{B.name or args.geometry}: b = {B.b}; weights of (6): {s.weights}; linear start (5): "
               f"{s.start_weights}; {s.scheme}", flush=True)
         print("\n".join(describe_space(problem)), flush=True)
-    result = search(problem, p_max=args.p_max, corners=args.corners, workers=args.workers, screen=args.screen,
-                    progress=not args.quiet)
+    if args.anytime is not None or args.local_search is not None:
+        result = anytime(args, problem)
+    else:
+        result = search(problem, p_max=args.p_max, corners=args.corners, workers=args.workers, screen=args.screen,
+                        progress=not args.quiet)
     shown = result.best or result.best_uncertified
     with output_folder(args.output, args.force, inputs) as tmp:
         write_result_json(tmp / "result.json", result, times=not args.no_times, given=args.geometry)
@@ -173,10 +190,24 @@ def cmd_solve(args):
         print(f"{result.valid_pags} valid PAGs, none certified regular; {what}; files in {args.output}",
               file=sys.stderr)
         return EXIT_NOT_CERTIFIED
+    if hasattr(result, "search_json"):
+        print(f"{result}; files in {args.output}")
+        return 0
     print(f"best of {result.valid_pags} valid PAGs: {best.label}"
           + (f" = authors' {best.authors_id}" if best.authors_id else "")
           + f", objective (6) {best.objective:.4g}, {best.solution.regularity}; files in {args.output}")
     return 0
+
+
+def anytime(args, problem):
+    """``--anytime SECONDS`` / ``--local-search SOLVES``: the local search (:mod:`paramopt.layout_search.local`)."""
+    from .layout_search.local import local_search
+
+    if args.screen is not None:
+        raise UsageError("--screen belongs to the full search; the local search (--anytime, --local-search) "
+                         "solves every layout it visits")
+    return local_search(problem, p_max=args.p_max, corners=args.corners, workers=args.workers,
+                        max_seconds=args.anytime, max_solves=args.local_search, progress=not args.quiet)
 
 
 def cmd_check(args):
@@ -214,7 +245,7 @@ def cmd_show(args):
 
     res = read_result(args.dir)
     rows = sorted((c for c in res["candidates"] if c["objective"] is not None),
-                  key=lambda c: (c["objective"], c["p"], c["pag_id"]))
+                  key=lambda c: (c["objective"], c["p"], c["pag_id"] or 0))
     best = res["best"] or res["best_uncertified"]
     if args.json:
         keep = ("format", "schema_version", "tool", "input", "geometry", "boundary", "spline_space", "b", "p_max",
@@ -234,7 +265,7 @@ def cmd_show(args):
     for c in rows[:args.top]:
         reg = c["regularity"]
         sj = reg["min_scaled_jacobian"]
-        print(f"{'(%d|%d|%d)' % (res['b'], c['p'], c['pag_id']):>14} {c['authors_id'] or '-':>12} "
+        print(f"{'(%d|%d|%s)' % (res['b'], c['p'], c['pag_id'] or '?'):>14} {c['authors_id'] or '-':>12} "
               f"{c['objective']:11.2f} {reg['status']:>19} {float('nan') if sj is None else sj:7.3f}")
     if len(rows) > args.top:
         print(f"... {len(rows) - args.top} more (--top)")
@@ -280,6 +311,12 @@ def build_parser():
     c.add_argument("--workers", type=positive, default=1, help="worker processes (default 1)")
     c.add_argument("--screen", type=positive, default=None, metavar="K",
                    help="heuristic, not exact: Gauss-Newton only on the K best linear starts")
+    c.add_argument("--anytime", type=positive_seconds, default=None, metavar="SECONDS",
+                   help="large domains: an anytime local search over layouts (moves that keep the PAG valid) for "
+                        "at most SECONDS, reporting the best so far and the proven lower bound (gap)")
+    c.add_argument("--local-search", type=positive, default=None, metavar="SOLVES",
+                   help="the same local search with a budget of SOLVES solves (deterministic); with --anytime "
+                        "it stops at whichever comes first")
     c.add_argument("--steps", type=bounded_int(0), default=None,
                    help="at most this many undamped Gauss-Newton steps (25: the authors' scheme); "
                         "default: the damped solver")

@@ -140,7 +140,7 @@ def result_json(result, times=True, given=None) -> dict:
     B = problem.boundary
     A = B.area
     fallback = result.best_uncertified if result.best is None else None
-    return {
+    out = {
         "format": FORMAT, "schema_version": SCHEMA_VERSION,
         "tool": {"name": DISTRIBUTION, "version": installed_version()},
         "input": {**input_description(given), "boundary_sha256": boundary_digest(B)},
@@ -162,6 +162,9 @@ def result_json(result, times=True, given=None) -> dict:
         "best_uncertified": _chosen(fallback, A, times) if fallback else None,
         "candidates": [candidate_json(c, A, times) for c in result.candidates],
     }
+    if hasattr(result, "search_json"):  # the local search (paramopt.layout_search.local)
+        out["search"] = result.search_json(times)
+    return out
 
 
 def read_result(folder):

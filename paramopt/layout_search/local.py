@@ -12,7 +12,8 @@ collapse and split, p -/+ 1), each of which gives a PAG again:
 2. **walk**: the valid neighbours (condition (2), p <= p_max) of every solved
    PAG go into a frontier; the next ``batch`` are solved, best first: those
    next to the certified-regular layout with the smallest (6) first
-   (``order="parent"``) or those with the smallest lower bound
+   (``order="parent"``; next to layouts that are not certified regular, those
+   with more patches first, since too few patches are what fails there) or those with the smallest lower bound
    (``order="bound"``, :func:`paramopt.solver.bounds.lower_bound`); a
    neighbour whose lower bound is already >= the best (6) is skipped (exact);
 3. **stop** when the budget (``max_solves`` or ``max_seconds``) is spent, the
@@ -102,6 +103,7 @@ class LocalSearchResult:
     pruned: int
     budget: dict = field(default_factory=dict)
     order: str = "parent"
+    trace: list = field(default_factory=list)  # (solves, seconds, (6)) each time the best improved
     screened = None
 
     message = property(lambda self: MESSAGES[self.status])
@@ -203,7 +205,7 @@ def local_search(boundary, settings=None, *, p_max=None, corners="geometry", max
     cands, seen, frontier = [], set(), []
     best = first = None
     clock = {"first": None, "best": None, "n_first": None, "n_best": None}
-    pruned, tick = 0, itertools.count()
+    pruned, tick, trace = 0, itertools.count(), []
     workers = workers or os.cpu_count() or 1
     own = None
     if executor is None and workers > 1:
@@ -227,10 +229,12 @@ def local_search(boundary, settings=None, *, p_max=None, corners="geometry", max
                 if best is None or c.objective < best.objective - tie_rtol * abs(best.objective):
                     best = c
                     clock["best"], clock["n_best"] = time.perf_counter() - t0, i + 1
-            key = (0 if c.regular else 1, c.objective if c.objective is not None else math.inf)
+                    trace.append((i + 1, clock["best"], c.objective))
+            obj = c.objective if c.objective is not None else math.inf
             for h in neighbours(c.pag, pattern=pattern, p_max=p_max):
                 if h not in seen:
-                    k = (per_pag(problem, h),) if order == "bound" else key
+                    # next to a certified-regular layout: by its (6); next to a singular one: more patches first
+                    k = ((per_pag(problem, h),) if order == "bound" else (0, obj) if c.regular else (1, -h.p, obj))
                     heapq.heappush(frontier, (*k, h.p, h.code, next(tick), h))
 
     try:
@@ -287,4 +291,4 @@ def local_search(boundary, settings=None, *, p_max=None, corners="geometry", max
     budget = {k: v for k, v in (("max_solves", max_solves), ("max_seconds", max_seconds)) if v is not None}
     return LocalSearchResult(status, best, cands, problem, pattern, p_max, p_min, lower, source,
                              time.perf_counter() - t0, clock["first"], clock["best"], clock["n_first"],
-                             clock["n_best"], len(start), met, pruned, budget, order)
+                             clock["n_best"], len(start), met, pruned, budget, order, trace)
