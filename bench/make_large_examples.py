@@ -272,7 +272,7 @@ def build(maker):
             "source": "built by bench/make_large_examples.py, see paramopt/examples/LARGE.md",
             "units": meta["units"], "degree": DEGREE, "knots": KNOTS,
             "segments": [C.tolist() for C in ctrl], "orientation": "ccw", "scale_to_square": None,
-            "corner_groups": corner_groups(flags), "p_max": p_min + 2, "weights": WEIGHTS,
+            "corner_groups": corner_groups(flags), "p_max": P_MAX[meta["name"]], "weights": WEIGHTS,
             "initial_weights": INITIAL}
     info = {"b": B.b, "area": B.area, "pattern": "".join("N" if f else "C" for f in flags), "p_min": p_min,
             "fit_errors": [round(e, 6) for _, e in segs]}
@@ -280,6 +280,7 @@ def build(maker):
 
 
 MAKERS = (blade_passage, gear_tooth, ship)
+P_MAX = {"blade_passage": 10, "gear_tooth": 10, "ship": 14}  # as large as the local search handles in minutes
 
 
 def text(data):

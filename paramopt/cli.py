@@ -157,6 +157,9 @@ def cmd_solve(args):
     from .solver.problem import Problem
 
     given = parse_weights(args.weights) if args.weights else {}
+    if args.screen is not None and (args.anytime is not None or args.local_search is not None):
+        raise UsageError("--screen belongs to the full search; the local search (--anytime, --local-search) "
+                         "solves every layout it visits")
     inputs = _geometry_inputs(args.geometry)
     check_folder(args.output, args.force, inputs)  # before any work
     problem = problem_of(args, steps=args.steps)
@@ -203,9 +206,6 @@ def anytime(args, problem):
     """``--anytime SECONDS`` / ``--local-search SOLVES``: the local search (:mod:`paramopt.layout_search.local`)."""
     from .layout_search.local import local_search
 
-    if args.screen is not None:
-        raise UsageError("--screen belongs to the full search; the local search (--anytime, --local-search) "
-                         "solves every layout it visits")
     return local_search(problem, p_max=args.p_max, corners=args.corners, workers=args.workers,
                         max_seconds=args.anytime, max_solves=args.local_search, progress=not args.quiet)
 

@@ -39,7 +39,7 @@ from dataclasses import dataclass, field
 
 from tqdm import tqdm
 
-from pagenum.generators.g import count_filling, iter_codes
+from pagenum.generators.g import iter_codes
 from pagenum.model.moves import neighbours
 from pagenum.model.pag import PAG
 from pagenum.theory.fewest import fewest_patches
@@ -149,9 +149,13 @@ def start_pags(b, pattern, p_min, p_max, start_cells, start_limit):
     cell after the first only while it holds <= ``start_limit`` PAGs), in (p, code) order."""
     out = []
     for p in range(p_min, min(p_max, p_min + start_cells - 1) + 1):
-        if p > p_min and count_filling(b, p) > start_limit:
-            break
-        out += [PAG.from_code(b, code) for code in iter_codes(b, p) if pattern.admits_code(code)]
+        valid = []
+        for n, code in enumerate(iter_codes(b, p), 1):
+            if p > p_min and n > start_limit:
+                return out
+            if pattern.admits_code(code):
+                valid.append(PAG.from_code(b, code))
+        out += valid
     return out
 
 
@@ -173,7 +177,7 @@ def _check_budget(max_solves, max_seconds):
 
 
 def local_search(boundary, settings=None, *, p_max=None, corners="geometry", max_solves=None, max_seconds=None,
-                 order="parent", batch=8, start_cells=2, start_limit=20000, workers=None, executor=None,
+                 order="parent", batch=8, start_cells=2, start_limit=5000, workers=None, executor=None,
                  bound=None, pag_bound=None, progress=False, tie_rtol=1e-9, **overrides) -> LocalSearchResult:
     """The anytime local search (module docstring); arguments as
     :func:`paramopt.layout_search.search.search`, and ``max_solves`` / ``max_seconds``
