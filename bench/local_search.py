@@ -3,8 +3,9 @@
     python bench/local_search.py paper [NAME ...]        # does it find the exhaustive optimum, and how fast
     python bench/local_search.py large [--seconds 240]   # b = 14, 16, 20: first regular layout, best, gap
 
-Every run is a fresh interpreter (cold caches, as ``paramopt solve`` sees it), 2 workers, the corners from
-the geometry, the damped solver.  ``paper``: the exhaustive search and then the local search with a solve
+Every run is a fresh interpreter (cold caches, as ``paramopt solve`` sees it), 2 workers, the damped solver;
+``paper`` uses the authors' corner groups (the paper's valid PAGs, Table 2),
+``large`` the corners of the geometry.  ``paper``: the exhaustive search and then the local search with a solve
 budget as large as the number of valid PAGs (so it may visit all of them), and the solves and the wall time
 until it first holds a layout with the exhaustive optimum's (6).  ``large``: the local search with a time
 budget.  Prints markdown tables.
@@ -18,8 +19,7 @@ import subprocess
 import sys
 import time
 
-PAPER = ["hexagon", "jet", "muffin", "hammer", "car", "puzzle_piece_1", "puzzle_piece_2", "tunnel", "yacht",
-         "flow_passage"]
+PAPER = ["hexagon", "jet", "hammer", "muffin", "car", "puzzle_piece_1", "puzzle_piece_2", "flow_passage"]
 LARGE = {"blade_passage": 10, "gear_tooth": 10, "ship": 14}
 
 
@@ -30,11 +30,12 @@ def one(args):
 
     t0 = time.perf_counter()
     if args.mode == "exhaustive":
-        r = search(args.name, workers=2, authors=False)
+        r = search(args.name, workers=2, authors=False, corners=args.corners)
         out = {"valid": r.valid_pags, "best": r.best.label, "objective": r.best.objective,
                "wall": time.perf_counter() - t0}
     else:
-        r = local_search(args.name, p_max=args.p_max, workers=2, max_solves=args.solves, max_seconds=args.seconds)
+        r = local_search(args.name, p_max=args.p_max, workers=2, max_solves=args.solves, max_seconds=args.seconds,
+                         corners=args.corners)
         out = {"status": r.status, "solves": r.solves, "best": r.best and r.best.label,
                "objective": r.best and r.best.objective, "bound": r.bound, "gap": r.gap_relative,
                "first": [r.solves_to_first, r.time_to_first_s], "to_best": [r.solves_to_best, r.time_to_best_s],
@@ -55,8 +56,9 @@ def paper(names):
             "| local wall s (status) |", "|---|---|---|---|---|---|---|---|"]
     found = 0
     for name in names:
-        ex = child(name, "exhaustive")
-        lo = child(name, "local", "--solves", ex["valid"])
+        corners = "groups"
+        ex = child(name, "exhaustive", "--corners", corners)
+        lo = child(name, "local", "--solves", ex["valid"], "--corners", corners)
         hit = next((t for t in lo["trace"] if t[2] <= ex["objective"] * (1 + 1e-9)), None)
         found += hit is not None
         rows.append(f"| {name} | {ex['valid']} | {ex['best']}, {ex['objective']:.1f} | {ex['wall']:.2f} | "
@@ -96,6 +98,7 @@ def main(argv=None):
         ap.add_argument("--solves", type=int, default=None)
         ap.add_argument("--seconds", type=float, default=None)
         ap.add_argument("--p-max", type=int, default=None)
+        ap.add_argument("--corners", default="geometry")
         return one(ap.parse_args(argv[1:]))
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("what", choices=["paper", "large"])

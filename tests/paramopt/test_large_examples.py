@@ -1,12 +1,15 @@
 """The three large examples (issue 11): built by bench/make_large_examples.py (the files are what it builds),
 shipped and listed, valid boundaries with the documented corners, and solvable with few patches."""
+import json
 import subprocess
 import sys
 from pathlib import Path
 
 import pytest
+from jsonschema import Draft7Validator
 
 from pagenum.generators.g import iter_codes
+from pagenum.io.jsonio import schema
 from pagenum.model.corners import CornerPattern
 from pagenum.theory.fewest import fewest_patches
 from paramopt import examples
@@ -29,6 +32,8 @@ def test_the_script_reproduces_the_files():
 def test_large_example_is_a_valid_boundary_with_its_corners(name):
     b, pattern, _ = LARGE[name]
     assert name in examples.names()
+    data = json.loads(examples.path(name).read_text(encoding="utf-8"))
+    assert not list(Draft7Validator(schema("paramopt", "geometry")).iter_errors(data))
     B = Boundary.from_json(str(examples.path(name)))  # validated: closed, no self-intersection, b even
     assert B.b == b and b % 2 == 0 and B.area > 0
     corners = classify_corners(B)
