@@ -18,12 +18,15 @@ quad layout.  Three local moves change it and give a plane map again:
 
 Contracting a non-loop edge, splitting a vertex along a partition of its
 rotation into two intervals, deleting a vertex and joining neighbouring darts
-of its rotation, and subdividing edges on one face all keep the map's genus
-(``V - E + F`` is unchanged: ``proofs/euler.md``).  What a move can break is
-the rest of the definition (a face of degree < 3, two corners in one face,
-a boundary segment joined to another): so every result is checked with
-:meth:`~pagenum.model.darts.DartMap.layout_problem`, the definition itself,
-and kept only if it passes.  Every neighbour is therefore a PAG of its cell,
+of its rotation, and subdividing two edges of one face through a new vertex
+keep the map plane (``V - E + F`` is unchanged).  What a move can break is the
+rest of the definition (a face of degree < 3, two corners in one face, a
+boundary segment joined to another), so soundness does not rest on these
+facts: every result is checked with the PAG constructor and
+:meth:`~pagenum.model.darts.DartMap.layout_problem` (the definition itself:
+connected, Euler characteristic 2, the outer face the boundary cycle, every
+other face of degree >= 3 with at most one boundary edge) and kept only if it
+passes.  Every neighbour is therefore a PAG of its cell,
 returned in canonical form (:meth:`PAG.canonical_form`), and the tests check
 each against generator G's catalog (:func:`pagenum.generators.ranking.rank_code`).
 
