@@ -190,8 +190,9 @@ def cmd_solve(args):
     if best is None:
         what = (f"the files show the best uncertified layout {shown.label} ({shown.solution.regularity}, "
                 f"objective (6) {shown.objective:.4g})" if shown else "no layout could be solved")
-        print(f"{result.valid_pags} valid PAGs, none certified regular; {what}; files in {args.output}",
-              file=sys.stderr)
+        searched = (f"{result.solves} PAGs solved by the local search ({result.status})"
+                    if hasattr(result, "search_json") else f"{result.valid_pags} valid PAGs")
+        print(f"{searched}, none certified regular; {what}; files in {args.output}", file=sys.stderr)
         return EXIT_NOT_CERTIFIED
     if hasattr(result, "search_json"):
         print(f"{result}; files in {args.output}")
