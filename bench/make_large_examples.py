@@ -236,8 +236,9 @@ def ship():
     ]
     return segs, {
         "name": "ship",
-        "description": "Side profile of a small cargo ship (length 104 m): bulbous bow, raked stem, forecastle, "
-                       "main deck, deckhouse with wheelhouse, funnel, poop deck, transom, stern counter and skeg",
+        "description": "Side profile of a small ship (36.4 m, a cargo ship profile compressed lengthwise): bulbous "
+                       "bow, raked stem, forecastle, main deck, deckhouse with wheelhouse, funnel, poop deck, transom, "
+                       "stern counter and skeg",
         "units": "m",
     }
 
