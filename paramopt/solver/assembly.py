@@ -7,7 +7,11 @@ solves the linear start (5), and solves the Gauss–Newton steps with the
 interior control points of every patch eliminated first (static
 condensation: a patch's interior points belong to it alone), then one small
 system on the side points per PAG.  Dense Cholesky (the systems are SPD as a
-rule), else LU, NaN where singular.
+rule), else LU, NaN where singular.  A candidate's numbers are the same bits in
+any group (alone, with others, in any order): every batched product and
+factorisation works patch by patch (:func:`eliminated`,
+:meth:`~paramopt.solver.kernel.PatchKernel.system`), so the exact pruning of
+the search may solve the PAGs in other groups than the exhaustive search.
 """
 from __future__ import annotations
 
@@ -79,6 +83,23 @@ def linsolve(H, rhs):
         return np.full_like(rhs, np.nan)
 
 
+def eliminated(Hii, rhs, cut):
+    """``Hii^-1 rhs`` patch by patch (stacked LAPACK, one factorisation per patch), cut into the
+    candidates' slices ``cut``; a candidate with a singular patch block gets None.  Each slice is
+    the same bits whatever the other candidates are (a failure elsewhere does not change it)."""
+    try:
+        X = np.linalg.solve(Hii, rhs)
+        return [X[e:s] for e, s in zip(cut[:-1], cut[1:])]
+    except np.linalg.LinAlgError:
+        out = []
+        for e, s in zip(cut[:-1], cut[1:]):
+            try:
+                out.append(np.linalg.solve(Hii[e:s], rhs[e:s]))
+            except np.linalg.LinAlgError:
+                out.append(None)
+        return out
+
+
 class Group:
     """Candidates evaluated and solved together: one kernel call for all their patches."""
 
@@ -119,19 +140,17 @@ class Group:
             if shift is not None:
                 Hii[s:s + a.p, np.arange(I.size), np.arange(I.size)] += shift[a.vi]
         gi = np.concatenate([g[a.vi] for (_, _, g, _), a in zip(items, asms)])
-        try:
-            X = np.linalg.solve(Hii, np.concatenate([Hib, gi[..., None]], axis=2)) if I.size else None
-        except np.linalg.LinAlgError:
-            X = None
-        out, s = [], 0
-        for (_, Hl, g, shift), a in zip(items, asms):
-            e, s = s, s + a.p
+        rhs = np.concatenate([Hib, gi[..., None]], axis=2)
+        cut = np.cumsum([0] + [a.p for a in asms])
+        X = eliminated(Hii, rhs, cut) if I.size else [None] * len(items)
+        out = []
+        for (_, Hl, g, shift), a, e, s, Xj in zip(items, asms, cut[:-1], cut[1:], X):
             if not a.nv:
                 out.append(np.zeros(0))
-            elif X is None:  # no interior points, or a singular interior block: the full system
+            elif Xj is None:  # no interior points, or a singular interior block: the full system
                 out.append(linsolve(a.matrix(Hl) + (0 if shift is None else np.diag(shift)), -g))
             else:
-                out.append(self._condensed(a, Hbb[e:s], Hib[e:s], X[e:s], g, shift))
+                out.append(self._condensed(a, Hbb[e:s], Hib[e:s], Xj, g, shift))
         return out
 
     @staticmethod

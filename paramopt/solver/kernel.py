@@ -15,7 +15,10 @@ quadratic forms with constant patch blocks; Q_o, Q_s, Q_a enter (6) as sums of
 squared residuals ``sqrt(λ w_a w_b) r``, whose Gauss–Newton matrix J^T J is
 assembled from dense patch blocks by sum factorisation over the tensor rule.
 :class:`PatchKernel` does this for any number of patches in one call; it is
-the only implementation the solver uses (the sparse
+the only implementation the solver uses.  Every product over many patches is
+stacked patch by patch (``np.matmul`` on 3-d arrays), never one GEMM whose row
+count is the number of patches: BLAS rounds a row differently with the shape
+of the whole product, and a PAG's result must not depend on its group (the sparse
 :mod:`paramopt.reference.functionals` is the tests' independent oracle).
 """
 from __future__ import annotations
@@ -96,7 +99,7 @@ class PatchKernel:
                 R.append(s * P * cs)
                 E.append((f * (vx - a * ux), f * (ux - b * vx), f * (vy - a * uy), f * (uy - b * vy)))
         n, loc, N2, m2 = len(nets), coordinate_major(nets), self.N2, self.m2
-        g = loc @ self.H_lin
+        g = np.matmul(loc[:, None, :], self.H_lin)[:, 0]  # stacked: one product per patch (see below)
         F = (loc * g).sum(axis=1)
         if R:
             r = np.array(R)                                             # (nf, P, m^2)
@@ -112,14 +115,14 @@ class PatchKernel:
         Q = np.stack([(ex * ex.swapaxes(1, 2)).sum(0), (ex * ey.swapaxes(1, 2)).sum(0),
                       (ey * ey.swapaxes(1, 2)).sum(0)], axis=2)        # (s, t, 3, P, m^2)
         N, m = self.N, self.m
-        Y = np.matmul(Q.reshape(4, 3 * n * m, m), self.CV).reshape(4, 3 * n, m, N2)
-        Z = self.CU @ Y.transpose(0, 2, 1, 3).reshape(4 * m, 3 * n * N2)  # (ik, (3, P, jl))
-        Hb = Z.reshape(N, N, 3, n, N, N).transpose(3, 2, 0, 4, 1, 5).reshape(n, 3, N2, N2)
+        Y = np.matmul(Q.reshape(4, 3 * n, m, m), self.CV[:, None])                  # (st, (3, P), a1, jl)
+        Z = np.matmul(self.CU, Y.transpose(1, 0, 2, 3).reshape(3 * n, 4 * m, N2))  # ((3, P), ik, jl)
+        Hb = Z.reshape(3, n, N, N, N, N).transpose(1, 0, 2, 4, 3, 5).reshape(n, 3, N2, N2)
         H = np.empty((n, 2 * N2, 2 * N2))
         H[:, :N2, :N2], H[:, :N2, N2:], H[:, N2:, N2:] = Hb[:, 0], Hb[:, 1], Hb[:, 2]
         H[:, N2:, :N2] = Hb[:, 1].transpose(0, 2, 1)
-        w = (r[:, None] * e).sum(0).reshape(2, 2, n, m2).transpose(2, 0, 3, 1).reshape(n * 2, m2 * 2)
-        return F, H + self.H_lin, g + (w @ self.Phi).reshape(n, 2 * N2)
+        w = (r[:, None] * e).sum(0).reshape(2, 2, n, m2).transpose(2, 0, 3, 1).reshape(n, 2, m2 * 2)
+        return F, H + self.H_lin, g + np.matmul(w, self.Phi).reshape(n, 2 * N2)
 
 
 @lru_cache(maxsize=32)
