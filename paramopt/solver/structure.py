@@ -28,6 +28,8 @@ into it by knot insertion (exact).
 """
 from __future__ import annotations
 
+from functools import cached_property, lru_cache
+
 import numpy as np
 from scipy.sparse import coo_matrix, csr_matrix
 from scipy.sparse.csgraph import connected_components
@@ -36,6 +38,14 @@ from pagenum.model.pag import SIDES
 
 from ..errors import StructureError
 from ..geometry.spline import side_indices
+
+
+@lru_cache(maxsize=16)
+def side_table(n):
+    """``(4, n+1)`` local flat ids of the control points of sides S, E, N, W of patch 0, CCW."""
+    table = np.array([i * (n + 1) + k for i, k in (side_indices(n, s) for s in range(4))])
+    table.flags.writeable = False
+    return table
 
 
 class ControlStructure:
@@ -123,9 +133,7 @@ class ControlStructure:
 
     def local_side(self, patch, side):
         """Local (flat) ids of the control points of ``side`` of ``patch``, CCW."""
-        n = self.n
-        i, k = side_indices(n, side)
-        return patch * (n + 1) ** 2 + i * (n + 1) + k
+        return patch * (self.n + 1) ** 2 + side_table(self.n)[side]
 
     def _number(self, tol):
         """Union of identifications (4) -> global ids; eq. (3) -> fixed points."""
@@ -149,22 +157,24 @@ class ControlStructure:
 
         allpts = np.concatenate(self.segments)
         scale = max(float(np.ptp(allpts, axis=0).max()), 1.0)
+        # boundary sides in the order (3) visits them; the first occurrence of a point fixes it
+        ids = gid[np.array([self.local_side(j, s) for j, s, _ in self.boundary_sides])].reshape(-1)
+        pos = np.stack([self.segments[k] for _, _, k in self.boundary_sides]).reshape(-1, 2)
+        _, first = np.unique(ids, return_index=True)
         fixed = np.zeros(self.n_points, dtype=bool)
         fixed_xy = np.full((self.n_points, 2), np.nan)
-        source = {}
-        for j, s, k in self.boundary_sides:
-            ids = gid[self.local_side(j, s)]
-            for i, g in enumerate(ids):
-                pos = self.segments[k][i]
-                if fixed[g]:
-                    if np.max(np.abs(fixed_xy[g] - pos)) > tol * scale:
-                        raise StructureError(
-                            f"control point {i} of segment {k + 1} (index {k}) at {tuple(pos)} is identified "
-                            f"with control point {source[g][1]} of segment {source[g][0] + 1} at "
-                            f"{tuple(fixed_xy[g])}: segments must meet exactly at the domain corners"
-                        )
-                else:
-                    fixed[g], fixed_xy[g], source[g] = True, pos, (k, i)
+        fixed[ids[first]], fixed_xy[ids[first]] = True, pos[first]
+        far = np.flatnonzero(np.abs(fixed_xy[ids] - pos).max(axis=1) > tol * scale)
+        if far.size:
+            at, n1 = far[0], n + 1
+            src = int(np.flatnonzero(ids == ids[at])[0])
+            k, i = self.boundary_sides[at // n1][2], at % n1
+            k0, i0 = self.boundary_sides[src // n1][2], src % n1
+            raise StructureError(
+                f"control point {i} of segment {k + 1} (index {k}) at {tuple(pos[at])} is identified "
+                f"with control point {i0} of segment {k0 + 1} at "
+                f"{tuple(fixed_xy[ids[at]])}: segments must meet exactly at the domain corners"
+            )
         self.fixed, self.fixed_xy = fixed, fixed_xy
         self.free = np.flatnonzero(~fixed)
         self.n_free = int(self.free.size)
@@ -175,22 +185,26 @@ class ControlStructure:
     def _check_boundary_distinct(self):
         """Each segment's own control points must be distinct global points
         (else a side was glued to a boundary side, which a PAG cannot do)."""
-        for j, s, k in self.boundary_sides:
-            ids = self.index.reshape(-1)[self.local_side(j, s)]
-            if len(set(ids.tolist())) != ids.size:
-                raise StructureError(f"side {SIDES[s]} of patch {j} (segment index {k}) has identified points")
+        ids = np.sort(self.index.reshape(-1)[[self.local_side(j, s) for j, s, _ in self.boundary_sides]], axis=1)
+        bad = np.flatnonzero((ids[:, 1:] == ids[:, :-1]).any(axis=1))
+        if bad.size:
+            j, s, k = self.boundary_sides[bad[0]]
+            raise StructureError(f"side {SIDES[s]} of patch {j} (segment index {k}) has identified points")
 
     def _build_linear_map(self):
-        """``A`` (0/1 entries, one per free local coordinate) and ``c``."""
+        """``c``; ``A`` is built when first read."""
+        c = np.where(self.fixed[:, None], self.fixed_xy, 0.0)[self.index.reshape(-1)]
+        self.c = c.reshape(-1)
+
+    @cached_property
+    def A(self):
+        """0/1 entries, one per free local coordinate: ``nets(x).ravel() == A @ x + c``."""
         flat = self.index.reshape(-1)
         f = self.free_of[flat]
         loc = np.flatnonzero(f >= 0)
         rows = np.concatenate([2 * loc, 2 * loc + 1])
         cols = np.concatenate([2 * f[loc], 2 * f[loc] + 1])
-        shape = (flat.size * 2, 2 * self.n_free)
-        self.A = csr_matrix((np.ones(rows.size), (rows, cols)), shape=shape)
-        c = np.where(self.fixed[:, None], self.fixed_xy, 0.0)[flat]
-        self.c = c.reshape(-1)
+        return csr_matrix((np.ones(rows.size), (rows, cols)), shape=(flat.size * 2, 2 * self.n_free))
 
     # -------------------------------------------------------------- maps
     def points(self, x):
