@@ -1,25 +1,26 @@
-"""Proven lower bounds on (6) per layout, before any solve (beyond the paper; proofs/lower_bounds.md).
+"""Proven lower bounds on (6) per layout, before any solve (beyond the paper; ``proofs/lower_bounds.md``).
 
-For a PAG with p patches and the fixed boundary of the problem, every choice of
-the free control points (every parameterization with that layout, regular or
-not, and in particular the one Gauss–Newton ends at) has
+The engine's (6) of a PAG is a function F(x) of the free control points x
+(§3.1: the boundary points fixed by (3), interfaces shared by (4)), summed over
+the Gauss points q of every patch with weights W_q (Σ_q W_q = 1 per patch):
 
-    (6) >= LB(PAG) = q_min(PAG) + λ_a A² / p
+    F(x) = q(x) + Σ_q W_q (λ_a D_q(x)² + λ_o P_q(x)² + λ_s S_q(x)²),
 
-* ``q_min``: the minimum of the quadratic part λ_l Q_l + λ_u Q_u of (6) over
-  the layout's control structure (§3.1: boundary points fixed by (3), the rest
-  free, interfaces (4) shared): one linear solve.  The interior points of every
-  patch are eliminated once for all patches (they enter only their own patch,
-  all patches have the same Gram matrix), so the system has only the side points
-  of the layout (28 for the Flow Passage at p = 9).
-* ``λ_a A² / p``: the sum of ``∫ det`` over the patches is the domain's area A
-  for every map with the boundary (Green; the rule of the kernel integrates det
-  exactly), so Cauchy–Schwarz on the p unit squares gives Q_a >= A²/p.
-* λ_o Q_o, λ_s Q_s >= 0.
+q the quadratic part λ_l Q_l + λ_u Q_u, D_q = det(g_u, g_v) and P_q = g_u . g_v
+at q (quadratic forms in x).  For any numbers μ_q, ν_q, since (D - μ)² >= 0,
+D² >= 2 μ D - μ², and S_q² >= 0:
 
-The floating-point value is lowered by the relative guard :data:`GUARD`; a
-quadratic part that is not positive definite counts 0 (still a bound).
-:func:`layout_free_bound` is the same without the layout: λ_a A² / p.
+    F(x) >= q(x) + Σ_q W_q (λ_a (2 μ_q D_q(x) - μ_q²) + λ_o (2 ν_q P_q(x) - ν_q²)) =: L_{μ,ν}(x),
+
+a quadratic in x.  If its Hessian is positive definite (Cholesky succeeds), its
+minimum, one linear solve, is a lower bound of F over every x: of every
+parameterization with that layout and boundary, the Gauss–Newton result
+included.  The bound is raised by ascent on (μ, ν) (the dual of the Shor
+relaxation): from μ_q = A/p, ν_q = 0, where it is q_min + λ_a A²/p (A the
+domain's area, Σ_patches ∫ det = A by Green), towards μ_q = D_q(x*),
+ν_q = P_q(x*) at the minimiser x*, keeping the best value found.
+
+:func:`layout_free_bound` is λ_a A²/p: every PAG with p patches is above it.
 """
 from __future__ import annotations
 
@@ -27,82 +28,150 @@ from dataclasses import dataclass
 from functools import lru_cache
 
 import numpy as np
+from scipy.linalg import lapack
 
-from .kernel import patch_kernel
+from .assembly import Assembly
+from .kernel import coordinate_major, patch_kernel
 from .structure import ControlStructure
 
 GUARD = 1e-9
-"""Relative safety margin on the computed bound (rounding; proofs/lower_bounds.md §4)."""
+"""Relative safety margin for rounding (proofs/lower_bounds.md §4)."""
+ITERATIONS = 12
+"""Ascent steps on (μ, ν) per PAG (each one linear solve); see bench/pruning.py."""
+FIRST_STEP = 0.25
+"""The first ascent step, as a fraction of the way to μ_q = D_q(x*), ν_q = P_q(x*)."""
+"""Ascent steps on (μ, ν) per PAG (each one linear solve); see bench/pruning.py."""
 
 
-@dataclass(frozen=True)
-class _Condensed:
-    """The quadratic part of (6) of one patch as a form on its side points: ``S`` (nb, nb), one
-    coordinate (x and y decouple), and the local ids ``side`` of the side points."""
+class Batch:
+    """PAGs with the same p as one stacked problem, condensed on the side points (the interior
+    points of a patch enter only its own block): the engine's
+    :class:`~paramopt.solver.assembly.Assembly` scatter of each PAG, offset per PAG."""
 
-    S: np.ndarray
-    side: np.ndarray
+    def __init__(self, asms, interior):
+        self.asms = asms
+        a0 = asms[0]
+        self.n, self.p, self.m = len(asms), a0.p, a0.sv.size
+        self.interior = interior
+        self.side = np.setdiff1d(np.arange(a0.var.shape[1]), interior)
+        ns = self.side.size
+        self.ssel = np.concatenate([a.ssel + j * a.p * ns * ns for j, a in enumerate(asms)])
+        self.sidx = np.concatenate([a.sidx + j * self.m ** 2 for j, a in enumerate(asms)])
+        self.tsel = np.concatenate([a.tsel + j * a.p * ns for j, a in enumerate(asms)])
+        self.tidx = np.concatenate([a.tidx + j * self.m for j, a in enumerate(asms)])
+        c = np.stack([coordinate_major(a.c.reshape(a.p, -1)) for a in asms])      # (n, p, 2N²)
+        self.cb = np.ascontiguousarray(c[..., self.side])                         # fixed side values
+
+    @classmethod
+    def of(cls, pags, segments, space, interior) -> "Batch":
+        return cls([Assembly(ControlStructure(pag, segments, space), interior) for pag in pags], interior)
+
+    def subset(self, idx) -> "Batch":
+        """The batch of the PAGs ``idx`` of this one."""
+        return Batch([self.asms[j] for j in idx], self.interior)
+
+    def matrices(self, blocks):
+        """Assembled ``(n, m, m)`` on the free side coordinates from side blocks ``(n, p, ns, ns)``."""
+        return np.bincount(self.sidx, blocks.ravel()[self.ssel], self.n * self.m ** 2).reshape(
+            self.n, self.m, self.m)
+
+    def vectors(self, local):
+        """Assembled ``(n, m)`` from side vectors ``(n, p, ns)``."""
+        return np.bincount(self.tidx, local.ravel()[self.tsel], self.n * self.m).reshape(self.n, self.m)
+
+    def sides(self, x):
+        """Side vectors ``(n, p, ns)`` of the free side coordinates ``x`` ``(n, m)``."""
+        z = self.cb.copy()
+        z.reshape(-1)[self.tsel] = x.reshape(-1)[self.tidx]
+        return z
 
 
-@lru_cache(maxsize=32)
-def condensed(space, weights) -> _Condensed:
-    """Schur complement of λ_l Ml + λ_u Mu (the kernel's patch Gram matrix) on a patch's side points."""
-    kernel = patch_kernel(space, weights, weights)  # only its linear block is read
-    N, N2 = kernel.N, kernel.N2
-    M = kernel.H_lin[:N2, :N2]
-    interior = np.array([i * N + j for i in range(1, N - 1) for j in range(1, N - 1)], dtype=int)
-    side = np.setdiff1d(np.arange(N2), interior)
-    Mbb, Mbi, Mii = M[np.ix_(side, side)], M[np.ix_(side, interior)], M[np.ix_(interior, interior)]
-    S = Mbb - Mbi @ np.linalg.solve(Mii, Mbi.T) if interior.size else Mbb
-    return _Condensed(0.5 * (S + S.T), side)
-
-
-def side_data(pag, segments, space, side):
-    """For one PAG: ``(f, z)`` with ``f`` (p, nb) the compact index of each patch's free side point
-    (local ids ``side``; -1 where fixed by (3)) and ``z`` (p, nb, 2) the fixed positions (0 where free)."""
-    S = ControlStructure(pag, segments, space)
-    gid = S.index.reshape(S.p, -1)[:, side]
-    free = S.free_of[gid] >= 0
-    _, f = np.unique(np.where(free, gid, -1), return_inverse=True)
-    f = f.reshape(gid.shape) - (0 if free.all() else 1)
-    f[~free] = -1
-    z = np.where(free[..., None], 0.0, np.nan_to_num(S.fixed_xy[gid]))
-    return f, z
-
-
-def quadratic_minima(S, fs, zs) -> np.ndarray:
-    """min over the free side points of Σ_patches z^T S z (x and y), for PAGs of one p, batched.
-
-    ``fs`` (B, p, nb), ``zs`` (B, p, nb, 2) from :func:`side_data`.  NaN where the assembled
-    matrix is not positive definite."""
-    fs, zs = np.asarray(fs), np.asarray(zs, dtype=float)
-    nB, p, nb = fs.shape
-    m = int(fs.max(initial=-1)) + 1
-    Sz = np.einsum("ij,bpjc->bpic", S, zs)                   # S z per patch and coordinate
-    const = np.einsum("bpic,bpic->b", zs, Sz)
-    if m == 0:
-        return const
-    base = (np.arange(nB) * m)[:, None, None]
-    fr = np.where(fs >= 0, fs + base, -1)                    # rows of the stacked systems
-    pair = (fr[..., :, None] >= 0) & (fs[..., None, :] >= 0)
-    lin = (fr[..., :, None] * m + fs[..., None, :])[pair]
-    K = np.bincount(lin, np.broadcast_to(S, pair.shape)[pair], nB * m * m).reshape(nB, m, m)
-    sel = fr >= 0
-    R = np.stack([np.bincount(fr[sel], Sz[..., c][sel], nB * m) for c in (0, 1)], axis=-1).reshape(nB, m, 2)
-    out = np.full(nB, np.nan)
-    ok = np.ones(nB, dtype=bool)
+def cholesky_ok(H):
+    """Which of the stacked symmetric matrices are positive definite: all if one stacked Cholesky
+    succeeds, else one LAPACK Cholesky (``dpotrf``) each."""
     try:
-        L = np.linalg.cholesky(K)
-    except np.linalg.LinAlgError:  # find the ones that are not positive definite
-        L = np.zeros_like(K)
-        for j in range(nB):
-            try:
-                L[j] = np.linalg.cholesky(K[j])
-            except np.linalg.LinAlgError:
-                ok[j] = False
-    Y = np.linalg.solve(L[ok], R[ok])                        # L^-1 R: min = const - |L^-1 R|^2
-    out[ok] = const[ok] - np.einsum("bic,bic->b", Y, Y)
-    return out
+        np.linalg.cholesky(H)
+        return np.ones(len(H), dtype=bool)
+    except np.linalg.LinAlgError:
+        return np.array([lapack.dpotrf(h, lower=True, clean=False)[1] == 0 for h in H])
+
+
+def dual_values(kernel, batch, lam_a, lam_o, mu, nu):
+    """min_x L_{μ,ν}(x) (module docstring) for the stacked PAGs, NaN where L_{μ,ν} is not positive
+    definite, and D_q, P_q ``(n, p, m²)`` at the minimisers."""
+    n, p, m2 = mu.shape
+    N2, I, Bd = kernel.N2, batch.interior, batch.side
+    W = kernel.W
+    Q = np.zeros((2, 2, 3, n * p, m2))                     # per Gauss point: xx, xy, yy over (u, v)
+    Q[0, 1, 0] = Q[1, 0, 0] = Q[0, 1, 2] = Q[1, 0, 2] = (lam_o * W) * nu.reshape(n * p, m2)
+    Q[0, 1, 1] = (lam_a * W) * mu.reshape(n * p, m2)
+    Q[1, 0, 1] = -Q[0, 1, 1]
+    blocks = kernel.H_lin + kernel.blocks(Q)               # (n p, 2N², 2N²)
+    ok = np.ones(n, dtype=bool)
+    Bbb = blocks[:, Bd[:, None], Bd]
+    if I.size:
+        Bii, Bib = blocks[:, I[:, None], I], blocks[:, I[:, None], Bd]
+        ok &= cholesky_ok(Bii).reshape(n, p).all(axis=1)
+        X = np.zeros_like(Bib)
+        good = np.repeat(ok, p)
+        X[good] = np.linalg.solve(Bii[good], Bib[good])
+        Bbb = Bbb - Bib.transpose(0, 2, 1) @ X
+    Sb = Bbb.reshape(n, p, Bd.size, Bd.size)
+    H = batch.matrices(Sb)
+    Sc = np.einsum("npij,npj->npi", Sb, batch.cb)
+    h = batch.vectors(Sc)
+    const = np.einsum("npi,npi->n", batch.cb, Sc) - ((lam_a * mu ** 2 + lam_o * nu ** 2) * W).sum(axis=(1, 2))
+    ok &= cholesky_ok(H)
+    value = np.full(n, np.nan)
+    x = np.zeros((n, batch.m))
+    if ok.any():
+        x[ok] = -np.linalg.solve(H[ok], h[ok][..., None])[..., 0]
+        value[ok] = const[ok] + np.einsum("ni,ni->n", h[ok], x[ok])
+    zb = batch.sides(x)
+    z = np.zeros((n * p, 2 * N2))
+    z[:, Bd] = zb.reshape(n * p, -1)
+    if I.size:
+        z[:, I] = -(X @ z[:, Bd, None])[..., 0]
+    zx, zy = z[:, :N2], z[:, N2:]
+    Ku, Kv = np.split(kernel.K, 5)[:2]
+    ux, vx, uy, vy = zx @ Ku.T, zx @ Kv.T, zy @ Ku.T, zy @ Kv.T
+    D, P = (ux * vy - uy * vx).reshape(n, p, m2), (ux * vx + uy * vy).reshape(n, p, m2)
+    margin = GUARD * np.maximum(np.abs(value), np.abs(const))
+    return value - margin, D, P
+
+
+def shor_bounds(problem, pags, iterations=ITERATIONS, above=None) -> np.ndarray:
+    """The bound of the module docstring for PAGs of one p, after ``iterations`` ascent steps
+    (a PAG stops early once its bound exceeds ``above``); NaN where no positive definite point was found."""
+    w = problem.settings.weights
+    k = patch_kernel(problem.space, w, w)
+    ij = [i * k.N + j for i in range(1, k.N - 1) for j in range(1, k.N - 1)]
+    interior = np.array(ij + [k.N2 + t for t in ij], dtype=int)
+    batch = Batch.of(pags, problem.segments, problem.space, interior)
+    n, p, m2 = batch.n, batch.p, k.W.size
+    lam_a, lam_o = w.area, w.orthogonality
+    mu = np.full((n, p, m2), problem.boundary.area / p)
+    nu = np.zeros((n, p, m2))
+    best, D, P = dual_values(k, batch, lam_a, lam_o, mu, nu)
+    best_mu, best_nu = mu, nu
+    dmu, dnu = (D - mu) * (lam_a > 0), (P - nu) * (lam_o > 0)
+    t = np.full(n, FIRST_STEP)
+    live = np.arange(n)                      # the PAGs still ascending; batch holds them
+    for _ in range(iterations):
+        keep = np.isfinite(best[live]) & ~(best[live] > (np.inf if above is None else above))
+        if not keep.all():
+            live, batch = live[keep], batch.subset(np.flatnonzero(keep)) if keep.any() else None
+        if batch is None:
+            break
+        tl = t[live, None, None]
+        mu, nu = best_mu[live] + tl * dmu[live], best_nu[live] + tl * dnu[live]
+        value, D, P = dual_values(k, batch, lam_a, lam_o, mu, nu)
+        up = np.isfinite(value) & ~(value <= best[live])
+        j = live[up]
+        best[j], best_mu[j], best_nu[j] = value[up], mu[up], nu[up]
+        dmu[j], dnu[j] = (D[up] - mu[up]) * (lam_a > 0), (P[up] - nu[up]) * (lam_o > 0)
+        t[live] = np.where(up, np.minimum(1.0, 1.5 * t[live]), 0.5 * t[live])
+    return best
 
 
 def area(problem) -> float:
@@ -110,25 +179,24 @@ def area(problem) -> float:
     return float(problem.boundary.area)
 
 
-def lower_bounds(problem, pags) -> np.ndarray:
-    """LB(PAG) of the module docstring for every PAG of ``pags`` (any p, any order), batched by p."""
+def lower_bounds(problem, pags, iterations=ITERATIONS, above=None) -> np.ndarray:
+    """LB(PAG) for every PAG of ``pags`` (any p, any order), batched by p: the best of the ascent
+    (module docstring), never below :func:`layout_free_bound`.  ``iterations``: ascent steps
+    (0: q_min + λ_a A²/p, one solve); ``above``: a PAG stops ascending once its bound exceeds it
+    (what the pruned search needs: it is then out)."""
     pags = list(pags)
-    w, space, segments = problem.settings.weights, problem.space, problem.segments
-    C = condensed(space, w)
-    out = np.zeros(len(pags))
+    w = problem.settings.weights
+    free = {p: layout_free_bound(problem, p) for p in {pag.p for pag in pags}}
+    out = np.array([free[pag.p] for pag in pags], dtype=float)
+    if not (w.length > 0 or w.uniformity > 0) or not pags:
+        return out  # no quadratic part: no positive definite L_{μ,ν} but at μ constant
     by_p = {}
     for j, pag in enumerate(pags):
         by_p.setdefault(pag.p, []).append(j)
-    quadratic = w.length > 0 or w.uniformity > 0
-    A2 = area(problem) ** 2
-    for p, idx in by_p.items():
-        q = np.zeros(len(idx))
-        if quadratic:
-            data = [side_data(pags[j], segments, space, C.side) for j in idx]
-            q = quadratic_minima(C.S, np.stack([d[0] for d in data]), np.stack([d[1] for d in data]))
-            q = np.where(np.isfinite(q), np.maximum(q, 0.0), 0.0)
-        out[idx] = q + w.area * A2 / p
-    return out * (1 - GUARD)
+    for idx in by_p.values():
+        lb = shor_bounds(problem, [pags[j] for j in idx], iterations, above)
+        out[idx] = np.where(np.isfinite(lb), np.maximum(lb, out[idx]), out[idx])
+    return out
 
 
 def lower_bound(problem, pag) -> float:
@@ -137,5 +205,5 @@ def lower_bound(problem, pag) -> float:
 
 
 def layout_free_bound(problem, p) -> float:
-    """A bound valid for every PAG with ``p`` patches: λ_a A² / p (q_min >= 0; with the guard)."""
+    """λ_a A² / p (with the guard): below (6) of every parameterization with p patches."""
     return problem.settings.weights.area * area(problem) ** 2 / p * (1 - GUARD)

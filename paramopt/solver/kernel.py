@@ -114,15 +114,23 @@ class PatchKernel:
         ex, ey = e[:, :2, None], e[:, 2:, None]                        # (nf, s, 1, P, m^2)
         Q = np.stack([(ex * ex.swapaxes(1, 2)).sum(0), (ex * ey.swapaxes(1, 2)).sum(0),
                       (ey * ey.swapaxes(1, 2)).sum(0)], axis=2)        # (s, t, 3, P, m^2)
-        N, m = self.N, self.m
+        H = self.blocks(Q)
+        w = (r[:, None] * e).sum(0).reshape(2, 2, n, m2).transpose(2, 0, 3, 1).reshape(n, 2, m2 * 2)
+        return F, H + self.H_lin, g + np.matmul(w, self.Phi).reshape(n, 2 * N2)
+
+
+    def blocks(self, Q):
+        """Patch blocks ``(P, 2N², 2N²)`` of ``Σ_a D_a^T Q_a D_a``: ``Q`` ``(s, t, 3, P, m²)`` holds at
+        each Gauss point ``a`` the 2 x 2 blocks xx, xy, yy over the derivatives s, t in (u, v), and
+        ``D_a`` maps the coordinates to (x_u, x_v, y_u, y_v); by sum factorisation over the tensor rule."""
+        n, N, m, N2 = Q.shape[3], self.N, self.m, self.N2
         Y = np.matmul(Q.reshape(4, 3 * n, m, m), self.CV[:, None])                  # (st, (3, P), a1, jl)
         Z = np.matmul(self.CU, Y.transpose(1, 0, 2, 3).reshape(3 * n, 4 * m, N2))  # ((3, P), ik, jl)
         Hb = Z.reshape(3, n, N, N, N, N).transpose(1, 0, 2, 4, 3, 5).reshape(n, 3, N2, N2)
         H = np.empty((n, 2 * N2, 2 * N2))
         H[:, :N2, :N2], H[:, :N2, N2:], H[:, N2:, N2:] = Hb[:, 0], Hb[:, 1], Hb[:, 2]
         H[:, N2:, :N2] = Hb[:, 1].transpose(0, 2, 1)
-        w = (r[:, None] * e).sum(0).reshape(2, 2, n, m2).transpose(2, 0, 3, 1).reshape(n, 2, m2 * 2)
-        return F, H + self.H_lin, g + np.matmul(w, self.Phi).reshape(n, 2 * N2)
+        return H
 
 
 @lru_cache(maxsize=32)
