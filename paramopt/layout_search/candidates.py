@@ -24,7 +24,8 @@ MAX_P_GENERATE = 12  # the cell (12, 12) alone has 1.1 million PAGs; beyond, pas
 @dataclass
 class Candidate:
     """One valid PAG of a search: ``(b|p|id)``, the authors' rows of the same
-    layout (b <= 10), and its ``solution`` (None until solved)."""
+    layout (b <= 10), its ``solution`` (None until solved) and, in a pruned
+    search, its proven ``lower_bound`` on (6) (:mod:`paramopt.solver.bounds`)."""
 
     index: int
     b: int
@@ -33,6 +34,7 @@ class Candidate:
     pag: PAG
     authors_ids: list = field(default_factory=list)
     solution: object = None
+    lower_bound: float | None = None
 
     label = property(lambda self: f"({self.b}|{self.p}|{self.id})")
     authors_id = property(lambda self: self.authors_ids[0] if self.authors_ids else None)

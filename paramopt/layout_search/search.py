@@ -11,6 +11,11 @@ depend on the executor or the number of workers.
 ``screen=K`` (beyond the paper, which leaves it as future work; a heuristic,
 not exact): rank all candidates by (6) at the linear start and run
 Gauss–Newton on the K lowest only.
+
+``prune=True`` (beyond the paper; exact): solve in increasing order of a
+proven lower bound on (6) and stop when no unsolved PAG can be the choice
+(:mod:`paramopt.layout_search.pruned`): the same best PAG and (6) as the
+exhaustive search, bit for bit; ``candidates`` then holds the solved PAGs only.
 """
 from __future__ import annotations
 
@@ -31,6 +36,7 @@ from ..solver.settings import Status
 from .candidates import (Candidate, attach_authors_ids, check_generate, count_valid, from_catalogs, generated,
                          no_valid_pag)
 from .dispatch import dispatch, worker_init
+from .pruned import pruned_search
 
 
 @dataclass
@@ -46,10 +52,11 @@ class SearchResult:
     p_max: int
     time_s: float
     screened: int | None = None
+    pruning: object = None  # a paramopt.layout_search.pruned.Pruned for a pruned search
 
     @property
     def valid_pags(self) -> int:
-        return len(self.candidates)
+        return len(self.candidates) if self.pruning is None else self.pruning.valid
 
     @property
     def solved(self) -> int:
@@ -89,7 +96,7 @@ def corner_pattern(boundary, corners) -> CornerPattern:
 
 
 def search(boundary, settings=None, *, p_max=None, corners="geometry", catalog=None, workers=None,
-           executor=None, screen=None, progress=False, group=16, authors=True, tie_rtol=1e-9,
+           executor=None, screen=None, prune=False, progress=False, group=16, authors=True, tie_rtol=1e-9,
            **overrides) -> SearchResult:
     """Search all PAGs with p <= ``p_max`` valid for ``boundary`` (§3).
 
@@ -99,7 +106,7 @@ def search(boundary, settings=None, *, p_max=None, corners="geometry", catalog=N
     ``p_max``: default the geometry's; ``corners``: see :func:`corner_pattern`;
     ``catalog``: None (generate with G) or JSONL catalog path(s);
     ``workers``: processes of the default pool (1: in-process); ``executor``:
-    any Executor instead; ``screen``: K, see the module docstring;
+    any Executor instead; ``screen``: K, ``prune``: see the module docstring;
     ``authors``: False skips the authors' ids.
     """
     t0 = time.perf_counter()
@@ -113,6 +120,8 @@ def search(boundary, settings=None, *, p_max=None, corners="geometry", catalog=N
         raise SearchError(f"p_max = {p_max!r}: the largest number of patches is a whole number >= 1")
     if screen is not None and (not isinstance(screen, int) or isinstance(screen, bool) or screen < 1):
         raise SearchError(f"screen = {screen!r}: the number of candidates kept is a whole number >= 1")
+    if prune and screen is not None:
+        raise SearchError("prune and screen exclude each other: pruning is exact, screening a heuristic")
     if catalog is None:
         check_generate(p_max)
     pattern = corner_pattern(B, corners)
@@ -133,8 +142,14 @@ def search(boundary, settings=None, *, p_max=None, corners="geometry", catalog=N
     if progress:  # the bar's total: a counting pass over the candidates first
         total = count_valid(b, p_max, pattern) if catalog is None else len(source)
     bar = tqdm(desc=B.name or "search", total=total, disable=not progress, unit=" PAG", leave=False)
+    pruning = None
     try:
-        if screen is None:
+        if prune:
+            with tqdm(desc=f"{B.name or 'search'}: solves", disable=not progress, unit=" PAG", leave=False) as sb:
+                pruning = pruned_search(problem, source, executor, group, bar, tie_rtol, sb)
+            cands[:] = pruning.solved
+            results = {}
+        elif screen is None:
             results = dispatch(executor, group, numbered(source), problem, False, bar)
         else:
             starts = dispatch(executor, group, numbered(source), problem, True, bar)
@@ -165,4 +180,4 @@ def search(boundary, settings=None, *, p_max=None, corners="geometry", catalog=N
         best = min((c for c in regular if c.objective <= low + tie_rtol * abs(low)), key=lambda c: (c.p, c.id))
     attach_authors_ids(cands, b, authors)
     return SearchResult(best, cands, problem, pattern, p_max, time.perf_counter() - t0,
-                        None if screen is None else int(screen))
+                        None if screen is None else int(screen), pruning)

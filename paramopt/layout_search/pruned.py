@@ -1,0 +1,172 @@
+"""Exact pruning of the search by proven lower bounds (beyond the paper; ``proofs/lower_bounds.md``).
+
+Every valid PAG gets a lower bound LB on the (6) any parameterization with
+its layout can have (:mod:`paramopt.solver.bounds`); the PAGs are then solved
+in increasing LB order and the search stops when the next LB is above the best
+certified-regular (6) found, ``f``, by more than the tie tolerance:
+``LB > f + tie_rtol |f|``.  Every PAG left unsolved then has (6) > f + tie_rtol |f|,
+so the exhaustive search's choice (smallest (6) among the certified-regular,
+ties within ``tie_rtol`` broken by ``(p, id)``) is among the solved ones, and
+a PAG's Solution does not depend on the other PAGs of its group
+(:mod:`paramopt.solver.assembly`): the result is the exhaustive one, bit for bit.
+
+Passes, all over the search's executor in fixed chunks (the result does not
+depend on the executor or the number of workers):
+
+1. the cheap bound (no ascent: q_min + λ_a A²/p, one solve per PAG) of every
+   valid PAG, streamed: only ``(p, id, code, LB)`` are kept per PAG;
+2. one group of the lowest bounds solved: a first best ``f``;
+3. the ascent bound for the PAGs whose cheap bound is not above ``f``, each
+   stopping once it is;
+4. rounds of :data:`ROUND` groups in increasing (LB, p, id), each round taken
+   while the next LB is within the threshold of the best so far.
+"""
+from __future__ import annotations
+
+import time
+from concurrent.futures import FIRST_COMPLETED, wait
+
+import numpy as np
+
+from pagenum.model.pag import PAG
+
+from ..solver.blas import blas_threads
+from ..solver.bounds import ITERATIONS, lower_bounds
+from .candidates import Candidate
+from .dispatch import dispatch
+
+CHUNK = 64
+"""PAGs per bound task."""
+ROUND = 4
+FIRST = 4
+"""PAGs of the lowest cheap bounds solved first, for a first best."""
+"""Groups per round of the solve pass (a fixed number: the solved set does not depend on the workers)."""
+
+
+def pack(pag):
+    """A compact, exact record of ``pag``: its code (uint16 bytes) when the code rebuilds it in
+    the same labelling (generator G's PAGs), else the PAG itself."""
+    code = pag.code
+    if max(code, default=0) < 65536:
+        again = PAG.from_code(pag.b, code)
+        if again.nbr == pag.nbr and again.mate == pag.mate:
+            return np.asarray(code, dtype=np.uint16).tobytes()
+    return pag
+
+
+def unpack(b, item):
+    """The PAG of a :func:`pack` record."""
+    return PAG.from_code(b, np.frombuffer(item, dtype=np.uint16).tolist()) if isinstance(item, bytes) else item
+
+
+def bound_task(problem, b, items, iterations, above):
+    """One task: ``[(index, packed PAG), ...]`` -> ``(indices, LB)``."""
+    blas_threads(1)
+    return [i for i, _ in items], lower_bounds(problem, [unpack(b, x) for _, x in items], iterations, above)
+
+
+def bound_pass(executor, problem, b, chunks, iterations, above, put, bar):
+    """``put(indices, LB)`` for every chunk of the iterable ``chunks``, tasks submitted as they come
+    (at most a few per worker waiting)."""
+    futures, most = [], 4 * (getattr(executor, "_max_workers", None) or 2)
+
+    def take(block):
+        nonlocal futures
+        done, pending = wait(futures, timeout=None if block else 0, return_when=FIRST_COMPLETED)
+        for f in done:
+            put(*f.result())
+            bar.update(len(f.result()[0]))
+        futures = list(pending)
+
+    try:
+        for chunk in chunks:
+            if executor is None:
+                put(*bound_task(problem, b, chunk, iterations, above))
+                bar.update(len(chunk))
+                continue
+            futures.append(executor.submit(bound_task, problem, b, chunk, iterations, above))
+            take(len(futures) > most)
+        while futures:
+            take(True)
+    except BaseException:
+        for f in futures:
+            f.cancel()
+        raise
+
+
+def threshold(best, tie_rtol):
+    """The stop level: a PAG with LB above it cannot be the search's choice."""
+    return np.inf if best is None else best + tie_rtol * abs(best)
+
+
+class Pruned:
+    """The outcome of :func:`pruned_search`: the solved candidates (in (p, id) order), the number
+    of valid PAGs, and how the search stopped."""
+
+    def __init__(self, solved, valid, unsolved, stop_bound, bound_time_s):
+        self.solved, self.valid, self.unsolved = solved, valid, unsolved
+        self.stop_bound, self.bound_time_s = stop_bound, bound_time_s
+
+
+def pruned_search(problem, source, executor, group, bar, tie_rtol, solve_bar):
+    """Run the passes of the module docstring on the ``(p, id, pag)`` stream ``source``."""
+    b = problem.b
+    t0 = time.perf_counter()
+    P, ids, packed, values = [], [], [], {}
+
+    def put(idx, lbs):
+        values.update(zip(idx, np.asarray(lbs, dtype=float).tolist()))
+
+    def chunks():
+        chunk = []
+        for p, i, pag in source:
+            P.append(p), ids.append(i), packed.append(pack(pag))
+            chunk.append((len(packed) - 1, packed[-1]))
+            if len(chunk) == CHUNK:
+                yield chunk
+                chunk = []
+        if chunk:
+            yield chunk
+
+    bound_pass(executor, problem, b, chunks(), 0, None, put, bar)
+    n = len(packed)
+    if n == 0:
+        return Pruned([], 0, 0, None, time.perf_counter() - t0)
+    lb = np.array([values[j] for j in range(n)])
+    P, ids = np.array(P), np.array(ids)
+    solutions, best, solve_time = {}, None, 0.0
+
+    def solve(indices):
+        nonlocal best, solve_time
+        t = time.perf_counter()
+        items = [(int(j), unpack(b, packed[j])) for j in indices]
+        for j, sol in dispatch(executor, group, items, problem, False, solve_bar).items():
+            solutions[j] = sol
+            if sol.regular and (best is None or sol.objective < best):
+                best = sol.objective
+        solve_time += time.perf_counter() - t
+
+    solve(np.lexsort((ids, P, lb))[:FIRST])          # a first best
+    thr = threshold(best, tie_rtol)                   # the ascent where the cheap bound is not enough
+    ask = [j for j in range(n) if j not in solutions and lb[j] <= thr]
+    values.clear()
+    bound_pass(executor, problem, b, ([(j, packed[j]) for j in ask[s:s + CHUNK]] for s in range(0, len(ask), CHUNK)),
+               ITERATIONS, thr, put, bar)
+    for j, v in values.items():
+        lb[j] = max(lb[j], v)
+    bound_time = time.perf_counter() - t0 - solve_time
+    order = [int(j) for j in np.lexsort((ids, P, lb)) if int(j) not in solutions]
+    k = 0
+    while k < len(order) and lb[order[k]] <= threshold(best, tie_rtol):
+        thr, take = threshold(best, tie_rtol), []
+        while k < len(order) and len(take) < ROUND * group and lb[order[k]] <= thr:
+            take.append(order[k])
+            k += 1
+        solve(take)
+    cands = []
+    for j in sorted(solutions):
+        c = Candidate(j, b, int(P[j]), int(ids[j]), unpack(b, packed[j]))
+        c.solution, c.lower_bound = solutions[j], float(lb[j])
+        cands.append(c)
+    rest = order[k:]
+    return Pruned(cands, n, len(rest), float(lb[rest[0]]) if rest else None, bound_time)
