@@ -13,11 +13,11 @@ a PAG's Solution does not depend on the other PAGs of its group
 Passes, all over the search's executor in fixed chunks (the result does not
 depend on the executor or the number of workers):
 
-1. the cheap bound (no ascent: q_min + λ_a A²/p, one solve per PAG) of every
-   valid PAG, streamed: only ``(p, id, code, LB)`` are kept per PAG;
-2. one group of the lowest bounds solved: a first best ``f``;
-3. the ascent bound for the PAGs whose cheap bound is not above ``f``, each
-   stopping once it is;
+1. the valid PAGs, streamed: only ``(p, id, code)`` are kept per PAG (and
+   then its LB), never a Solution of an unsolved PAG;
+2. the bound of :data:`SAMPLE` PAGs spread
+   over the stream, and the :data:`FIRST` lowest of them solved: a first best ``f``;
+3. the bound of every other PAG, its ascent stopped once it is above ``f``;
 4. rounds of :data:`ROUND` groups in increasing (LB, p, id), each round taken
    while the next LB is within the threshold of the best so far.
 """
@@ -38,8 +38,10 @@ from .dispatch import dispatch
 CHUNK = 64
 """PAGs per bound task."""
 ROUND = 4
-FIRST = 4
-"""PAGs of the lowest cheap bounds solved first, for a first best."""
+SAMPLE = 128
+"""PAGs, evenly spread over the stream, whose cheap bounds choose the first ones solved."""
+FIRST = 16
+"""PAGs of the sample with the lowest cheap bounds, solved first for a first best."""
 """Groups per round of the solve pass (a fixed number: the solved set does not depend on the workers)."""
 
 
@@ -113,28 +115,17 @@ def pruned_search(problem, source, executor, group, bar, tie_rtol, solve_bar):
     b = problem.b
     t0 = time.perf_counter()
     P, ids, packed, values = [], [], [], {}
-
-    def put(idx, lbs):
-        values.update(zip(idx, np.asarray(lbs, dtype=float).tolist()))
-
-    def chunks():
-        chunk = []
-        for p, i, pag in source:
-            P.append(p), ids.append(i), packed.append(pack(pag))
-            chunk.append((len(packed) - 1, packed[-1]))
-            if len(chunk) == CHUNK:
-                yield chunk
-                chunk = []
-        if chunk:
-            yield chunk
-
-    bound_pass(executor, problem, b, chunks(), 0, None, put, bar)
+    for p, i, pag in source:                               # 1. the stream, packed
+        P.append(p), ids.append(i), packed.append(pack(pag))
+        bar.update(1)
     n = len(packed)
     if n == 0:
         return Pruned([], 0, 0, None, time.perf_counter() - t0)
-    lb = np.array([values[j] for j in range(n)])
-    P, ids = np.array(P), np.array(ids)
+    P, ids, lb = np.array(P), np.array(ids), np.full(n, -np.inf)
     solutions, best, solve_time = {}, None, 0.0
+
+    def put(idx, lbs):
+        lb[idx] = lbs
 
     def solve(indices):
         nonlocal best, solve_time
@@ -146,17 +137,18 @@ def pruned_search(problem, source, executor, group, bar, tie_rtol, solve_bar):
                 best = sol.objective
         solve_time += time.perf_counter() - t
 
-    solve(np.lexsort((ids, P, lb))[:FIRST])          # a first best
-    thr = threshold(best, tie_rtol)                   # the ascent where the cheap bound is not enough
-    ask = [j for j in range(n) if j not in solutions and lb[j] <= thr]
-    values.clear()
+    sample = np.unique(np.linspace(0, n - 1, min(n, SAMPLE)).astype(int))   # 2. a first best
+    put(*bound_task(problem, b, [(int(j), packed[j]) for j in sample], ITERATIONS, None))
+    solve(sorted(sample[np.lexsort((ids[sample], P[sample], lb[sample]))[:FIRST]]))
+    thr = threshold(best, tie_rtol)                        # 3. every other PAG's bound, up to thr
+    ask = [j for j in range(n) if j not in solutions]
+    bar.reset(total=len(ask))
+    bar.set_description(f"{problem.boundary.name or 'search'}: lower bounds")
     bound_pass(executor, problem, b, ([(j, packed[j]) for j in ask[s:s + CHUNK]] for s in range(0, len(ask), CHUNK)),
                ITERATIONS, thr, put, bar)
-    for j, v in values.items():
-        lb[j] = max(lb[j], v)
     bound_time = time.perf_counter() - t0 - solve_time
     order = [int(j) for j in np.lexsort((ids, P, lb)) if int(j) not in solutions]
-    k = 0
+    k = 0                                                  # 4. rounds in increasing LB
     while k < len(order) and lb[order[k]] <= threshold(best, tie_rtol):
         thr, take = threshold(best, tie_rtol), []
         while k < len(order) and len(take) < ROUND * group and lb[order[k]] <= thr:

@@ -36,7 +36,7 @@ from .structure import ControlStructure
 
 GUARD = 1e-9
 """Relative safety margin for rounding (proofs/lower_bounds.md §4)."""
-ITERATIONS = 12
+ITERATIONS = 20
 """Ascent steps on (μ, ν) per PAG (each one linear solve); see bench/pruning.py."""
 FIRST_STEP = 0.25
 """The first ascent step, as a fraction of the way to μ_q = D_q(x*), ν_q = P_q(x*)."""
@@ -140,7 +140,7 @@ def dual_values(kernel, batch, lam_a, lam_o, mu, nu):
     return value - margin, D, P
 
 
-def shor_bounds(problem, pags, iterations=ITERATIONS, above=None) -> np.ndarray:
+def shor_bounds(problem, pags, iterations=ITERATIONS, above=None, A=None) -> np.ndarray:
     """The bound of the module docstring for PAGs of one p, after ``iterations`` ascent steps
     (a PAG stops early once its bound exceeds ``above``); NaN where no positive definite point was found."""
     w = problem.settings.weights
@@ -150,7 +150,7 @@ def shor_bounds(problem, pags, iterations=ITERATIONS, above=None) -> np.ndarray:
     batch = Batch.of(pags, problem.segments, problem.space, interior)
     n, p, m2 = batch.n, batch.p, k.W.size
     lam_a, lam_o = w.area, w.orthogonality
-    mu = np.full((n, p, m2), problem.boundary.area / p)
+    mu = np.full((n, p, m2), (area(problem) if A is None else A) / p)
     nu = np.zeros((n, p, m2))
     best, D, P = dual_values(k, batch, lam_a, lam_o, mu, nu)
     best_mu, best_nu = mu, nu
@@ -186,7 +186,8 @@ def lower_bounds(problem, pags, iterations=ITERATIONS, above=None) -> np.ndarray
     (what the pruned search needs: it is then out)."""
     pags = list(pags)
     w = problem.settings.weights
-    free = {p: layout_free_bound(problem, p) for p in {pag.p for pag in pags}}
+    A = area(problem)
+    free = {p: layout_free_bound(problem, p, A) for p in {pag.p for pag in pags}}
     out = np.array([free[pag.p] for pag in pags], dtype=float)
     if not (w.length > 0 or w.uniformity > 0) or not pags:
         return out  # no quadratic part: no positive definite L_{μ,ν} but at μ constant
@@ -194,7 +195,7 @@ def lower_bounds(problem, pags, iterations=ITERATIONS, above=None) -> np.ndarray
     for j, pag in enumerate(pags):
         by_p.setdefault(pag.p, []).append(j)
     for idx in by_p.values():
-        lb = shor_bounds(problem, [pags[j] for j in idx], iterations, above)
+        lb = shor_bounds(problem, [pags[j] for j in idx], iterations, above, A)
         out[idx] = np.where(np.isfinite(lb), np.maximum(lb, out[idx]), out[idx])
     return out
 
@@ -204,6 +205,8 @@ def lower_bound(problem, pag) -> float:
     return float(lower_bounds(problem, [pag])[0])
 
 
-def layout_free_bound(problem, p) -> float:
-    """λ_a A² / p (with the guard): below (6) of every parameterization with p patches."""
-    return problem.settings.weights.area * area(problem) ** 2 / p * (1 - GUARD)
+def layout_free_bound(problem, p, A=None) -> float:
+    """λ_a A² / p (with the guard): below (6) of every parameterization with p patches (``A``: the
+    area, if known)."""
+    A = area(problem) if A is None else A
+    return problem.settings.weights.area * A ** 2 / p * (1 - GUARD)
