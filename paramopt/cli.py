@@ -155,7 +155,7 @@ def cmd_solve(args):
               f"{s.start_weights}; {s.scheme}", flush=True)
         print("\n".join(describe_space(problem)), flush=True)
     result = search(problem, p_max=args.p_max, corners=args.corners, workers=args.workers, screen=args.screen,
-                    progress=not args.quiet)
+                    prune=args.prune, progress=not args.quiet)
     shown = result.best or result.best_uncertified
     with output_folder(args.output, args.force, inputs) as tmp:
         write_result_json(tmp / "result.json", result, times=not args.no_times, given=args.geometry)
@@ -173,7 +173,9 @@ def cmd_solve(args):
         print(f"{result.valid_pags} valid PAGs, none certified regular; {what}; files in {args.output}",
               file=sys.stderr)
         return EXIT_NOT_CERTIFIED
-    print(f"best of {result.valid_pags} valid PAGs: {best.label}"
+    pruned = (f" ({result.solved} solved, the other {result.pruning.unsolved} pruned by their proven lower bounds)"
+              if result.pruning is not None else "")
+    print(f"best of {result.valid_pags} valid PAGs{pruned}: {best.label}"
           + (f" = authors' {best.authors_id}" if best.authors_id else "")
           + f", objective (6) {best.objective:.4g}, {best.solution.regularity}; files in {args.output}")
     return 0
@@ -218,11 +220,13 @@ def cmd_show(args):
     best = res["best"] or res["best_uncertified"]
     if args.json:
         keep = ("format", "schema_version", "tool", "input", "geometry", "boundary", "spline_space", "b", "p_max",
-                "valid_pags", "solved", "time_s", "best", "best_uncertified")
+                "valid_pags", "solved", "pruning", "time_s", "best", "best_uncertified")
         print(json.dumps({**{k: res[k] for k in keep}, "top": rows[:args.top]}, indent=1))
         return
     space = res["spline_space"]
-    print(f"geometry {res['geometry']}: b = {res['b']}, p <= {res['p_max']}, {res['valid_pags']} valid PAGs, "
+    pruned = (f" ({res['solved']} solved, {res['pruning']['unsolved']} pruned by proven lower bounds)"
+              if res.get("pruning") else "")
+    print(f"geometry {res['geometry']}: b = {res['b']}, p <= {res['p_max']}, {res['valid_pags']} valid PAGs{pruned}, "
           f"search time {res['time_s']} s; degree {space['degree']}, {space['control_points_per_side']} control "
           f"points per side ({space['chosen']}); written by {res['tool']['name']} {res['tool']['version']}")
     if best:
@@ -278,8 +282,13 @@ def build_parser():
     c.add_argument("--corners", choices=["geometry", "groups"], default="geometry",
                    help="non-convex corners from the geometry (default) or the authors' corner_groups")
     c.add_argument("--workers", type=positive, default=1, help="worker processes (default 1)")
-    c.add_argument("--screen", type=positive, default=None, metavar="K",
-                   help="heuristic, not exact: Gauss-Newton only on the K best linear starts")
+    how = c.add_mutually_exclusive_group()
+    how.add_argument("--prune", action="store_true",
+                     help="exact: solve the PAGs in increasing order of a proven lower bound on (6) and stop when "
+                          "none left can win (proofs/lower_bounds.md); the same best PAG and (6) as solving all")
+    how.add_argument("--screen", type=positive, default=None, metavar="K",
+                     help="a heuristic, NOT exact (may miss the optimum): Gauss-Newton only on the K PAGs with "
+                          "the best linear starts (5)")
     c.add_argument("--steps", type=bounded_int(0), default=None,
                    help="at most this many undamped Gauss-Newton steps (25: the authors' scheme); "
                         "default: the damped solver")

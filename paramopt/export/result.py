@@ -22,7 +22,10 @@ every written file against it).  The file states
   ``best_uncertified``: when nothing is certified, the layout with the
   smallest (6) among the others (the one whose files are written), marked
   ``"certified_regular": false``;
-* ``candidates``: every valid PAG, in (p, id) order.
+* ``candidates``: every valid PAG, in (p, id) order; after a pruned search
+  (``--prune``) only the solved ones, each with its proven ``lower_bound``,
+  and ``pruning`` says how many were left unsolved and the lower bound at
+  which the search stopped.
 
 With ``times=False`` every time is null, so reruns are byte-identical.
 """
@@ -41,7 +44,7 @@ from .. import examples
 from ..solver.settings import NAMES
 
 FORMAT = "paramopt-result"
-SCHEMA_VERSION = 2  # 1: the unversioned files before the schema
+SCHEMA_VERSION = 3  # 1: the unversioned files before the schema; 3: pruning, lower_bound
 SCALE_EXPONENTS = {"length": 2, "uniformity": 2, "orthogonality": 4, "skewness": 0, "area": 4}
 
 
@@ -98,6 +101,7 @@ def candidate_json(c, area, times=True) -> dict:
                        "min_scaled_jacobian": None if cert is None else cert.min_scaled_jacobian},
         "iterations": sol.iterations, "status": str(sol.status),
         "time_s": round(sol.time_s, 6) if times else None,
+        "lower_bound": c.lower_bound,
     }
 
 
@@ -133,6 +137,17 @@ def _space_json(problem):
     return out
 
 
+def _pruning_json(result, times):
+    pr = result.pruning
+    if pr is None:
+        return None
+    return {"exact": True, "unsolved": pr.unsolved, "stop_bound": pr.stop_bound,
+            "bound_time_s": round(pr.bound_time_s, 6) if times else None,
+            "bound": "proven lower bounds on (6) per layout, proofs/lower_bounds.md; the PAGs were solved in "
+                     "increasing bound order until the next bound exceeded the best certified-regular (6) "
+                     "by more than the tie tolerance, so every unsolved PAG has a larger (6)"}
+
+
 def result_json(result, times=True, given=None) -> dict:
     """The JSON object of a :class:`~paramopt.layout_search.search.SearchResult`;
     ``given``: the geometry as the user named it (for ``input``)."""
@@ -157,6 +172,7 @@ def result_json(result, times=True, given=None) -> dict:
         "b": B.b, "p_max": result.p_max,
         "nonconvex_corners": [k + 1 for k, nc in enumerate(result.pattern.flags) if nc],
         "valid_pags": result.valid_pags, "solved": result.solved, "screened": result.screened,
+        "pruning": _pruning_json(result, times),
         "time_s": round(result.time_s, 6) if times else None,
         "best": _chosen(result.best, A, times) if result.best else None,
         "best_uncertified": _chosen(fallback, A, times) if fallback else None,
