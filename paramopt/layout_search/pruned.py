@@ -103,11 +103,13 @@ def threshold(best, tie_rtol):
 
 class Pruned:
     """The outcome of :func:`pruned_search`: the solved candidates (in (p, id) order), the number
-    of valid PAGs, and how the search stopped."""
+    of valid PAGs, how the search stopped, and ``bounds`` (the LB of every valid PAG in (p, id)
+    order; an ascent stopped early once above the threshold)."""
 
-    def __init__(self, solved, valid, unsolved, stop_bound, bound_time_s):
+    def __init__(self, solved, valid, unsolved, stop_bound, bound_time_s, bounds=None):
         self.solved, self.valid, self.unsolved = solved, valid, unsolved
         self.stop_bound, self.bound_time_s = stop_bound, bound_time_s
+        self.bounds = np.zeros(0) if bounds is None else bounds
 
 
 def pruned_search(problem, source, executor, group, bar, tie_rtol, solve_bar):
@@ -161,4 +163,4 @@ def pruned_search(problem, source, executor, group, bar, tie_rtol, solve_bar):
         c.solution, c.lower_bound = solutions[j], float(lb[j])
         cands.append(c)
     rest = order[k:]
-    return Pruned(cands, n, len(rest), float(lb[rest[0]]) if rest else None, bound_time)
+    return Pruned(cands, n, len(rest), float(lb[rest[0]]) if rest else None, bound_time, lb)

@@ -1,0 +1,68 @@
+"""Exact pruning (search(prune=True), paramopt solve --prune): the same best PAG and (6), bit for bit, as
+the exhaustive search on paper examples; the stop rule (no unsolved PAG has a lower bound within the tie
+tolerance of the best, and each one's solved (6) is above it); the command line and its result.json."""
+import json
+
+import numpy as np
+import pytest
+
+from paramopt.cli import main
+from paramopt.layout_search.pruned import threshold
+from paramopt.layout_search.search import search
+from tests.helpers import run_main
+from tests.paramopt.export.test_result_file import L_SHAPE, validate
+
+
+def compare(name, **kw):
+    full = search(name, corners="groups", workers=1, authors=False, **kw)
+    pruned = search(name, corners="groups", workers=1, authors=False, prune=True, **kw)
+    assert pruned.valid_pags == full.valid_pags
+    assert pruned.best.label == full.best.label and pruned.best.objective == full.best.objective
+    assert pruned.solved == len(pruned.candidates) == full.valid_pags - pruned.pruning.unsolved
+    # the stop rule, checked against the exhaustive run: every unsolved PAG's bound is above the
+    # threshold, and its bound is below its own solved (6)
+    solved = {(c.p, c.id) for c in pruned.candidates}
+    thr = threshold(full.best.objective, 1e-9)
+    for c, lb in zip(full.candidates, pruned.pruning.bounds):
+        assert lb <= c.objective or not np.isfinite(c.objective)
+        if (c.p, c.id) not in solved:
+            assert lb > thr
+    for c in pruned.candidates:  # a solved PAG: the same bits as in the exhaustive search
+        assert c.objective == full.candidates[c.index].objective
+    return full, pruned
+
+
+def test_pruned_equals_exhaustive_hexagon():
+    full, pruned = compare("hexagon", steps=25)
+    assert pruned.solved < full.valid_pags
+
+
+@pytest.mark.slow
+@pytest.mark.parametrize("name", ["jet", "muffin", "puzzle_piece_1", "tunnel", "yacht"])
+def test_pruned_equals_exhaustive(name):
+    compare(name, steps=25)
+
+
+def test_cli_prune_writes_a_valid_result(tmp_path):
+    geo = tmp_path / "L.csv"
+    geo.write_text(L_SHAPE)
+    code, out, err = run_main(main, ["-q", "solve", str(geo), "--p-max", "4", "--prune", "--no-times",
+                                     "-o", str(tmp_path / "out")])
+    assert code == 0, err
+    res = json.loads((tmp_path / "out" / "result.json").read_text())
+    validate(res, "result")
+    assert res["pruning"]["exact"] is True and res["solved"] == len(res["candidates"])
+    assert res["solved"] + res["pruning"]["unsolved"] == res["valid_pags"]
+    assert all(c["lower_bound"] <= c["objective"] for c in res["candidates"])
+    stop = res["pruning"]["stop_bound"]
+    best = res["best"]["objective"]
+    assert stop is None or stop > best
+    code, out2, err = run_main(main, ["-q", "solve", str(geo), "--p-max", "4", "--no-times", "-o", str(tmp_path / "full")])
+    full = json.loads((tmp_path / "full" / "result.json").read_text())
+    assert full["best"]["label"] == res["best"]["label"] and full["best"]["objective"] == best
+    assert full["pruning"] is None and all(c["lower_bound"] is None for c in full["candidates"])
+
+
+def test_prune_and_screen_exclude_each_other(tmp_path):
+    code, out, err = run_main(main, ["solve", "hexagon", "--prune", "--screen", "3", "-o", str(tmp_path / "o")])
+    assert code == 2 and "not allowed" in err and not (tmp_path / "o").exists()
