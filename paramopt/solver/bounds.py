@@ -24,9 +24,6 @@ domain's area, Σ_patches ∫ det = A by Green), towards μ_q = D_q(x*),
 """
 from __future__ import annotations
 
-from dataclasses import dataclass
-from functools import lru_cache
-
 import numpy as np
 from scipy.linalg import lapack
 
@@ -40,7 +37,6 @@ ITERATIONS = 20
 """Ascent steps on (μ, ν) per PAG (each one linear solve); see bench/pruning.py."""
 FIRST_STEP = 0.25
 """The first ascent step, as a fraction of the way to μ_q = D_q(x*), ν_q = P_q(x*)."""
-"""Ascent steps on (μ, ν) per PAG (each one linear solve); see bench/pruning.py."""
 
 
 class Batch:
