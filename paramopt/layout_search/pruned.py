@@ -15,8 +15,9 @@ depend on the executor or the number of workers):
 
 1. the valid PAGs, streamed: only ``(p, id, code)`` are kept per PAG (and
    then its LB), never a Solution of an unsolved PAG;
-2. the bound of :data:`SAMPLE` PAGs spread
-   over the stream, and the :data:`FIRST` lowest of them solved: a first best ``f``;
+2. the bound of a sample of the stream (evenly spread, n/8 PAGs, at least
+   :data:`FIRST`, at most :data:`SAMPLE`), and the :data:`FIRST` lowest of them
+   solved: a first best ``f``;
 3. the bound of every other PAG, its ascent stopped once it is above ``f``;
 4. rounds of :data:`ROUND` groups in increasing (LB, p, id), each round taken
    while the next LB is within the threshold of the best so far.
@@ -139,8 +140,11 @@ def pruned_search(problem, source, executor, group, bar, tie_rtol, solve_bar):
                 best = sol.objective
         solve_time += time.perf_counter() - t
 
-    sample = np.unique(np.linspace(0, n - 1, min(n, SAMPLE)).astype(int))   # 2. a first best
-    put(*bound_task(problem, b, [(int(j), packed[j]) for j in sample], ITERATIONS, None))
+    size = min(n, SAMPLE, max(FIRST, n // 8))             # 2. a first best
+    sample = np.unique(np.linspace(0, n - 1, size).astype(int))
+    if sample.size > FIRST:
+        bound_pass(executor, problem, b, ([(int(j), packed[j]) for j in sample[s:s + CHUNK // 2]]
+                                          for s in range(0, sample.size, CHUNK // 2)), ITERATIONS, None, put, bar)
     solve(sorted(sample[np.lexsort((ids[sample], P[sample], lb[sample]))[:FIRST]]))
     thr = threshold(best, tie_rtol)                        # 3. every other PAG's bound, up to thr
     ask = [j for j in range(n) if j not in solutions]
