@@ -15,8 +15,8 @@ depend on the executor or the number of workers):
 
 1. the valid PAGs, streamed: only ``(p, id, code)`` are kept per PAG (and
    then its LB), never a Solution of an unsolved PAG;
-2. the bound of a sample of the stream (evenly spread, n/8 PAGs, at least
-   :data:`FIRST`, at most :data:`SAMPLE`), and the :data:`FIRST` lowest of them
+2. the bound of a sample of the stream (evenly spread, n/8 PAGs, at most
+   :data:`SAMPLE`), and its n/8 lowest (at least 1, at most :data:`FIRST`)
    solved: a first best ``f``;
 3. the bound of every other PAG, its ascent stopped once it is above ``f``;
 4. rounds of :data:`ROUND` groups in increasing (LB, p, id), each round taken
@@ -42,7 +42,7 @@ ROUND = 4
 SAMPLE = 128
 """PAGs, evenly spread over the stream, whose cheap bounds choose the first ones solved."""
 FIRST = 16
-"""PAGs of the sample with the lowest cheap bounds, solved first for a first best."""
+"""At most this many PAGs of the sample (those of the lowest bounds) are solved first, for a first best."""
 """Groups per round of the solve pass (a fixed number: the solved set does not depend on the workers)."""
 
 
@@ -140,12 +140,11 @@ def pruned_search(problem, source, executor, group, bar, tie_rtol, solve_bar):
                 best = sol.objective
         solve_time += time.perf_counter() - t
 
-    size = min(n, SAMPLE, max(FIRST, n // 8))             # 2. a first best
-    sample = np.unique(np.linspace(0, n - 1, size).astype(int))
-    if sample.size > FIRST:
-        bound_pass(executor, problem, b, ([(int(j), packed[j]) for j in sample[s:s + CHUNK // 2]]
-                                          for s in range(0, sample.size, CHUNK // 2)), ITERATIONS, None, put, bar)
-    solve(sorted(sample[np.lexsort((ids[sample], P[sample], lb[sample]))[:FIRST]]))
+    first = max(1, min(FIRST, n // 8))                     # 2. a first best
+    sample = np.unique(np.linspace(0, n - 1, min(n, SAMPLE, max(first, n // 8))).astype(int))
+    bound_pass(executor, problem, b, ([(int(j), packed[j]) for j in sample[s:s + CHUNK // 2]]
+                                      for s in range(0, sample.size, CHUNK // 2)), ITERATIONS, None, put, bar)
+    solve(sorted(sample[np.lexsort((ids[sample], P[sample], lb[sample]))[:first]]))
     thr = threshold(best, tie_rtol)                        # 3. every other PAG's bound, up to thr
     ask = [j for j in range(n) if j not in solutions]
     bar.reset(total=len(ask))
