@@ -43,7 +43,8 @@ from .pruned import pruned_search
 class SearchResult:
     """``best``: the chosen :class:`Candidate` (None if none is certified
     regular); ``candidates``: every valid PAG in (p, id) order, each with its
-    Solution; ``problem``: the boundary and settings searched."""
+    Solution (a pruned search: the solved ones only, and ``pruning`` says how
+    many were left and at which bound); ``problem``: the boundary and settings searched."""
 
     best: Candidate | None
     candidates: list
