@@ -66,3 +66,12 @@ def test_cli_prune_writes_a_valid_result(tmp_path):
 def test_prune_and_screen_exclude_each_other(tmp_path):
     code, out, err = run_main(main, ["solve", "hexagon", "--prune", "--screen", "3", "-o", str(tmp_path / "o")])
     assert code == 2 and "not allowed" in err and not (tmp_path / "o").exists()
+
+
+@pytest.mark.slow
+def test_pruned_result_does_not_depend_on_the_workers():
+    from paramopt.export.result import result_json
+
+    one = search("jet", corners="groups", workers=1, prune=True, steps=25)
+    two = search("jet", corners="groups", workers=2, prune=True, steps=25)
+    assert json.dumps(result_json(one, times=False)) == json.dumps(result_json(two, times=False))
