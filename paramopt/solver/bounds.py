@@ -102,11 +102,15 @@ def dual_values(kernel, batch, lam_a, lam_o, mu, nu):
     Q[0, 1, 0] = Q[1, 0, 0] = Q[0, 1, 2] = Q[1, 0, 2] = (lam_o * W) * nu.reshape(n * p, m2)
     Q[0, 1, 1] = (lam_a * W) * mu.reshape(n * p, m2)
     Q[1, 0, 1] = -Q[0, 1, 1]
-    blocks = kernel.H_lin + kernel.blocks(Q)               # (n p, 2N², 2N²)
+    blocks = kernel.blocks(Q)                              # (n p, 2N², 2N²)
+    blocks += kernel.H_lin
     ok = np.ones(n, dtype=bool)
-    Bbb = blocks[:, Bd[:, None], Bd]
+    L = blocks.shape[1]
+    flat = blocks.reshape(len(blocks), L * L)
+    pick = lambda r, c: np.take(flat, (r[:, None] * L + c).ravel(), axis=1).reshape(len(blocks), r.size, c.size)  # noqa: E731
+    Bbb = pick(Bd, Bd)
     if I.size:
-        Bii, Bib = blocks[:, I[:, None], I], blocks[:, I[:, None], Bd]
+        Bii, Bib = pick(I, I), pick(I, Bd)
         ok &= cholesky_ok(Bii).reshape(n, p).all(axis=1)
         X = np.zeros_like(Bib)
         good = np.repeat(ok, p)
