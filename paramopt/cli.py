@@ -157,9 +157,10 @@ def cmd_solve(args):
     from .solver.problem import Problem
 
     given = parse_weights(args.weights) if args.weights else {}
-    if args.screen is not None and (args.anytime is not None or args.local_search is not None):
-        raise UsageError("--screen belongs to the full search; the local search (--anytime, --local-search) "
-                         "solves every layout it visits")
+    if (args.screen is not None or args.prune) and (args.anytime is not None or args.local_search is not None):
+        raise UsageError(f"{'--screen' if args.screen is not None else '--prune'} belongs to the full search; the "
+                         "local search (--anytime, --local-search) solves the layouts it visits and skips those "
+                         "its proven bound rules out")
     inputs = _geometry_inputs(args.geometry)
     check_folder(args.output, args.force, inputs)  # before any work
     problem = problem_of(args, steps=args.steps)
@@ -175,7 +176,7 @@ def cmd_solve(args):
         result = anytime(args, problem)
     else:
         result = search(problem, p_max=args.p_max, corners=args.corners, workers=args.workers, screen=args.screen,
-                        progress=not args.quiet)
+                        prune=args.prune, progress=not args.quiet)
     shown = result.best or result.best_uncertified
     with output_folder(args.output, args.force, inputs) as tmp:
         write_result_json(tmp / "result.json", result, times=not args.no_times, given=args.geometry)
@@ -197,7 +198,9 @@ def cmd_solve(args):
     if hasattr(result, "search_json"):
         print(f"{result}; files in {args.output}")
         return 0
-    print(f"best of {result.valid_pags} valid PAGs: {best.label}"
+    pruned = (f" ({result.solved} solved, the other {result.pruning.unsolved} pruned by their proven lower bounds)"
+              if result.pruning is not None else "")
+    print(f"best of {result.valid_pags} valid PAGs{pruned}: {best.label}"
           + (f" = authors' {best.authors_id}" if best.authors_id else "")
           + f", objective (6) {best.objective:.4g}, {best.solution.regularity}; files in {args.output}")
     return 0
@@ -250,11 +253,13 @@ def cmd_show(args):
     best = res["best"] or res["best_uncertified"]
     if args.json:
         keep = ("format", "schema_version", "tool", "input", "geometry", "boundary", "spline_space", "b", "p_max",
-                "valid_pags", "solved", "time_s", "best", "best_uncertified")
+                "valid_pags", "solved", "pruning", "time_s", "best", "best_uncertified")
         print(json.dumps({**{k: res[k] for k in keep}, "top": rows[:args.top]}, indent=1))
         return
     space = res["spline_space"]
-    print(f"geometry {res['geometry']}: b = {res['b']}, p <= {res['p_max']}, {res['valid_pags']} valid PAGs, "
+    pruned = (f" ({res['solved']} solved, {res['pruning']['unsolved']} pruned by proven lower bounds)"
+              if res.get("pruning") else "")
+    print(f"geometry {res['geometry']}: b = {res['b']}, p <= {res['p_max']}, {res['valid_pags']} valid PAGs{pruned}, "
           f"search time {res['time_s']} s; degree {space['degree']}, {space['control_points_per_side']} control "
           f"points per side ({space['chosen']}); written by {res['tool']['name']} {res['tool']['version']}")
     if best:
@@ -310,8 +315,13 @@ def build_parser():
     c.add_argument("--corners", choices=["geometry", "groups"], default="geometry",
                    help="non-convex corners from the geometry (default) or the authors' corner_groups")
     c.add_argument("--workers", type=positive, default=1, help="worker processes (default 1)")
-    c.add_argument("--screen", type=positive, default=None, metavar="K",
-                   help="heuristic, not exact: Gauss-Newton only on the K best linear starts")
+    how = c.add_mutually_exclusive_group()
+    how.add_argument("--prune", action="store_true",
+                     help="exact: solve the PAGs in increasing order of a proven lower bound on (6) and stop when "
+                          "none left can win (proofs/lower_bounds.md); the same best PAG and (6) as solving all")
+    how.add_argument("--screen", type=positive, default=None, metavar="K",
+                     help="a heuristic, NOT exact (may miss the optimum): Gauss-Newton only on the K PAGs with "
+                          "the best linear starts (5)")
     c.add_argument("--anytime", type=positive_seconds, default=None, metavar="SECONDS",
                    help="large domains: an anytime local search over layouts (moves that keep the PAG valid) for "
                         "at most SECONDS, reporting the best so far and the proven lower bound (gap)")

@@ -1,0 +1,212 @@
+"""Proven lower bounds on (6) per layout, before any solve (beyond the paper; ``proofs/lower_bounds.md``).
+
+The engine's (6) of a PAG is a function F(x) of the free control points x
+(§3.1: the boundary points fixed by (3), interfaces shared by (4)), summed over
+the Gauss points q of every patch with weights W_q (Σ_q W_q = 1 per patch):
+
+    F(x) = q(x) + Σ_q W_q (λ_a D_q(x)² + λ_o P_q(x)² + λ_s S_q(x)²),
+
+q the quadratic part λ_l Q_l + λ_u Q_u, D_q = det(g_u, g_v) and P_q = g_u . g_v
+at q (quadratic forms in x).  For any numbers μ_q, ν_q, since (D - μ)² >= 0,
+D² >= 2 μ D - μ², and S_q² >= 0:
+
+    F(x) >= q(x) + Σ_q W_q (λ_a (2 μ_q D_q(x) - μ_q²) + λ_o (2 ν_q P_q(x) - ν_q²)) =: L_{μ,ν}(x),
+
+a quadratic in x.  If its Hessian is positive definite (Cholesky succeeds), its
+minimum, one linear solve, is a lower bound of F over every x: of every
+parameterization with that layout and boundary, the Gauss–Newton result
+included.  The bound is raised by ascent on (μ, ν) (the dual of the Shor
+relaxation): from μ_q = A/p, ν_q = 0, where it is q_min + λ_a A²/p (A the
+domain's area, Σ_patches ∫ det = A by Green), towards μ_q = D_q(x*),
+ν_q = P_q(x*) at the minimiser x*, keeping the best value found.
+
+:func:`layout_free_bound` is λ_a A²/p: every PAG with p patches is above it.
+"""
+from __future__ import annotations
+
+import numpy as np
+from scipy.linalg import lapack
+
+from .assembly import Assembly
+from .kernel import coordinate_major, patch_kernel
+from .structure import ControlStructure
+
+GUARD = 1e-9
+"""Relative safety margin for rounding (proofs/lower_bounds.md §4)."""
+ITERATIONS = 20
+"""Ascent steps on (μ, ν) per PAG (each one linear solve); see bench/pruning.py."""
+FIRST_STEP = 0.25
+"""The first ascent step, as a fraction of the way to μ_q = D_q(x*), ν_q = P_q(x*)."""
+
+
+class Batch:
+    """PAGs with the same p as one stacked problem, condensed on the side points (the interior
+    points of a patch enter only its own block): the engine's
+    :class:`~paramopt.solver.assembly.Assembly` scatter of each PAG, offset per PAG."""
+
+    def __init__(self, asms, interior):
+        self.asms = asms
+        a0 = asms[0]
+        self.n, self.p, self.m = len(asms), a0.p, a0.sv.size
+        self.interior = interior
+        self.side = np.setdiff1d(np.arange(a0.var.shape[1]), interior)
+        ns = self.side.size
+        self.ssel = np.concatenate([a.ssel + j * a.p * ns * ns for j, a in enumerate(asms)])
+        self.sidx = np.concatenate([a.sidx + j * self.m ** 2 for j, a in enumerate(asms)])
+        self.tsel = np.concatenate([a.tsel + j * a.p * ns for j, a in enumerate(asms)])
+        self.tidx = np.concatenate([a.tidx + j * self.m for j, a in enumerate(asms)])
+        c = np.stack([coordinate_major(a.c.reshape(a.p, -1)) for a in asms])      # (n, p, 2N²)
+        self.cb = np.ascontiguousarray(c[..., self.side])                         # fixed side values
+
+    @classmethod
+    def of(cls, pags, segments, space, interior) -> "Batch":
+        return cls([Assembly(ControlStructure(pag, segments, space), interior) for pag in pags], interior)
+
+    def subset(self, idx) -> "Batch":
+        """The batch of the PAGs ``idx`` of this one."""
+        return Batch([self.asms[j] for j in idx], self.interior)
+
+    def matrices(self, blocks):
+        """Assembled ``(n, m, m)`` on the free side coordinates from side blocks ``(n, p, ns, ns)``."""
+        return np.bincount(self.sidx, blocks.ravel()[self.ssel], self.n * self.m ** 2).reshape(
+            self.n, self.m, self.m)
+
+    def vectors(self, local):
+        """Assembled ``(n, m)`` from side vectors ``(n, p, ns)``."""
+        return np.bincount(self.tidx, local.ravel()[self.tsel], self.n * self.m).reshape(self.n, self.m)
+
+    def sides(self, x):
+        """Side vectors ``(n, p, ns)`` of the free side coordinates ``x`` ``(n, m)``."""
+        z = self.cb.copy()
+        z.reshape(-1)[self.tsel] = x.reshape(-1)[self.tidx]
+        return z
+
+
+def cholesky_ok(H):
+    """Which of the stacked symmetric matrices are positive definite: all if one stacked Cholesky
+    succeeds, else one LAPACK Cholesky (``dpotrf``) each."""
+    try:
+        np.linalg.cholesky(H)
+        return np.ones(len(H), dtype=bool)
+    except np.linalg.LinAlgError:
+        return np.array([lapack.dpotrf(h, lower=True, clean=False)[1] == 0 for h in H])
+
+
+def dual_values(kernel, batch, lam_a, lam_o, mu, nu):
+    """min_x L_{μ,ν}(x) (module docstring) for the stacked PAGs, NaN where L_{μ,ν} is not positive
+    definite, and D_q, P_q ``(n, p, m²)`` at the minimisers."""
+    n, p, m2 = mu.shape
+    N2, I, Bd = kernel.N2, batch.interior, batch.side
+    W = kernel.W
+    Q = np.zeros((2, 2, 3, n * p, m2))                     # per Gauss point: xx, xy, yy over (u, v)
+    Q[0, 1, 0] = Q[1, 0, 0] = Q[0, 1, 2] = Q[1, 0, 2] = (lam_o * W) * nu.reshape(n * p, m2)
+    Q[0, 1, 1] = (lam_a * W) * mu.reshape(n * p, m2)
+    Q[1, 0, 1] = -Q[0, 1, 1]
+    blocks = kernel.blocks(Q)                              # (n p, 2N², 2N²)
+    blocks += kernel.H_lin
+    ok = np.ones(n, dtype=bool)
+    L = blocks.shape[1]
+    flat = blocks.reshape(len(blocks), L * L)
+    pick = lambda r, c: np.take(flat, (r[:, None] * L + c).ravel(), axis=1).reshape(len(blocks), r.size, c.size)  # noqa: E731
+    Bbb = pick(Bd, Bd)
+    if I.size:
+        Bii, Bib = pick(I, I), pick(I, Bd)
+        ok &= cholesky_ok(Bii).reshape(n, p).all(axis=1)
+        X = np.zeros_like(Bib)
+        good = np.repeat(ok, p)
+        X[good] = np.linalg.solve(Bii[good], Bib[good])
+        Bbb = Bbb - Bib.transpose(0, 2, 1) @ X
+    Sb = Bbb.reshape(n, p, Bd.size, Bd.size)
+    H = batch.matrices(Sb)
+    Sc = np.einsum("npij,npj->npi", Sb, batch.cb)
+    h = batch.vectors(Sc)
+    const = np.einsum("npi,npi->n", batch.cb, Sc) - ((lam_a * mu ** 2 + lam_o * nu ** 2) * W).sum(axis=(1, 2))
+    ok &= cholesky_ok(H)
+    value = np.full(n, np.nan)
+    x = np.zeros((n, batch.m))
+    if ok.any():
+        x[ok] = -np.linalg.solve(H[ok], h[ok][..., None])[..., 0]
+        value[ok] = const[ok] + np.einsum("ni,ni->n", h[ok], x[ok])
+    zb = batch.sides(x)
+    z = np.zeros((n * p, 2 * N2))
+    z[:, Bd] = zb.reshape(n * p, -1)
+    if I.size:
+        z[:, I] = -(X @ z[:, Bd, None])[..., 0]
+    zx, zy = z[:, :N2], z[:, N2:]
+    Ku, Kv = np.split(kernel.K, 5)[:2]
+    ux, vx, uy, vy = zx @ Ku.T, zx @ Kv.T, zy @ Ku.T, zy @ Kv.T
+    D, P = (ux * vy - uy * vx).reshape(n, p, m2), (ux * vx + uy * vy).reshape(n, p, m2)
+    margin = GUARD * np.maximum(np.abs(value), np.abs(const))
+    return value - margin, D, P
+
+
+def shor_bounds(problem, pags, iterations=ITERATIONS, above=None, A=None) -> np.ndarray:
+    """The bound of the module docstring for PAGs of one p, after ``iterations`` ascent steps
+    (a PAG stops early once its bound exceeds ``above``); NaN where no positive definite point was found."""
+    w = problem.settings.weights
+    k = patch_kernel(problem.space, w, w)
+    ij = [i * k.N + j for i in range(1, k.N - 1) for j in range(1, k.N - 1)]
+    interior = np.array(ij + [k.N2 + t for t in ij], dtype=int)
+    batch = Batch.of(pags, problem.segments, problem.space, interior)
+    n, p, m2 = batch.n, batch.p, k.W.size
+    lam_a, lam_o = w.area, w.orthogonality
+    mu = np.full((n, p, m2), (area(problem) if A is None else A) / p)
+    nu = np.zeros((n, p, m2))
+    best, D, P = dual_values(k, batch, lam_a, lam_o, mu, nu)
+    best_mu, best_nu = mu, nu
+    dmu, dnu = (D - mu) * (lam_a > 0), (P - nu) * (lam_o > 0)
+    t = np.full(n, FIRST_STEP)
+    live = np.arange(n)                      # the PAGs still ascending; batch holds them
+    for _ in range(iterations):
+        keep = np.isfinite(best[live]) & ~(best[live] > (np.inf if above is None else above))
+        if not keep.all():
+            live, batch = live[keep], batch.subset(np.flatnonzero(keep)) if keep.any() else None
+        if batch is None:
+            break
+        tl = t[live, None, None]
+        mu, nu = best_mu[live] + tl * dmu[live], best_nu[live] + tl * dnu[live]
+        value, D, P = dual_values(k, batch, lam_a, lam_o, mu, nu)
+        up = np.isfinite(value) & ~(value <= best[live])
+        j = live[up]
+        best[j], best_mu[j], best_nu[j] = value[up], mu[up], nu[up]
+        dmu[j], dnu[j] = (D[up] - mu[up]) * (lam_a > 0), (P[up] - nu[up]) * (lam_o > 0)
+        t[live] = np.where(up, np.minimum(1.0, 1.5 * t[live]), 0.5 * t[live])
+    return best
+
+
+def area(problem) -> float:
+    """The domain's area A = Σ over the patches of ∫ det, for every map with the boundary (Green)."""
+    return float(problem.boundary.area)
+
+
+def lower_bounds(problem, pags, iterations=ITERATIONS, above=None) -> np.ndarray:
+    """LB(PAG) for every PAG of ``pags`` (any p, any order), batched by p: the best of the ascent
+    (module docstring), never below :func:`layout_free_bound`.  ``iterations``: ascent steps
+    (0: q_min + λ_a A²/p, one solve); ``above``: a PAG stops ascending once its bound exceeds it
+    (what the pruned search needs: it is then out)."""
+    pags = list(pags)
+    w = problem.settings.weights
+    A = area(problem)
+    free = {p: layout_free_bound(problem, p, A) for p in {pag.p for pag in pags}}
+    out = np.array([free[pag.p] for pag in pags], dtype=float)
+    if not (w.length > 0 or w.uniformity > 0) or not pags:
+        return out  # no quadratic part: no positive definite L_{μ,ν} but at μ constant
+    by_p = {}
+    for j, pag in enumerate(pags):
+        by_p.setdefault(pag.p, []).append(j)
+    for idx in by_p.values():
+        lb = shor_bounds(problem, [pags[j] for j in idx], iterations, above, A)
+        out[idx] = np.where(np.isfinite(lb), np.maximum(lb, out[idx]), out[idx])
+    return out
+
+
+def lower_bound(problem, pag) -> float:
+    """LB(PAG) of one PAG (:func:`lower_bounds`)."""
+    return float(lower_bounds(problem, [pag])[0])
+
+
+def layout_free_bound(problem, p, A=None) -> float:
+    """λ_a A² / p (with the guard): below (6) of every parameterization with p patches (``A``: the
+    area, if known)."""
+    A = area(problem) if A is None else A
+    return problem.settings.weights.area * A ** 2 / p * (1 - GUARD)
