@@ -138,7 +138,7 @@ def _space_json(problem):
 
 
 def _pruning_json(result, times):
-    pr = result.pruning
+    pr = getattr(result, "pruning", None)  # a local search (layout_search.local) prunes no full list
     if pr is None:
         return None
     return {"exact": True, "unsolved": pr.unsolved, "stop_bound": pr.stop_bound,

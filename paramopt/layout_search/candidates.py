@@ -11,7 +11,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
-from pagenum.generators.g import iter_codes
+from pagenum.generators.g import iter_ranked_codes
 from pagenum.io.catalog import iter_records, pag_from_record, read_header
 from pagenum.model.pag import PAG
 from pagenum.shared import authors_catalog_path
@@ -50,12 +50,12 @@ def check_generate(p_max):
 
 
 def generated(b, p_max, pattern):
-    """Valid ``(p, id, pag)`` from generator G, in (p, our id) order; condition
-    (2) is read off each code before its PAG is built."""
-    for p in range(1, p_max + 1):
-        for i, code in enumerate(iter_codes(b, p), 1):
-            if pattern.admits_code(code):
-                yield p, i, PAG.from_code(b, code)
+    """Valid ``(p, id, pag)`` from generator G under the corner pattern, in (p,
+    our id) order: G never builds a PAG that violates condition (2) and keeps
+    each valid code's full-cell id (``proofs/valid_generation.md``)."""
+    for p in range(max(1, b // 2 - 1), p_max + 1):
+        for rank, code in iter_ranked_codes(b, p, pattern):
+            yield p, rank + 1, PAG.from_code(b, code)
 
 
 def count_valid(b, p_max, pattern) -> int:

@@ -40,6 +40,7 @@ from dataclasses import dataclass, field
 from tqdm import tqdm
 
 from pagenum.generators.g import iter_codes
+from pagenum.theory.counting import count_cell
 from pagenum.model.moves import neighbours
 from pagenum.model.pag import PAG
 from pagenum.theory.fewest import fewest_patches
@@ -146,16 +147,14 @@ class LocalSearchResult:
 
 def start_pags(b, pattern, p_min, p_max, start_cells, start_limit):
     """Every valid PAG of the cells p_min, p_min + 1, ... (at most ``start_cells``; a
-    cell after the first only while it holds <= ``start_limit`` PAGs), in (p, code) order."""
+    cell after the first only while it holds <= ``start_limit`` PAGs, counted without
+    listing), in (p, code) order, from generator G under the corner pattern (it
+    builds only the valid ones)."""
     out = []
     for p in range(p_min, min(p_max, p_min + start_cells - 1) + 1):
-        valid = []
-        for n, code in enumerate(iter_codes(b, p), 1):
-            if p > p_min and n > start_limit:
-                return out
-            if pattern.admits_code(code):
-                valid.append(PAG.from_code(b, code))
-        out += valid
+        if p > p_min and count_cell(b, p) > start_limit:
+            break
+        out += [PAG.from_code(b, code) for code in iter_codes(b, p, pattern=pattern)]
     return out
 
 
