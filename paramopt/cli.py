@@ -11,6 +11,7 @@ modules are imported inside the commands, so ``--help`` is fast.
 """
 from __future__ import annotations
 
+import contextlib
 import json
 import os
 import sys
@@ -133,7 +134,18 @@ def describe_space(problem, given=None):
 
 
 def cmd_solve(args):
-    from pagenum.io.outputs import check_folder, output_folder
+    from pagenum.io.outputs import check_folder
+
+    given = parse_weights(args.weights) if args.weights else {}
+    inputs = _geometry_inputs(args.geometry)
+    check_folder(args.output, args.force, inputs)  # before any work
+    with scale_out(args) as options:
+        return solved(args, given, inputs, options)
+
+
+def solved(args, given, inputs, options):
+    """``paramopt solve`` once the output folder and the scheduler are checked."""
+    from pagenum.io.outputs import output_folder
 
     from .export.gismo import write_multipatch_xml
     from .export.plot import save_layout_png
@@ -142,9 +154,6 @@ def cmd_solve(args):
     from .layout_search.search import search
     from .solver.problem import Problem
 
-    given = parse_weights(args.weights) if args.weights else {}
-    inputs = _geometry_inputs(args.geometry)
-    check_folder(args.output, args.force, inputs)  # before any work
     problem = problem_of(args, steps=args.steps)
     if given:
         problem = Problem.of(problem, problem.settings.but(
@@ -155,7 +164,7 @@ def cmd_solve(args):
               f"{s.start_weights}; {s.scheme}", flush=True)
         print("\n".join(describe_space(problem)), flush=True)
     result = search(problem, p_max=args.p_max, corners=args.corners, workers=args.workers, screen=args.screen,
-                    progress=not args.quiet)
+                    progress=not args.quiet, **options)
     shown = result.best or result.best_uncertified
     with output_folder(args.output, args.force, inputs) as tmp:
         write_result_json(tmp / "result.json", result, times=not args.no_times, given=args.geometry)
@@ -177,6 +186,24 @@ def cmd_solve(args):
           + (f" = authors' {best.authors_id}" if best.authors_id else "")
           + f", objective (6) {best.objective:.4g}, {best.solution.regularity}; files in {args.output}")
     return 0
+
+
+@contextlib.contextmanager
+def scale_out(args):
+    """--shards / --scheduler (issue 11): the search split by generator prefixes,
+    locally or on a dask cluster; the scheduler is reached before any work."""
+    if args.screen is not None and (args.shards or args.scheduler):
+        raise UsageError("--screen ranks all candidates at once: it does not combine with --shards or --scheduler")
+    if not args.scheduler:
+        yield {"shards": True} if args.shards else {}
+        return
+    from .layout_search.cluster import connect
+
+    client = connect(args.scheduler)
+    try:
+        yield {"scheduler": client}
+    finally:
+        client.close()
 
 
 def cmd_check(args):
@@ -278,6 +305,12 @@ def build_parser():
     c.add_argument("--corners", choices=["geometry", "groups"], default="geometry",
                    help="non-convex corners from the geometry (default) or the authors' corner_groups")
     c.add_argument("--workers", type=positive, default=1, help="worker processes (default 1)")
+    c.add_argument("--shards", action="store_true",
+                   help="split the work by generator prefixes: no process holds the whole catalog, candidates keep "
+                        "compact rows (the same result.json for any number of workers and with --scheduler)")
+    c.add_argument("--scheduler", default=None, metavar="ADDRESS",
+                   help="run the shards on a dask.distributed cluster, e.g. tcp://host:8786 (implies --shards; "
+                        "the workers need the same pagtoolkit installed)")
     c.add_argument("--screen", type=positive, default=None, metavar="K",
                    help="heuristic, not exact: Gauss-Newton only on the K best linear starts")
     c.add_argument("--steps", type=bounded_int(0), default=None,

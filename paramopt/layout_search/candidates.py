@@ -80,6 +80,16 @@ def from_catalogs(paths, b, p_max, pattern):
     return [(p, i, g) for (p, i), g in sorted(seen.items()) if g is not None]
 
 
+def best_of(cands, tie_rtol=1e-9):
+    """The search's choice (§3): the certified-regular candidate with the
+    smallest (6), ties within ``tie_rtol`` broken by ``(p, id)``; None if none is regular."""
+    regular = [c for c in cands if c.regular]
+    if not regular:
+        return None
+    low = min(c.objective for c in regular)
+    return min((c for c in regular if c.objective <= low + tie_rtol * abs(low)), key=lambda c: (c.p, c.id))
+
+
 def no_valid_pag(b, p_max, pattern):
     """The error for a search without candidates, with the least p that has one."""
     from pagenum.theory.fewest import fewest_patches

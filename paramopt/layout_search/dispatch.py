@@ -27,11 +27,17 @@ def worker_init():
     blas_threads(1)
 
 
-def run_group(problem, items, screen_only=False, worker=True):
-    """One task: ``[(index, pag), ...]`` -> ``[(index, Solution), ...]``."""
-    if worker and not _PINNED.get(os.getpid()):  # also for dask workers: once per process
+def pin_blas_once():
+    """BLAS on one thread in this worker process (also a dask worker's): once per process."""
+    if not _PINNED.get(os.getpid()):
         _PINNED[os.getpid()] = True
         blas_threads(1)
+
+
+def run_group(problem, items, screen_only=False, worker=True):
+    """One task: ``[(index, pag), ...]`` -> ``[(index, Solution), ...]``."""
+    if worker:
+        pin_blas_once()
     solutions = solve_group(problem, [pag for _, pag in items], screen_only)
     return [(i, s) for (i, _), s in zip(items, solutions)]
 

@@ -28,8 +28,8 @@ from ..geometry.corners import corner_flags
 from ..solver.blas import blas_threads
 from ..solver.problem import Problem
 from ..solver.settings import Status
-from .candidates import (Candidate, attach_authors_ids, check_generate, count_valid, from_catalogs, generated,
-                         no_valid_pag)
+from .candidates import (Candidate, attach_authors_ids, best_of, check_generate, count_valid, from_catalogs,
+                         generated, no_valid_pag)
 from .dispatch import dispatch, worker_init
 
 
@@ -89,8 +89,8 @@ def corner_pattern(boundary, corners) -> CornerPattern:
 
 
 def search(boundary, settings=None, *, p_max=None, corners="geometry", catalog=None, workers=None,
-           executor=None, screen=None, progress=False, group=16, authors=True, tie_rtol=1e-9,
-           **overrides) -> SearchResult:
+           executor=None, screen=None, progress=False, group=16, authors=True, tie_rtol=1e-9, shards=False,
+           scheduler=None, **overrides) -> SearchResult:
     """Search all PAGs with p <= ``p_max`` valid for ``boundary`` (§3).
 
     ``boundary``: a :class:`~paramopt.solver.problem.Problem`, Boundary, file
@@ -100,7 +100,10 @@ def search(boundary, settings=None, *, p_max=None, corners="geometry", catalog=N
     ``catalog``: None (generate with G) or JSONL catalog path(s);
     ``workers``: processes of the default pool (1: in-process); ``executor``:
     any Executor instead; ``screen``: K, see the module docstring;
-    ``authors``: False skips the authors' ids.
+    ``authors``: False skips the authors' ids; ``shards``: split the work by
+    generator prefixes, so no process holds the catalog (:mod:`paramopt.layout_search.shards`;
+    candidates then keep compact rows, the PAG and patches only on the best);
+    ``scheduler``: a dask scheduler address or Client (implies ``shards``).
     """
     t0 = time.perf_counter()
     problem = Problem.of(boundary, settings, **overrides)
@@ -116,6 +119,15 @@ def search(boundary, settings=None, *, p_max=None, corners="geometry", catalog=N
     if catalog is None:
         check_generate(p_max)
     pattern = corner_pattern(B, corners)
+    if shards or scheduler is not None:  # issue 11: the work split by generator prefixes
+        if catalog is not None or screen is not None:
+            raise SearchError("shards/scheduler split the generator's work: they do not take catalog= or screen=")
+        from .shards import sharded_candidates
+
+        cands = sharded_candidates(
+            problem, pattern, p_max, workers=workers or os.cpu_count() or 1, executor=executor, scheduler=scheduler,
+            group=group, tie_rtol=tie_rtol, progress=progress, total=lambda: count_valid(b, p_max, pattern))
+        return finished(cands, problem, pattern, p_max, authors, tie_rtol, t0)
     source = generated(b, p_max, pattern) if catalog is None else from_catalogs(catalog, b, p_max, pattern)
     cands = []
 
@@ -158,11 +170,13 @@ def search(boundary, settings=None, *, p_max=None, corners="geometry", catalog=N
         raise no_valid_pag(b, p_max, pattern)
     for i, sol in results.items():
         cands[i].solution = sol
-    regular = [c for c in cands if c.regular]
-    best = None
-    if regular:
-        low = min(c.objective for c in regular)
-        best = min((c for c in regular if c.objective <= low + tie_rtol * abs(low)), key=lambda c: (c.p, c.id))
-    attach_authors_ids(cands, b, authors)
-    return SearchResult(best, cands, problem, pattern, p_max, time.perf_counter() - t0,
+    return finished(cands, problem, pattern, p_max, authors, tie_rtol, t0, screen)
+
+
+def finished(cands, problem, pattern, p_max, authors, tie_rtol, t0, screen=None) -> SearchResult:
+    """The result of solved candidates: the best (:func:`best_of`), the authors' ids."""
+    if not cands:
+        raise no_valid_pag(problem.boundary.b, p_max, pattern)
+    attach_authors_ids(cands, problem.boundary.b, authors)
+    return SearchResult(best_of(cands, tie_rtol), cands, problem, pattern, p_max, time.perf_counter() - t0,
                         None if screen is None else int(screen))

@@ -1,0 +1,99 @@
+"""Where the shards of a search run: in-process, a process pool, any Executor, or a dask.distributed cluster.
+
+``scheduler``: the address of a running ``dask scheduler``
+(``tcp://host:8786``) or a ``distributed.Client``; its workers must have the
+same ``pagtoolkit`` installed (the tasks are the functions of
+:mod:`paramopt.layout_search.shards`, sent by name).  An address that does not
+answer within :data:`CONNECT_TIMEOUT` seconds is a one-line
+:class:`~paramopt.errors.SearchError`.
+"""
+from __future__ import annotations
+
+import contextlib
+from concurrent.futures import ProcessPoolExecutor
+
+from ..errors import SearchError
+from .dispatch import worker_init
+
+CONNECT_TIMEOUT = 3  # seconds
+WINDOW_PER_WORKER = 4  # tasks out at once per worker thread (the rest wait in the parent as units)
+
+
+def reachable(address, timeout):
+    """A dask handshake with ``address`` (no Client yet, so a failure costs
+    ``timeout`` seconds and leaves nothing behind), or a SearchError."""
+    import asyncio
+
+    from distributed.comm import connect as handshake
+    from distributed.comm import parse_address
+    from distributed.comm.addressing import parse_host_port
+
+    try:
+        protocol, loc = parse_address(address)  # tcp:// if no protocol is written
+        if protocol in ("tcp", "tls"):
+            parse_host_port(loc)
+    except (ValueError, TypeError) as exc:
+        raise SearchError(f"scheduler {address!r}: not an address ({exc}); write tcp://HOST:PORT, e.g. "
+                          "tcp://127.0.0.1:8786") from None
+
+    async def hello():
+        comm = await handshake(address, timeout=timeout)
+        await comm.close()
+
+    try:
+        asyncio.get_running_loop()
+        return  # inside an event loop (Jupyter): the Client's own timeout applies
+    except RuntimeError:
+        pass
+    try:
+        asyncio.run(hello())
+    except Exception as exc:  # OSError, TimeoutError, or whatever answers is not dask
+        why = str(exc).splitlines()[0][:120] if str(exc) else type(exc).__name__
+        raise SearchError(f"scheduler {address}: no dask scheduler answers there within {timeout} s ({why}); start "
+                          "one with 'dask scheduler' and workers with 'dask worker tcp://HOST:8786'") from None
+
+
+def connect(address, timeout=CONNECT_TIMEOUT):
+    """A ``distributed.Client`` of the scheduler at ``address``, or a SearchError."""
+    if not isinstance(address, str) or not address.strip():
+        raise SearchError(f"scheduler {address!r}: give the address of a dask scheduler, e.g. tcp://host:8786")
+    from distributed import Client
+
+    reachable(address, timeout)
+    try:
+        return Client(address, timeout=timeout, set_as_default=False)
+    except Exception as exc:  # OSError, TimeoutError: something answers, but no dask scheduler
+        why = str(exc).splitlines()[0] if str(exc) else type(exc).__name__
+        raise SearchError(f"scheduler {address}: no dask scheduler answered within {timeout} s ({why})") from None
+
+
+@contextlib.contextmanager
+def executor_for(workers=1, executor=None, scheduler=None):
+    """``(executor or None for in-process, how many tasks to keep out at once)``;
+    a pool or client made here is closed on exit (Ctrl-C: pending work cancelled)."""
+    if scheduler is not None:
+        if executor is not None:
+            raise SearchError("give scheduler= or executor=, not both")
+        own = isinstance(scheduler, str)
+        client = connect(scheduler) if own else scheduler
+        try:
+            threads = sum(client.nthreads().values()) or 1
+            yield client.get_executor(), WINDOW_PER_WORKER * threads
+        finally:
+            if own:
+                client.close()
+        return
+    if executor is not None:
+        yield executor, WINDOW_PER_WORKER * max(1, workers or 1)
+        return
+    if (workers or 1) <= 1:
+        yield None, 1
+        return
+    pool = ProcessPoolExecutor(max_workers=workers, initializer=worker_init)
+    try:
+        yield pool, WINDOW_PER_WORKER * workers
+    except BaseException:
+        pool.shutdown(wait=False, cancel_futures=True)
+        raise
+    else:
+        pool.shutdown(wait=True)
