@@ -1,0 +1,210 @@
+"""paramopt.layout_search.shards and .cluster: the search split by generator prefixes (issue 11, part 4).
+
+The units cover the catalog in order (checked against the serial listing and the valid PAGs read from the
+catalog files, condition (2) on the PAG rather than on its code); the map pass gives every valid PAG's
+value under its catalog id; the sharded search equals the in-process search; tasks carry no PAGs; the
+same result.json for 1 worker, 2 workers and a dask LocalCluster; a bad scheduler address is one line,
+exit 2, no files.
+"""
+import json
+import pickle
+import socket
+from concurrent.futures import Executor, Future
+
+import numpy as np
+import pytest
+
+from pagenum.generators.g import iter_codes
+from pagenum.model.corners import CornerPattern
+from pagenum.model.pag import PAG
+from paramopt.cli import main
+from paramopt.errors import SearchError
+from paramopt.geometry.corners import corner_flags
+from paramopt.layout_search import cluster
+from paramopt.layout_search.search import corner_pattern, search
+from paramopt.layout_search.shards import Unit, map_valid, plan_units, valid_codes
+from paramopt.paper.valid_counts import valid_pags
+from paramopt.solver.problem import Problem
+
+STEPS = 25
+
+
+def rows(result):
+    return [(c.p, c.id, c.objective, c.solution.start_objective, c.solution.terms, c.solution.status,
+             c.solution.regularity, c.solution.iterations) for c in result.candidates]
+
+
+@pytest.mark.parametrize("b, p, unit_codes", [(6, 6, 50), (8, 7, 100), (12, 5, 10), (8, 5, 2000)])
+def test_units_are_the_catalog_in_order(b, p, unit_codes):
+    units = plan_units(b, p, unit_codes)
+    serial = list(iter_codes(b, p))
+    if unit_codes < len(serial):
+        assert len(units) >= len(serial) / unit_codes  # as many units as asked for
+    else:
+        assert units == [Unit(p)]
+    codes = [c for u in units for c in (u.codes if u.codes is not None else iter_codes(b, p, prefix=u.prefix))]
+    assert codes == serial
+
+
+def test_units_of_early_codes(b=12, p=5):
+    """(12, 5) cut at depth 6: five codes are complete before it and form units of their own."""
+    units = plan_units(b, p, 4)
+    assert any(u.codes for u in units) and any(u.codes is None for u in units)
+    flags = (True, False) * 6
+    n_all = [valid_codes(b, u, flags)[0] for u in units]
+    assert sum(n_all) == len(list(iter_codes(b, p)))
+
+
+def code_sum(problem, pags):
+    """A stand-in for a bound pass: one number per PAG, checkable from its code alone."""
+    return [sum(g.code) + 1000 * g.p for g in pags]
+
+
+@pytest.fixture(scope="module")
+def jet():
+    return Problem.of("jet", steps=STEPS)
+
+
+def test_map_pass_gives_each_valid_pag_its_value_and_catalog_id(jet, shared_dir):
+    pattern = corner_pattern(jet.boundary, "groups")
+    res = map_valid(jet, pattern, 7, code_sum, unit_codes=40)
+    want = valid_pags(corner_flags(jet.boundary, "groups"), 7)  # the catalog files, condition (2) on the PAG
+    assert [(int(p), int(i)) for p, i in zip(res.p, res.id)] == [(v.p, v.id) for v in want] and len(res) == 100
+    cells = {p: list(iter_codes(jet.boundary.b, p)) for p in set(res.p.tolist())}
+    assert res.value.tolist() == [sum(cells[p][i - 1]) + 1000 * p for p, i in zip(res.p.tolist(), res.id.tolist())]
+    two = map_valid(jet, pattern, 7, code_sum, unit_codes=40, workers=2)
+    assert np.array_equal(two.id, res.id) and np.array_equal(two.value, res.value)
+
+
+def test_map_function_must_give_one_value_per_pag(jet):
+    with pytest.raises(ValueError, match="values for"):
+        map_valid(jet, corner_pattern(jet.boundary, "groups"), 6, lambda problem, pags: [0.0])
+
+
+class Recording(Executor):
+    """Runs each task at once and records the pickled size of what it carries."""
+
+    def __init__(self):
+        self.sizes, self.kinds = [], set()
+
+    def submit(self, fn, *args):
+        self.sizes.append(len(pickle.dumps((fn, args))))
+        self.kinds |= {type(a) for a in args}
+        f = Future()
+        f.set_result(fn(*args))
+        return f
+
+
+@pytest.fixture(scope="module")
+def hexagon_full():
+    return search("hexagon", steps=STEPS, workers=1, progress=False)
+
+
+def test_sharded_search_equals_the_in_process_search(hexagon_full):
+    ex = Recording()
+    sharded = search("hexagon", steps=STEPS, shards=True, executor=ex, progress=False)
+    full = hexagon_full
+    assert sharded.best.label == full.best.label and sharded.best.objective == full.best.objective
+    assert sharded.best.authors_ids == full.best.authors_ids
+    assert rows(sharded) == rows(full)
+    assert sharded.best.pag.code == full.best.pag.code and sharded.multipatch.n_patches == 6
+    # the rows are compact: no PAG, no patches, except on the best
+    assert sum(c.pag is not None for c in sharded.candidates) == 1
+    assert sum(c.solution.multipatch is not None for c in sharded.candidates) == 1
+    # the tasks carry (b, unit, problem, settings), never PAGs: a few kB each
+    assert ex.sizes and max(ex.sizes) < 20_000 and not any(issubclass(k, (PAG, list)) for k in ex.kinds)
+
+
+def test_sharded_jet_equals_in_process_up_to_the_groups():
+    """Jet, corner groups: the groups of solve_group end at unit boundaries, so a few (6) differ from the
+    in-process search's in the last bits; the best, ids, statuses and certificates are the same."""
+    full = search("jet", corners="groups", steps=STEPS, workers=1, progress=False, authors=False)
+    sharded = search("jet", corners="groups", steps=STEPS, shards=True, workers=1, progress=False, authors=False)
+    assert (sharded.best.label, sharded.valid_pags) == (full.best.label, 100)
+    assert sharded.best.objective == pytest.approx(full.best.objective, rel=1e-12)
+    for a, b in zip(rows(sharded), rows(full)):
+        assert a[:2] == b[:2] and a[5:] == b[5:]
+        assert a[2] == pytest.approx(b[2], rel=1e-12)
+
+
+def test_ctrl_c_cancels_the_units():
+    class Interrupting(Executor):
+        def __init__(self):
+            self.futures = []
+
+        def submit(self, fn, *args):
+            if self.futures:
+                raise KeyboardInterrupt
+            self.futures.append(Future())
+            return self.futures[-1]  # never finishes: it must be cancelled
+
+    ex = Interrupting()
+    with pytest.raises(KeyboardInterrupt):
+        search("hexagon", steps=STEPS, shards=True, executor=ex, workers=1, progress=False)
+    assert len(ex.futures) == 1 and all(f.cancelled() for f in ex.futures)
+
+
+def test_shards_refuse_screen_and_catalog():
+    with pytest.raises(SearchError, match="screen"):
+        search("hexagon", shards=True, screen=3, progress=False)
+    with pytest.raises(SearchError, match="not both"):
+        search("hexagon", scheduler="tcp://127.0.0.1:1", executor=Recording(), progress=False)
+
+
+def closed_port():
+    with socket.socket() as s:
+        s.bind(("127.0.0.1", 0))
+        return s.getsockname()[1]
+
+
+@pytest.mark.parametrize("address, message", [("tcp://127.0.0.1:PORT", "no dask scheduler answers there within"),
+                                              ("notanaddress", "not an address")])
+def test_unreachable_scheduler_is_one_line_exit_2(address, message, tmp_path, capsys, monkeypatch):
+    monkeypatch.setattr(cluster, "CONNECT_TIMEOUT", 0.5)
+    out = tmp_path / "out"
+    address = address.replace("PORT", str(closed_port()))
+    assert main(["-q", "solve", "hexagon", "--scheduler", address, "-o", str(out)]) == 2
+    err = capsys.readouterr().err.strip()
+    assert len(err.splitlines()) == 1 and message in err and address in err
+    assert not out.exists()
+
+
+def test_pattern_of_the_task_is_the_searchs():
+    """valid_codes reads condition (2) with the search's corner pattern (flags in the task, not objects)."""
+    flags = (False, True, False, True, False, False)
+    n, valid = valid_codes(6, Unit(5), flags)
+    codes = list(iter_codes(6, 5))
+    assert n == len(codes) and [c for _, c in valid] == [c for c in codes if CornerPattern(flags).admits_code(c)]
+    assert [i for i, _ in valid] == [i for i, g in enumerate(codes, 1) if PAG.from_code(6, g).is_valid_for(flags)]
+
+
+@pytest.fixture(scope="module")
+def dask_cluster():
+    """Two worker processes (processes=True, as on a real cluster): about 3-10 s to start on 2 cores."""
+    distributed = pytest.importorskip("distributed")
+    with distributed.LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as c, \
+            distributed.Client(c) as client:
+        yield c, client
+
+
+@pytest.mark.slow
+def test_dask_search_equals_in_process(dask_cluster, hexagon_full):
+    c, client = dask_cluster
+    by_client = search("hexagon", steps=STEPS, scheduler=client, progress=False)
+    by_address = search("hexagon", steps=STEPS, scheduler=c.scheduler_address, progress=False)
+    for other in (by_client, by_address):
+        assert rows(other) == rows(hexagon_full)
+        assert other.best.label == hexagon_full.best.label and other.best.objective == hexagon_full.best.objective
+
+
+@pytest.mark.slow
+def test_result_json_byte_identical_for_workers_and_dask(dask_cluster, tmp_path):
+    c, _ = dask_cluster
+    runs = {"one": ["--shards"], "two": ["--shards", "--workers", "2"], "dask": ["--scheduler", c.scheduler_address]}
+    for name, extra in runs.items():
+        assert main(["-q", "solve", "jet", "--corners", "groups", "--steps", "25", "--p-max", "6", "--no-times",
+                     *extra, "-o", str(tmp_path / name)]) == 0
+    data = {name: (tmp_path / name / "result.json").read_bytes() for name in runs}
+    assert data["one"] == data["two"] == data["dask"]
+    res = json.loads(data["one"])
+    assert res["valid_pags"] == len(res["candidates"]) == res["solved"] > 0 and res["best"]["pag"]["code"]
