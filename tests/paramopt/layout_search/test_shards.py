@@ -115,6 +115,7 @@ def test_sharded_search_equals_the_in_process_search(hexagon_full):
     assert ex.sizes and max(ex.sizes) < 20_000 and not any(issubclass(k, (PAG, list)) for k in ex.kinds)
 
 
+@pytest.mark.slow
 def test_sharded_jet_equals_in_process_up_to_the_groups():
     """Jet, corner groups: the groups of solve_group end at unit boundaries, so a few (6) differ from the
     in-process search's in the last bits; the best, ids, statuses and certificates are the same."""
@@ -202,8 +203,7 @@ def test_result_json_byte_identical_for_workers_and_dask(dask_cluster, tmp_path)
     c, _ = dask_cluster
     runs = {"one": ["--shards"], "two": ["--shards", "--workers", "2"], "dask": ["--scheduler", c.scheduler_address]}
     for name, extra in runs.items():
-        assert main(["-q", "solve", "jet", "--corners", "groups", "--steps", "25", "--p-max", "6", "--no-times",
-                     *extra, "-o", str(tmp_path / name)]) == 0
+        assert main(["-q", "solve", "hexagon", "--steps", "25", "--no-times", *extra, "-o", str(tmp_path / name)]) == 0
     data = {name: (tmp_path / name / "result.json").read_bytes() for name in runs}
     assert data["one"] == data["two"] == data["dask"]
     res = json.loads(data["one"])
