@@ -126,7 +126,7 @@ def search(boundary, settings=None, *, p_max=None, corners="geometry", catalog=N
 
         cands = sharded_candidates(
             problem, pattern, p_max, workers=workers or os.cpu_count() or 1, executor=executor, scheduler=scheduler,
-            group=group, tie_rtol=tie_rtol, progress=progress, total=lambda: count_valid(b, p_max, pattern))
+            group=group, tie_rtol=tie_rtol, progress=progress)
         return finished(cands, problem, pattern, p_max, authors, tie_rtol, t0)
     source = generated(b, p_max, pattern) if catalog is None else from_catalogs(catalog, b, p_max, pattern)
     cands = []

@@ -44,6 +44,7 @@ from .dispatch import pin_blas_once
 
 UNIT_CODES = 2000  # a unit holds about this many codes of the cell (valid or not): ~0.2 s of G
 MAX_DEPTH = 12
+TASK_GROUPS = 4  # a solving task: this many groups of consecutive valid PAGs (64 PAGs, about 1 s of CPU)
 
 
 @dataclass(frozen=True)
@@ -84,17 +85,21 @@ def plan_units(b, p, unit_codes=UNIT_CODES) -> list:
     return units
 
 
-def valid_codes(b, unit, flags):
+def valid_codes(b, unit, flags, stop=None):
     """``(number of all codes of the unit, [(1-based position in the unit, code)
-    valid for the corner pattern])``.  The one place that reads condition (2):
-    with valid-only generation (``iter_codes(..., pattern=)``) the filter
-    below becomes that argument and the positions its full-cell ranks."""
+    valid for the corner pattern])``; with ``stop``, the listing ends after
+    that many valid codes (and the count is not the unit's).  The one place
+    that reads condition (2): with valid-only generation (``iter_codes(...,
+    pattern=)``) the filter below becomes that argument and the positions its
+    full-cell ranks."""
     pattern = CornerPattern(tuple(flags))
     codes = unit.codes if unit.codes is not None else iter_codes(b, unit.p, prefix=unit.prefix)
     n, out = 0, []
     for n, code in enumerate(codes, 1):
         if pattern.admits_code(code):
             out.append((n, code))
+            if len(out) == stop:
+                break
     return n, out
 
 
@@ -121,22 +126,33 @@ def kept(rows, tie_rtol):
     return sorted(out)
 
 
-def solve_unit(b, unit, problem, flags, group, tie_rtol, worker=True):
-    """Task (a): ``(n_all, positions, rows, {k: full Solution})`` of one unit."""
+def count_unit(b, unit, flags, worker=True):
+    """Pass 1 of a sharded search: ``(number of all codes, number of valid codes)`` of one unit."""
+    n, valid = valid_codes(b, unit, flags)
+    return n, len(valid)
+
+
+def solve_slice(b, pieces, problem, flags, group, tie_rtol, worker=True):
+    """Pass 2, one task: the valid PAGs ``skip .. skip + take - 1`` (0-based
+    among the valid ones) of each ``(unit, skip, take)`` in ``pieces``, solved
+    in groups of ``group`` consecutive ones; ``(positions per piece, rows,
+    {k: full Solution})``."""
     if worker:
         pin_blas_once()
-    n, valid = valid_codes(b, unit, flags)
-    pags = [PAG.from_code(b, code) for _, code in valid]
+    positions, pags = [], []
+    for unit, skip, take in pieces:
+        valid = valid_codes(b, unit, flags, stop=skip + take)[1][skip:]
+        positions.append([pos for pos, _ in valid])
+        pags += [PAG.from_code(b, code) for _, code in valid]
     solutions = []
     for k in range(0, len(pags), group):
         solutions += solve_group(problem, pags[k:k + group])
     rows = [compact(s) for s in solutions]
-    full = {k: solutions[k] for k in kept(rows, tie_rtol)}
-    return n, [pos for pos, _ in valid], rows, full
+    return positions, rows, {k: solutions[k] for k in kept(rows, tie_rtol)}
 
 
 def map_unit(b, unit, problem, flags, f, worker=True):
-    """Task (b): ``(n_all, positions, f(problem, pags) as an array)`` of one unit."""
+    """A task of :func:`map_valid`: ``(n_all, positions, f(problem, pags) as an array)`` of one unit."""
     if worker:
         pin_blas_once()
     n, valid = valid_codes(b, unit, flags)
@@ -147,47 +163,47 @@ def map_unit(b, unit, problem, flags, f, worker=True):
     return n, [pos for pos, _ in valid], values
 
 
-def run_units(task, b, units, args, executor, window, bar):
-    """Results of ``task(b, unit, *args)`` for every unit, in unit order.
-    At most ``window`` tasks are out at once; Ctrl-C cancels the rest."""
+def run_tasks(task, calls, executor, window, bar, size):
+    """``task(*call, ...)`` for every call, results in call order; ``size(result)``
+    advances the bar.  At most ``window`` tasks are out at once; Ctrl-C cancels the rest."""
     from concurrent.futures import FIRST_COMPLETED, wait
 
-    results = [None] * len(units)
+    results = [None] * len(calls)
     if executor is None:
-        for i, unit in enumerate(units):
-            results[i] = task(b, unit, *args, worker=False)
-            bar.update(len(results[i][1]))
+        for i, call in enumerate(calls):
+            results[i] = task(*call, worker=False)
+            bar.update(size(results[i]))
         return results
     pending = {}
+
+    def collect():
+        done, _ = wait(pending, return_when=FIRST_COMPLETED)
+        for fut in done:
+            results[pending.pop(fut)] = fut.result()
+            bar.update(size(fut.result()))
+
     try:
-        for i, unit in enumerate(units):
+        for i, call in enumerate(calls):
             while len(pending) >= window:
-                done, _ = wait(pending, return_when=FIRST_COMPLETED)
-                for fut in done:
-                    results[pending.pop(fut)] = fut.result()
-                    bar.update(len(fut.result()[1]))
-            pending[executor.submit(task, b, unit, *args)] = i
+                collect()
+            pending[executor.submit(task, *call)] = i
         while pending:
-            done, _ = wait(pending, return_when=FIRST_COMPLETED)
-            for fut in done:
-                results[pending.pop(fut)] = fut.result()
-                bar.update(len(fut.result()[1]))
+            collect()
     except BaseException:
-        for fut in pending:
+        for fut in pending:  # a task already running ends on its own; its result is dropped
             fut.cancel()
         raise
     return results
 
 
-def full_ids(units, results):
-    """Per unit, the catalog ids (1-based in the full cell) of its valid PAGs,
-    from the units' code counts (offsets within each cell)."""
+def cell_offsets(units, counts):
+    """The number of codes of each unit's cell before the unit (ids are offset + position)."""
     out, offset, cell = [], 0, None
-    for unit, res in zip(units, results):
+    for unit, n in zip(units, counts):
         if unit.p != cell:
             offset, cell = 0, unit.p
-        out.append([offset + pos for pos in res[1]])
-        offset += res[0]
+        out.append(offset)
+        offset += n
     return out
 
 
@@ -195,38 +211,61 @@ def all_units(b, p_max, unit_codes):
     return [u for p in range(1, p_max + 1) for u in plan_units(b, p, unit_codes)]
 
 
-def running(problem, pattern, p_max, workers, executor, scheduler, progress, total, run):
-    """Run ``run(units, executor, window, bar)`` with the executor chosen
-    (:func:`~paramopt.layout_search.cluster.executor_for`), BLAS on one thread
-    in-process, a progress bar over the valid PAGs."""
-    name = problem.boundary.name or "search"
-    with executor_for(workers, executor, scheduler) as (ex, window):
-        blas = blas_threads(1) if ex is None else None
-        bar = tqdm(desc=f"{name} (shards)", total=total() if progress else None, disable=not progress,
-                   unit=" PAG", leave=False)
-        try:
-            return run(ex, window, bar)
-        finally:
-            bar.close()
-            if blas:
-                blas_threads(blas)
+def slices(n_valid, size):
+    """Tasks of ``size`` consecutive valid PAGs in catalog order (over all
+    cells, as the in-process search's groups): per task the ``(unit index,
+    skip, take)`` pieces.  Depends on the counts only."""
+    tasks, piece, room = [], [], size
+    for i, n in enumerate(n_valid):
+        skip = 0
+        while n - skip > 0:
+            take = min(room, n - skip)
+            piece.append((i, skip, take))
+            skip, room = skip + take, room - take
+            if room == 0:
+                tasks.append(piece)
+                piece, room = [], size
+    if piece:
+        tasks.append(piece)
+    return tasks
 
 
 def sharded_candidates(problem, pattern, p_max, *, workers=1, executor=None, scheduler=None, group=16,
-                       tie_rtol=1e-9, progress=False, unit_codes=UNIT_CODES, total=None):
-    """Every valid PAG with p <= ``p_max`` solved unit by unit: the
-    :class:`Candidate` list in (p, id) order, each with its compact row, and
-    the full Solution (with its PAG) on the candidates that can be chosen best
-    (:func:`~paramopt.layout_search.candidates.best_of`) or best uncertified."""
+                       tie_rtol=1e-9, progress=False, unit_codes=UNIT_CODES, task_groups=TASK_GROUPS):
+    """Every valid PAG with p <= ``p_max`` solved: pass 1 counts the valid
+    PAGs of every unit, pass 2 solves tasks of ``task_groups`` groups of
+    ``group`` consecutive valid PAGs, so the groups are the in-process
+    search's (:func:`paramopt.layout_search.dispatch.dispatch`: the same
+    bits) and the tasks are of equal work.  The :class:`Candidate` list in
+    (p, id) order, each with its compact row, and the full Solution (with its
+    PAG) on the best (:func:`~paramopt.layout_search.candidates.best_of`) and
+    the best uncertified."""
     b = problem.boundary.b
+    flags = tuple(pattern.flags)
     units = all_units(b, p_max, unit_codes)
-    args = (problem, tuple(pattern.flags), group, tie_rtol)
-    results = running(problem, pattern, p_max, workers, executor, scheduler, progress, total,
-                      lambda ex, window, bar: run_units(solve_unit, b, units, args, ex, window, bar))
+    name = problem.boundary.name or "search"
+    with executor_for(workers, executor, scheduler) as (ex, window):
+        blas = blas_threads(1) if ex is None else None
+        try:
+            with tqdm(desc=f"{name}: counting", total=len(units), disable=not progress, unit=" unit",
+                      leave=False) as bar:
+                counts = run_tasks(count_unit, [(b, u, flags) for u in units], ex, window, bar, lambda r: 1)
+            tasks = slices([v for _, v in counts], task_groups * group)
+            calls = [(b, [(units[i], skip, take) for i, skip, take in t], problem, flags, group, tie_rtol)
+                     for t in tasks]
+            with tqdm(desc=f"{name} (shards)", total=sum(v for _, v in counts), disable=not progress,
+                      unit=" PAG", leave=False) as bar:
+                results = run_tasks(solve_slice, calls, ex, window, bar, lambda r: len(r[1]))
+        finally:
+            if blas:
+                blas_threads(blas)
+    offsets = cell_offsets(units, [n for n, _ in counts])
     cands, full = [], {}
-    for unit, ids, (_, _, rows, sols) in zip(units, full_ids(units, results), results):
-        for k, (i, row) in enumerate(zip(ids, rows)):
-            cands.append(Candidate(len(cands), b, unit.p, i, None, solution=dataclasses.replace(
+    for task, (positions, rows, sols) in zip(tasks, results):
+        ids = [offsets[i] + pos for (i, _, _), pos_list in zip(task, positions) for pos in pos_list]
+        ps = [units[i].p for (i, _, _), pos_list in zip(task, positions) for _ in pos_list]
+        for k, (p, i, row) in enumerate(zip(ps, ids, rows)):
+            cands.append(Candidate(len(cands), b, p, i, None, solution=dataclasses.replace(
                 row, settings=problem.settings)))
             if k in sols:
                 full[len(cands) - 1] = sols[k]
@@ -251,17 +290,24 @@ class MapResult:
 
 
 def map_valid(problem, pattern, p_max, f, *, workers=1, executor=None, scheduler=None, progress=False,
-              unit_codes=UNIT_CODES, total=None) -> MapResult:
+              unit_codes=UNIT_CODES) -> MapResult:
     """``f(problem, pags) -> array`` over every valid PAG with p <= ``p_max``,
-    unit by unit (a lower-bound pass: ``f = lower_bounds``); ``f`` must be
-    picklable (a module-level function) when it runs in workers."""
+    unit by unit, in one pass (a lower-bound pass: ``f = lower_bounds``); ``f``
+    must be picklable (a module-level function) when it runs in workers."""
     b = problem.boundary.b
     units = all_units(b, p_max, unit_codes)
-    args = (problem, tuple(pattern.flags), f)
-    results = running(problem, pattern, p_max, workers, executor, scheduler, progress, total,
-                      lambda ex, window, bar: run_units(map_unit, b, units, args, ex, window, bar))
-    ids = full_ids(units, results)
-    p = np.concatenate([np.full(len(i), u.p, dtype=np.int64) for u, i in zip(units, ids)] or [np.zeros(0, int)])
-    i = np.concatenate([np.asarray(i, dtype=np.int64) for i in ids] or [np.zeros(0, int)])
+    calls = [(b, u, problem, tuple(pattern.flags), f) for u in units]
+    with executor_for(workers, executor, scheduler) as (ex, window):
+        blas = blas_threads(1) if ex is None else None
+        try:
+            with tqdm(desc=f"{problem.boundary.name or 'map'} (shards)", total=len(units), disable=not progress,
+                      unit=" unit", leave=False) as bar:
+                results = run_tasks(map_unit, calls, ex, window, bar, lambda r: 1)
+        finally:
+            if blas:
+                blas_threads(blas)
+    offsets = cell_offsets(units, [r[0] for r in results])
+    p = np.concatenate([np.full(len(r[1]), u.p, dtype=np.int64) for u, r in zip(units, results)] or [np.zeros(0, int)])
+    i = np.concatenate([o + np.asarray(r[1], dtype=np.int64) for o, r in zip(offsets, results)] or [np.zeros(0, int)])
     values = [r[2] for r in results if len(r[2])]
     return MapResult(p, i, np.concatenate(values) if values else np.zeros(0))

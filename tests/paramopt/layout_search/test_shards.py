@@ -22,7 +22,7 @@ from paramopt.errors import SearchError
 from paramopt.geometry.corners import corner_flags
 from paramopt.layout_search import cluster
 from paramopt.layout_search.search import corner_pattern, search
-from paramopt.layout_search.shards import Unit, map_valid, plan_units, valid_codes
+from paramopt.layout_search.shards import Unit, map_valid, plan_units, slices, valid_codes
 from paramopt.paper.valid_counts import valid_pags
 from paramopt.solver.problem import Problem
 
@@ -85,11 +85,12 @@ class Recording(Executor):
     """Runs each task at once and records the pickled size of what it carries."""
 
     def __init__(self):
-        self.sizes, self.kinds = [], set()
+        self.sizes, self.pags = [], 0
 
     def submit(self, fn, *args):
-        self.sizes.append(len(pickle.dumps((fn, args))))
-        self.kinds |= {type(a) for a in args}
+        data = pickle.dumps((fn, args))
+        self.sizes.append(len(data))
+        self.pags += b"pagenum.model.pag" in data  # a pickled PAG names its module
         f = Future()
         f.set_result(fn(*args))
         return f
@@ -112,20 +113,25 @@ def test_sharded_search_equals_the_in_process_search(hexagon_full):
     assert sum(c.pag is not None for c in sharded.candidates) == 1
     assert sum(c.solution.multipatch is not None for c in sharded.candidates) == 1
     # the tasks carry (b, unit, problem, settings), never PAGs: a few kB each
-    assert ex.sizes and max(ex.sizes) < 20_000 and not any(issubclass(k, (PAG, list)) for k in ex.kinds)
+    assert ex.sizes and max(ex.sizes) < 20_000 and ex.pags == 0
 
 
 @pytest.mark.slow
-def test_sharded_jet_equals_in_process_up_to_the_groups():
-    """Jet, corner groups: the groups of solve_group end at unit boundaries, so a few (6) differ from the
-    in-process search's in the last bits; the best, ids, statuses and certificates are the same."""
+def test_sharded_jet_equals_in_process_bitwise():
+    """Jet, corner groups: the solving tasks cut the valid PAGs into the in-process search's groups of 16
+    (solve_group's rounding depends on the make-up of a group), so every number is the same."""
     full = search("jet", corners="groups", steps=STEPS, workers=1, progress=False, authors=False)
     sharded = search("jet", corners="groups", steps=STEPS, shards=True, workers=1, progress=False, authors=False)
     assert (sharded.best.label, sharded.valid_pags) == (full.best.label, 100)
-    assert sharded.best.objective == pytest.approx(full.best.objective, rel=1e-12)
-    for a, b in zip(rows(sharded), rows(full)):
-        assert a[:2] == b[:2] and a[5:] == b[5:]
-        assert a[2] == pytest.approx(b[2], rel=1e-12)
+    assert rows(sharded) == rows(full)
+
+
+def test_slices_are_the_valid_pags_in_groups():
+    n_valid = [0, 5, 40, 0, 3, 17, 1]
+    tasks = slices(n_valid, 16)
+    flat = [(i, skip + j) for t in tasks for i, skip, take in t for j in range(take)]
+    assert flat == [(i, j) for i, n in enumerate(n_valid) for j in range(n)]
+    assert [sum(take for _, _, take in t) for t in tasks] == [16, 16, 16, 16, 2]
 
 
 def test_ctrl_c_cancels_the_units():
