@@ -18,23 +18,10 @@ import sys
 from pagenum.cli_support import bounded_int, command_parser, run_cli
 from pagenum.errors import PagError
 
+from .cli_search import add_search_options, anytime, check_search_options, scale_out
 from .errors import ParamoptError, UsageError
 
 positive = bounded_int(1, what="a whole number >= 1")
-
-
-def positive_seconds(text):
-    """An argparse type: a number of seconds > 0 (``--anytime``)."""
-    import argparse
-    import math
-
-    try:
-        value = float(text)
-    except ValueError:
-        value = math.nan
-    if not (math.isfinite(value) and value > 0):
-        raise argparse.ArgumentTypeError(f"{text!r} is not a number of seconds > 0 (e.g. 120)")
-    return value
 
 
 def parse_weights(text) -> dict:
@@ -147,7 +134,19 @@ def describe_space(problem, given=None):
 
 
 def cmd_solve(args):
-    from pagenum.io.outputs import check_folder, output_folder
+    from pagenum.io.outputs import check_folder
+
+    given = parse_weights(args.weights) if args.weights else {}
+    inputs = _geometry_inputs(args.geometry)
+    check_search_options(args)
+    check_folder(args.output, args.force, inputs)  # before any work
+    with scale_out(args) as options:
+        return solved(args, given, inputs, options)
+
+
+def solved(args, given, inputs, options):
+    """``paramopt solve`` once the output folder and the scheduler are checked."""
+    from pagenum.io.outputs import output_folder
 
     from .export.gismo import write_multipatch_xml
     from .export.plot import save_layout_png
@@ -156,13 +155,6 @@ def cmd_solve(args):
     from .layout_search.search import search
     from .solver.problem import Problem
 
-    given = parse_weights(args.weights) if args.weights else {}
-    if (args.screen is not None or args.prune) and (args.anytime is not None or args.local_search is not None):
-        raise UsageError(f"{'--screen' if args.screen is not None else '--prune'} belongs to the full search; the "
-                         "local search (--anytime, --local-search) solves the layouts it visits and skips those "
-                         "its proven bound rules out")
-    inputs = _geometry_inputs(args.geometry)
-    check_folder(args.output, args.force, inputs)  # before any work
     problem = problem_of(args, steps=args.steps)
     if given:
         problem = Problem.of(problem, problem.settings.but(
@@ -176,7 +168,7 @@ def cmd_solve(args):
         result = anytime(args, problem)
     else:
         result = search(problem, p_max=args.p_max, corners=args.corners, workers=args.workers, screen=args.screen,
-                        prune=args.prune, progress=not args.quiet)
+                        prune=args.prune, progress=not args.quiet, **options)
     shown = result.best or result.best_uncertified
     with output_folder(args.output, args.force, inputs) as tmp:
         write_result_json(tmp / "result.json", result, times=not args.no_times, given=args.geometry)
@@ -204,14 +196,6 @@ def cmd_solve(args):
           + (f" = authors' {best.authors_id}" if best.authors_id else "")
           + f", objective (6) {best.objective:.4g}, {best.solution.regularity}; files in {args.output}")
     return 0
-
-
-def anytime(args, problem):
-    """``--anytime SECONDS`` / ``--local-search SOLVES``: the local search (:mod:`paramopt.layout_search.local`)."""
-    from .layout_search.local import local_search
-
-    return local_search(problem, p_max=args.p_max, corners=args.corners, workers=args.workers,
-                        max_seconds=args.anytime, max_solves=args.local_search, progress=not args.quiet)
 
 
 def cmd_check(args):
@@ -315,19 +299,7 @@ def build_parser():
     c.add_argument("--corners", choices=["geometry", "groups"], default="geometry",
                    help="non-convex corners from the geometry (default) or the authors' corner_groups")
     c.add_argument("--workers", type=positive, default=1, help="worker processes (default 1)")
-    how = c.add_mutually_exclusive_group()
-    how.add_argument("--prune", action="store_true",
-                     help="exact: solve the PAGs in increasing order of a proven lower bound on (6) and stop when "
-                          "none left can win (proofs/lower_bounds.md); the same best PAG and (6) as solving all")
-    how.add_argument("--screen", type=positive, default=None, metavar="K",
-                     help="a heuristic, NOT exact (may miss the optimum): Gauss-Newton only on the K PAGs with "
-                          "the best linear starts (5)")
-    c.add_argument("--anytime", type=positive_seconds, default=None, metavar="SECONDS",
-                   help="large domains: an anytime local search over layouts (moves that keep the PAG valid) for "
-                        "at most SECONDS, reporting the best so far and the proven lower bound (gap)")
-    c.add_argument("--local-search", type=positive, default=None, metavar="SOLVES",
-                   help="the same local search with a budget of SOLVES solves (deterministic); with --anytime "
-                        "it stops at whichever comes first")
+    add_search_options(c)
     c.add_argument("--steps", type=bounded_int(0), default=None,
                    help="at most this many undamped Gauss-Newton steps (25: the authors' scheme); "
                         "default: the damped solver")

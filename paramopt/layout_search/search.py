@@ -33,9 +33,10 @@ from ..geometry.corners import corner_flags
 from ..solver.blas import blas_threads
 from ..solver.problem import Problem
 from ..solver.settings import Status
-from .candidates import (Candidate, attach_authors_ids, check_generate, count_valid, from_catalogs, generated,
-                         no_valid_pag)
+from .candidates import (Candidate, attach_authors_ids, best_of, check_generate, count_valid, from_catalogs,
+                         generated, no_valid_pag)
 from .dispatch import dispatch, worker_init
+from .cluster import executor_for
 from .pruned import pruned_search
 
 
@@ -98,7 +99,7 @@ def corner_pattern(boundary, corners) -> CornerPattern:
 
 def search(boundary, settings=None, *, p_max=None, corners="geometry", catalog=None, workers=None,
            executor=None, screen=None, prune=False, progress=False, group=16, authors=True, tie_rtol=1e-9,
-           **overrides) -> SearchResult:
+           shards=False, scheduler=None, **overrides) -> SearchResult:
     """Search all PAGs with p <= ``p_max`` valid for ``boundary`` (§3).
 
     ``boundary``: a :class:`~paramopt.solver.problem.Problem`, Boundary, file
@@ -108,7 +109,11 @@ def search(boundary, settings=None, *, p_max=None, corners="geometry", catalog=N
     ``catalog``: None (generate with G) or JSONL catalog path(s);
     ``workers``: processes of the default pool (1: in-process); ``executor``:
     any Executor instead; ``screen``: K, ``prune``: see the module docstring;
-    ``authors``: False skips the authors' ids.
+    ``authors``: False skips the authors' ids; ``shards``: split the work by
+    generator prefixes, so no process holds the catalog (:mod:`paramopt.layout_search.shards`;
+    candidates then keep compact rows, the PAG and patches only on the best);
+    ``scheduler``: a dask scheduler address or Client (implies ``shards``; with
+    ``prune``, the pruned search's bound and solve tasks run on its workers).
     """
     t0 = time.perf_counter()
     problem = Problem.of(boundary, settings, **overrides)
@@ -126,6 +131,27 @@ def search(boundary, settings=None, *, p_max=None, corners="geometry", catalog=N
     if catalog is None:
         check_generate(p_max)
     pattern = corner_pattern(B, corners)
+    if prune and scheduler is not None:  # the pruned search's tasks on the dask workers
+        if executor is not None:
+            raise SearchError("give scheduler= or executor=, not both")
+        if shards:
+            raise SearchError("prune and shards exclude each other: the pruned search streams the valid PAGs "
+                              "from the parent; give scheduler= alone to run its tasks on dask")
+        with executor_for(scheduler=scheduler) as (ex, _):
+            return search(problem, p_max=p_max, corners=pattern, catalog=catalog, executor=ex, prune=True,
+                          progress=progress, group=group, authors=authors, tie_rtol=tie_rtol)
+    if prune and shards:
+        raise SearchError("prune and shards exclude each other: the pruned search streams the valid PAGs "
+                          "from the parent; give scheduler= to run its tasks on dask")
+    if shards or scheduler is not None:  # issue 11: the work split by generator prefixes
+        if catalog is not None or screen is not None:
+            raise SearchError("shards/scheduler split the generator's work: they do not take catalog= or screen=")
+        from .shards import sharded_candidates
+
+        cands = sharded_candidates(
+            problem, pattern, p_max, workers=workers or os.cpu_count() or 1, executor=executor, scheduler=scheduler,
+            group=group, tie_rtol=tie_rtol, progress=progress)
+        return finished(cands, problem, pattern, p_max, authors, tie_rtol, t0)
     source = generated(b, p_max, pattern) if catalog is None else from_catalogs(catalog, b, p_max, pattern)
     cands = []
 
@@ -174,11 +200,13 @@ def search(boundary, settings=None, *, p_max=None, corners="geometry", catalog=N
         raise no_valid_pag(b, p_max, pattern)
     for i, sol in results.items():
         cands[i].solution = sol
-    regular = [c for c in cands if c.regular]
-    best = None
-    if regular:
-        low = min(c.objective for c in regular)
-        best = min((c for c in regular if c.objective <= low + tie_rtol * abs(low)), key=lambda c: (c.p, c.id))
-    attach_authors_ids(cands, b, authors)
-    return SearchResult(best, cands, problem, pattern, p_max, time.perf_counter() - t0,
+    return finished(cands, problem, pattern, p_max, authors, tie_rtol, t0, screen, pruning)
+
+
+def finished(cands, problem, pattern, p_max, authors, tie_rtol, t0, screen=None, pruning=None) -> SearchResult:
+    """The result of solved candidates: the best (:func:`best_of`), the authors' ids."""
+    if not cands:
+        raise no_valid_pag(problem.boundary.b, p_max, pattern)
+    attach_authors_ids(cands, problem.boundary.b, authors)
+    return SearchResult(best_of(cands, tie_rtol), cands, problem, pattern, p_max, time.perf_counter() - t0,
                         None if screen is None else int(screen), pruning)
