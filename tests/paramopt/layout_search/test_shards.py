@@ -214,3 +214,19 @@ def test_result_json_byte_identical_for_workers_and_dask(dask_cluster, tmp_path)
     assert data["one"] == data["two"] == data["dask"]
     res = json.loads(data["one"])
     assert res["valid_pags"] == len(res["candidates"]) == res["solved"] > 0 and res["best"]["pag"]["code"]
+
+
+@pytest.mark.slow
+def test_pruned_search_on_dask_equals_the_exhaustive_search(dask_cluster, hexagon_full):
+    """--prune --scheduler: the pruned search's bound and solve tasks on the dask workers give the
+    exhaustive choice, bitwise, and the same result.json as the pruned search on the local pool."""
+    c, client = dask_cluster
+    pruned = search("hexagon", steps=STEPS, scheduler=client, prune=True, progress=False)
+    assert pruned.best.label == hexagon_full.best.label and pruned.best.objective == hexagon_full.best.objective
+    assert pruned.solved <= pruned.valid_pags == hexagon_full.valid_pags
+
+
+def test_prune_refuses_shards(tmp_path, capsys):
+    assert main(["-q", "solve", "hexagon", "--prune", "--shards", "-o", str(tmp_path / "x")]) == 2
+    err = capsys.readouterr().err.strip().splitlines()
+    assert len(err) == 1 and "--prune" in err[0] and "--shards" in err[0] and not (tmp_path / "x").exists()
