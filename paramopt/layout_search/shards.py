@@ -42,7 +42,8 @@ from .candidates import Candidate, best_of
 from .cluster import executor_for
 from .dispatch import pin_blas_once
 
-UNIT_CODES = 2000  # a unit holds about this many codes of the cell (valid or not): ~0.2 s of G
+UNIT_CODES = 200  # a unit holds about this many codes of the cell (valid or not): ~20 ms of G
+COUNT_UNITS = 16  # units per task of the counting pass
 MAX_DEPTH = 12
 TASK_GROUPS = 4  # a solving task: this many groups of consecutive valid PAGs (64 PAGs, about 1 s of CPU)
 
@@ -126,10 +127,9 @@ def kept(rows, tie_rtol):
     return sorted(out)
 
 
-def count_unit(b, unit, flags, worker=True):
-    """Pass 1 of a sharded search: ``(number of all codes, number of valid codes)`` of one unit."""
-    n, valid = valid_codes(b, unit, flags)
-    return n, len(valid)
+def count_units(b, units, flags, worker=True):
+    """Pass 1 of a sharded search, one task: ``[(number of all codes, number of valid codes)]`` of ``units``."""
+    return [(n, len(valid)) for n, valid in (valid_codes(b, unit, flags) for unit in units)]
 
 
 def solve_slice(b, pieces, problem, flags, group, tie_rtol, worker=True):
@@ -249,7 +249,9 @@ def sharded_candidates(problem, pattern, p_max, *, workers=1, executor=None, sch
         try:
             with tqdm(desc=f"{name}: counting", total=len(units), disable=not progress, unit=" unit",
                       leave=False) as bar:
-                counts = run_tasks(count_unit, [(b, u, flags) for u in units], ex, window, bar, lambda r: 1)
+                batches = [units[k:k + COUNT_UNITS] for k in range(0, len(units), COUNT_UNITS)]
+                counts = [c for r in run_tasks(count_units, [(b, u, flags) for u in batches], ex, window, bar, len)
+                          for c in r]
             tasks = slices([v for _, v in counts], task_groups * group)
             calls = [(b, [(units[i], skip, take) for i, skip, take in t], problem, flags, group, tie_rtol)
                      for t in tasks]

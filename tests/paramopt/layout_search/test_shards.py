@@ -135,19 +135,24 @@ def test_slices_are_the_valid_pags_in_groups():
 
 
 def test_ctrl_c_cancels_the_units():
+    """'Ctrl-C' at the second solving task: the pending one is cancelled, the KeyboardInterrupt goes on."""
     class Interrupting(Executor):
         def __init__(self):
             self.futures = []
 
         def submit(self, fn, *args):
+            f = Future()
+            if fn.__name__ == "count_units":
+                f.set_result(fn(*args))
+                return f
             if self.futures:
                 raise KeyboardInterrupt
-            self.futures.append(Future())
-            return self.futures[-1]  # never finishes: it must be cancelled
+            self.futures.append(f)
+            return f  # never finishes: it must be cancelled
 
     ex = Interrupting()
     with pytest.raises(KeyboardInterrupt):
-        search("hexagon", steps=STEPS, shards=True, executor=ex, workers=1, progress=False)
+        search("hexagon", steps=STEPS, shards=True, executor=ex, workers=1, group=4, progress=False)
     assert len(ex.futures) == 1 and all(f.cancelled() for f in ex.futures)
 
 
