@@ -29,11 +29,11 @@ def one(name, mode, p_max, seconds):
     t0 = time.perf_counter()
     if mode == "exact":
         r = search(name, p_max=p_max, workers=2, prune=True, authors=False)
-        out = {"valid": r.valid_pags, "solved": r.solved, "best": r.best and r.best.label,
+        out = {"b": r.problem.b, "valid": r.valid_pags, "solved": r.solved, "best": r.best and r.best.label,
                "objective": r.best and r.best.objective, "wall": time.perf_counter() - t0}
     else:
         r = local_search(name, p_max=p_max, workers=2, max_seconds=seconds)
-        out = {"best": r.best and r.best.label, "objective": r.best and r.best.objective, "solves": r.solves,
+        out = {"b": r.problem.b, "best": r.best and r.best.label, "objective": r.best and r.best.objective, "solves": r.solves,
                "to_best": [r.solves_to_best, r.time_to_best_s], "first": [r.solves_to_first, r.time_to_first_s],
                "gap": r.gap_relative, "wall": time.perf_counter() - t0}
     print(json.dumps(out))
@@ -65,11 +65,12 @@ def main():
         ex = child(name, "exact", p_max, 0)
         lo = child(name, "local", p_max, args.seconds)
         same = lo["objective"] is not None and ex["objective"] is not None and lo["objective"] == ex["objective"]
-        b = ex["best"].split("|")[0].strip("(") if ex["best"] else "?"
-        print(f"| {name} | {b} | {p_max} | {ex['valid']} | {ex['solved']} | {ex['wall']:.1f} | {ex['best']} "
-              f"| {ex['objective']:.6g} | {lo['best']} | {'yes' if same else 'no'} "
-              f"| {lo['to_best'][0]}, {lo['to_best'][1]:.1f} | {lo['first'][0]}, {lo['first'][1]:.1f} "
-              f"| {100 * lo['gap']:.1f} % |", flush=True)
+        b = ex["b"]
+        g = lambda x, f: "-" if x is None else format(x, f)  # noqa: E731  (None: no certified-regular layout)
+        print(f"| {name} | {b} | {p_max} | {ex['valid']} | {ex['solved']} | {ex['wall']:.1f} | {ex['best'] or 'none'} "
+              f"| {g(ex['objective'], '.6g')} | {lo['best'] or 'none'} | {'yes' if same else 'no'} "
+              f"| {lo['to_best'][0]}, {g(lo['to_best'][1], '.1f')} | {lo['first'][0]}, {g(lo['first'][1], '.1f')} "
+              f"| {g(None if lo['gap'] is None else 100 * lo['gap'], '.1f')} % |", flush=True)
     print(f"\nload average at the end: {os.getloadavg()[0]:.1f}")
 
 
