@@ -26,28 +26,14 @@ from __future__ import annotations
 
 from functools import lru_cache
 
-from .regions import cap, closes, closings, filling_polynomial, grow, lower_bound, split
-
-_CAPS = tuple(cap(g) for g in range(64 << 8))
-_cap = _CAPS.__getitem__
-
+from .regions import capped, closes, closings, filling_polynomial, grow, lower_bound, patch_classes, split
 
 def pattern_shape(items, gaps, forb, b, flags):
     """Memo key of a region under ``flags`` (non-convex corner ``k + 1`` at
     ``flags[k]``): labels and capped gaps as in :func:`~pagenum.generators.regions.shape`
     and the constraints ``cons``; ``forb[i]``: bit ``t`` set where the spoke
     at walk position ``i`` may not go to patch ``t``."""
-    lab = {}
-    labels = []
-    for v in items:
-        if v < b:
-            labels.append(0)
-        else:
-            t = (v - b) >> 2
-            c = lab.get(t)
-            if c is None:
-                c = lab[t] = len(lab) + 1
-            labels.append(c)
+    labels, lab = patch_classes(items, b)
     n = len(items)
     cons = []
     for i, v in enumerate(items):
@@ -63,14 +49,14 @@ def pattern_shape(items, gaps, forb, b, flags):
             f >>= 1
             t += 1
         cons.append(c)
-    return tuple(labels), tuple(map(_cap, gaps)), tuple(cons)
+    return labels, capped(gaps), tuple(cons)
 
 
 def _relabel(labels, gaps, cons):
     lab = {0: 0}
     new = tuple([lab.setdefault(v, len(lab)) for v in labels])
     if not any(cons):
-        return new, tuple(map(_cap, gaps)), None
+        return new, capped(gaps), None
     out = []
     for v, c in zip(labels, cons):
         if v or not c:
@@ -85,7 +71,7 @@ def _relabel(labels, gaps, cons):
             c >>= 1
             k += 1
         out.append(r)
-    return new, tuple(map(_cap, gaps)), tuple(out) if any(out) else None
+    return new, capped(gaps), tuple(out) if any(out) else None
 
 
 def _filling(labels, gaps, cons, qmax):

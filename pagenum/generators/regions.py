@@ -89,9 +89,9 @@ def cap(g):
 _CAP = tuple(cap(g) for g in range(64 << 8))
 
 
-def shape(items, gaps, b):
-    """Memo key of a region: patch classes by first appearance (0 = spoke)
-    and capped gaps."""
+def patch_classes(items, b):
+    """``(labels, classes)``: per open dart its patch class by first appearance
+    (0 = spoke), and ``{patch t: class}``."""
     lab = {}
     out = []
     for v in items:
@@ -103,7 +103,18 @@ def shape(items, gaps, b):
             if c is None:
                 c = lab[t] = len(lab) + 1
             out.append(c)
-    return tuple(out), tuple(map(_CAP.__getitem__, gaps))
+    return tuple(out), lab
+
+
+def capped(gaps):
+    """The gaps capped by :func:`cap`."""
+    return tuple(map(_CAP.__getitem__, gaps))
+
+
+def shape(items, gaps, b):
+    """Memo key of a region: patch classes by first appearance (0 = spoke)
+    and capped gaps."""
+    return patch_classes(items, b)[0], capped(gaps)
 
 
 @lru_cache(maxsize=None)
