@@ -18,6 +18,7 @@ import sys
 import traceback
 
 from .about import DISTRIBUTION, installed_version
+from .cli_warnings import printed_warnings
 from .errors import PagError, UsageError
 
 GLOBAL_FLAGS = {"-q": "quiet", "--quiet": "quiet", "--debug": "debug"}
@@ -95,7 +96,8 @@ def run_cli(prog, parser, argv=None, domain_errors=(PagError,)):
     try:
         if getattr(args, "workers", 1) < 1:
             raise UsageError("--workers must be at least 1")
-        code = args.func(args)
+        with printed_warnings(prog):
+            code = args.func(args)
     except BrokenPipeError:  # the reader went away (``| head``): stop quietly, as Unix tools do
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())

@@ -5,6 +5,12 @@ an inconsistent PAG, a bad option) is a :class:`PagError`.  The command line
 turns exactly these into a one-line message and exit code 2; anything else is
 a bug and shows its traceback (:mod:`pagenum.cli_support`).  ``PagError`` is a
 ``ValueError``, so ``except ValueError`` keeps working.
+
+What the user should know but is no error (a key a file has and the format does
+not know, a table column kept from the existing table) is a :class:`PagWarning`,
+given with :func:`warnings.warn`; the commands print each one as one line
+``prog: warning: ...`` on stderr (:mod:`pagenum.cli_warnings`), and in Python
+the ``warnings`` filters apply as to any warning.
 """
 from __future__ import annotations
 
@@ -58,3 +64,8 @@ class OutputError(PagError):
 
 class UsageError(PagError):
     """A command-line option that makes no sense."""
+
+
+class PagWarning(UserWarning):
+    """Base class of the warnings both packages give the user (not errors: the
+    work goes on); the message names the file and the place like an error's."""

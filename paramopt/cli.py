@@ -236,16 +236,21 @@ def cmd_show(args):
                   key=lambda c: (c["objective"], c["p"], c["pag_id"] or 0))
     best = res["best"] or res["best_uncertified"]
     if args.json:
-        keep = ("format", "schema_version", "tool", "input", "geometry", "boundary", "spline_space", "b", "p_max",
-                "valid_pags", "solved", "pruning", "time_s", "best", "best_uncertified")
-        print(json.dumps({**{k: res[k] for k in keep}, "top": rows[:args.top]}, indent=1))
+        keep = ("format", "schema_version", "upgraded_from", "tool", "input", "geometry", "boundary", "spline_space",
+                "b", "p_max", "valid_pags", "solved", "pruning", "time_s", "best", "best_uncertified")
+        print(json.dumps({**{k: res[k] for k in keep if k in res}, "top": rows[:args.top]}, indent=1))
         return
     space = res["spline_space"]
     pruned = (f" ({res['solved']} solved, {res['pruning']['unsolved']} pruned by proven lower bounds)"
               if res.get("pruning") else "")
+    space_text = (f"degree {space['degree']}, {space['control_points_per_side']} control points per side "
+                  f"({space['chosen']})" if space else "spline space not recorded")
+    tool = res["tool"]
+    written = f"{tool['name']} {tool['version']}" if tool["version"] else "an earlier paramopt"
+    if res.get("upgraded_from"):
+        written += f" (result.json schema version {res['upgraded_from']}, read as {res['schema_version']})"
     print(f"geometry {res['geometry']}: b = {res['b']}, p <= {res['p_max']}, {res['valid_pags']} valid PAGs{pruned}, "
-          f"search time {res['time_s']} s; degree {space['degree']}, {space['control_points_per_side']} control "
-          f"points per side ({space['chosen']}); written by {res['tool']['name']} {res['tool']['version']}")
+          f"search time {res['time_s']} s; {space_text}; written by {written}")
     if best:
         reg = best["regularity"]
         mark = "best" if res["best"] else "best, NOT certified regular"

@@ -9,6 +9,8 @@ anything else is a bug with a traceback (:mod:`pagenum.cli_support`).
 """
 from __future__ import annotations
 
+from pagenum.errors import PagWarning
+
 
 class ParamoptError(ValueError):
     """Base class of every user-facing error of :mod:`paramopt`."""
@@ -45,3 +47,7 @@ class UsageError(ParamoptError):
 
 class ResultError(ParamoptError):
     """A result folder or ``result.json`` that cannot be read (``paramopt show``, ``plot``)."""
+
+
+class ParamoptWarning(PagWarning):
+    """A warning of :mod:`paramopt` (e.g. an unknown key in a geometry file, ignored)."""

@@ -98,8 +98,8 @@ def outcome(main, args, folder, prog):
     code, out, err = run_main(main, args)
     assert code in (0, 2), (code, err)
     if code == 2:
-        lines = [ln for ln in err.splitlines() if ln.startswith(prog)]
-        assert len(lines) == 1, err
+        lines = [ln for ln in err.splitlines() if ln.startswith(prog) and not ln.startswith(f"{prog}: warning: ")]
+        assert len(lines) == 1, err  # warnings (unknown keys: one line each) may come before it
     assert snapshot(folder) == before
     return code
 

@@ -42,9 +42,9 @@ from pagenum.io.files import atomic_output
 
 from .. import examples
 from ..solver.settings import NAMES
+from .result_versions import CURRENT, FORMAT, upgrade
 
-FORMAT = "paramopt-result"
-SCHEMA_VERSION = 3  # 1: the unversioned files before the schema; 3: pruning, lower_bound
+SCHEMA_VERSION = CURRENT  # 1: the unversioned files before the schema; 3: pruning, lower_bound (result_versions)
 SCALE_EXPONENTS = {"length": 2, "uniformity": 2, "orthogonality": 4, "skewness": 0, "area": 4}
 
 
@@ -184,12 +184,13 @@ def result_json(result, times=True, given=None) -> dict:
 
 
 def read_result(folder):
-    """The ``result.json`` of a folder written by ``paramopt solve``, checked
-    against its schema; anything else is a one-line
+    """The ``result.json`` of a folder written by ``paramopt solve`` (any version),
+    checked against the schema of its version and read as the current one
+    (:func:`paramopt.export.result_versions.upgrade`); anything else is a one-line
     :class:`~paramopt.errors.ResultError` (``paramopt show`` and ``plot`` read it here)."""
     import os
 
-    from pagenum.io.jsonio import read_json, validate
+    from pagenum.io.jsonio import read_json
 
     from ..errors import ResultError
 
@@ -199,10 +200,7 @@ def read_result(folder):
     path = os.path.join(folder, "result.json")
     if not os.path.isfile(path):
         raise ResultError(f"{folder}: no result.json; is this a folder written by 'paramopt solve'?")
-    res = read_json(path, None, ResultError)
-    if isinstance(res, dict) and "schema_version" not in res:
-        raise ResultError(f"{path}: written by an older paramopt (no schema_version); solve again to update it")
-    return validate(res, ("paramopt", "result"), path, ResultError)
+    return upgrade(read_json(path, None, ResultError), path)
 
 
 def write_result_json(path, result, times=True, given=None):

@@ -7,22 +7,32 @@ file can only end in a :class:`~paramopt.errors.BoundaryError` that names the
 file, the place (JSON path, or XML element and line) and what was expected;
 then the cross-field rules (one degree or knot vector per segment, knots
 that fit the control points) are checked while the segments are built.
+
+Geometry JSON of earlier versions keeps working (:func:`read_geometry_json`):
+``null`` means absent, a key the schema does not know is ignored with a
+:class:`~paramopt.errors.ParamoptWarning` (:func:`pagenum.io.lenient.tolerate`),
+and ``orientation`` is read without regard to case, hyphens and spaces.
 """
 from __future__ import annotations
 
+import difflib
 import pathlib
+import warnings
 from fractions import Fraction
 
 import numpy as np
 
-from pagenum.io.jsonio import read_json, validate
+from pagenum.io.jsonio import json_path, read_json, validate
+from pagenum.io.lenient import tolerate
 from pagenum.io.xmldoc import check_document, parse_xml
 
-from ..errors import BoundaryError
+from ..errors import BoundaryError, ParamoptWarning
 from .segments import Segment
 
 SCHEMA = ("paramopt", "geometry")
 XML_SCHEMA = ("paramopt", "gismo-curves")
+ORIENTATIONS = {"ccw": "ccw", "counterclockwise": "ccw", "anticlockwise": "ccw", "cw": "cw", "clockwise": "cw"}
+"""The spellings of ``orientation`` (lower case, without hyphens and spaces) and what they mean."""
 
 
 def parse_knot(k):
@@ -33,7 +43,7 @@ def parse_knot(k):
 def per_segment(value, b, name, where):
     """``value`` for every segment: one shared value, or a list of ``b`` values
     (a degree list, or a list of knot vectors)."""
-    listed = isinstance(value, list) and (name == "degree" or (bool(value) and isinstance(value[0], list)))
+    listed = isinstance(value, list) and (name == "degree" or (bool(value) and isinstance(value[0], (list, type(None)))))
     if listed:
         if len(value) != b:
             raise BoundaryError(f"{where}: $.{name} lists {len(value)} values for {b} segments; give one for all "
@@ -43,11 +53,47 @@ def per_segment(value, b, name, where):
 
 
 def read_geometry_json(source):
-    """``(data, where)`` of a geometry file (a path) or dict, validated against the schema."""
+    """``(data, where)`` of a geometry file (a path) or dict, validated against the
+    schema after what earlier versions accepted is read as they read it (nulls
+    dropped, unknown keys warned about and dropped, ``orientation`` normalised)."""
     if isinstance(source, dict):
-        return validate(source, SCHEMA, "geometry", BoundaryError), "geometry"
-    path = pathlib.Path(source)
-    return read_json(path, SCHEMA, BoundaryError), str(path)
+        data, where = source, "geometry"
+    else:
+        path = pathlib.Path(source)
+        data, where = read_json(path, None, BoundaryError), str(path)
+    if isinstance(data, dict):
+        data = tolerate(data, SCHEMA, where, ParamoptWarning, stacklevel=3)
+        if isinstance(data.get("orientation"), str):
+            data["orientation"] = _orientation(data["orientation"], where)
+        for key in ("weights", "initial_weights"):
+            if isinstance(data.get(key), dict):
+                data[key] = {name: _number(value) for name, value in data[key].items()}
+    return validate(data, SCHEMA, where, BoundaryError), where
+
+
+def _number(value):
+    """A weight written as a decimal string (``"0.1"``, as earlier versions took it) as a number;
+    anything else as it is (the schema judges it)."""
+    if isinstance(value, str):
+        try:
+            number = float(value)
+        except ValueError:
+            return value
+        return number if np.isfinite(number) else value
+    return value
+
+
+def _orientation(text, where):
+    """``"ccw"`` or ``"cw"`` for a spelling of :data:`ORIENTATIONS`; any other text
+    is read as counter-clockwise, as earlier versions did, with a warning."""
+    key = "".join(text.lower().replace("-", "").split())
+    if key in ORIENTATIONS:
+        return ORIENTATIONS[key]
+    near = difflib.get_close_matches(key, ORIENTATIONS, n=1, cutoff=0.6)
+    hint = f"; did you mean {near[0]!r}?" if near else ""
+    warnings.warn(f"{where}: {json_path(('orientation',))}: {text[:40]!r} is not ccw or cw; read as ccw (as earlier "
+                  f"versions did){hint}", ParamoptWarning, stacklevel=4)
+    return "ccw"
 
 
 def segments_from_json(data, where):

@@ -39,8 +39,8 @@ def expect_error(tmp_path, args, *words):
     before = snapshot(tmp_path)
     code, out, err = run_main(main, args)
     assert code == 2, (code, out, err)
-    lines = [ln for ln in err.splitlines() if ln.startswith("paramopt")]
-    assert len(lines) == 1, err
+    lines = [ln for ln in err.splitlines() if ln.startswith("paramopt") and not ln.startswith("paramopt: warning: ")]
+    assert len(lines) == 1, err  # warnings (an unknown key, ignored) may come before it, one line each
     for w in words:
         assert w in lines[0], (w, lines[0])
     assert ".tmp" not in lines[0]
@@ -63,7 +63,7 @@ def variant(**changes):
     ([1, 2, 3], ["$:", "is not of type 'object'"]),
     (variant(knots=[0, 0, 0, "1/0", 1, 1]), ["$.knots", "1/0"]),
     (variant(knots=[0, 0, 0, "a", 1, 1]), ["$.knots"]),
-    (variant(weigths={"area": 1}), ["weigths"]),
+    (variant(weigths={"area": -1}, weights={"area": "x"}), ["$.weights.area", "'x' is not of type 'number'"]),
     (variant(weights={"area": -1}), ["$.weights.area", "-1"]),
     (variant(degree=[2, 2]), ["$.degree lists 2 values for 4 segments"]),
     (variant(degree=0), ["$.degree"]),
