@@ -69,3 +69,9 @@ class UsageError(PagError):
 class PagWarning(UserWarning):
     """Base class of the warnings both packages give the user (not errors: the
     work goes on); the message names the file and the place like an error's."""
+
+
+class MissingInputError(PagError):
+    """A table needs material outside the project (``../shared``: the paper's text,
+    the authors' catalogs) that is not there, and cannot keep what it gave
+    (:mod:`pagenum.tables.kept`)."""

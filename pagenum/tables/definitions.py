@@ -6,7 +6,9 @@ multi-edges, without pinched patches, and as abstract graphs
 (:mod:`pagenum.theory.variants`).  Below, why the authors' catalog misses PAGs:
 the missing PAGs whose multigraph is that of a PAG in the catalog (the
 de-duplication by edge lists of Appendix A.2 collapses them), listed pair by
-pair, and the rest.  ``pagenum definitions``.
+pair, and the rest.  ``pagenum definitions``.  Where the paper's text or the
+authors' catalogs are not there, their columns and the section computed from
+them are kept from the existing table (:mod:`pagenum.tables.kept`).
 """
 from __future__ import annotations
 
@@ -20,9 +22,14 @@ from ..io.gismo_xml import read_gismo_catalog
 from ..io.reconcile import reconcile
 from ..shared import authors_catalog_path, paper_table_a3
 from ..theory.variants import abstract_classes, pinched_at_corner, pinched_at_interior, variant_counts
+from .kept import Kept, Needs
 
 VARIANTS = ["plane", "plane_no_multi_edge", "plane_no_pinch", "plane_neither", "abstract", "abstract_no_multi_edge"]
 COLUMNS = ["b", "p", "paper", "authors_rows", "authors_distinct"] + VARIANTS + ["variants_equal_to_paper"]
+NEEDS = Needs(csv="definitions.csv", header=",".join(COLUMNS),
+              columns={"paper": ["paper"], "authors": ["authors_rows", "authors_distinct"]},
+              md="definitions.md", sections={"authors": ["## Why the authors' catalog misses PAGs"]})
+"""The parts of the table that the paper's text and the authors' catalogs give."""
 TITLES = {"plane": "plane maps (ours)", "plane_no_multi_edge": "no multi-edge",
           "plane_no_pinch": "no pinched patch", "plane_neither": "neither",
           "abstract": "abstract graphs", "abstract_no_multi_edge": "abstract, no multi-edge"}
@@ -67,10 +74,16 @@ def definition_rows(b_range, p_range, quiet=True):
             row["authors_rows"], row["authors_distinct"] = rec.rows, rec.distinct
             if rec.missing:
                 collapses[(b, p)] = (collapse(pags, rec.row_to_id), pags)
+        rows.append(row)
+    return equal_to_paper(rows), collapses
+
+
+def equal_to_paper(rows):
+    """Each row's ``variants_equal_to_paper``: the readings that give the paper's number (in place)."""
+    for row in rows:
         equal = [v for v in VARIANTS if row["paper"] != "" and row[v] == row["paper"]]
         row["variants_equal_to_paper"] = "all" if len(equal) == len(VARIANTS) else " ".join(equal)
-        rows.append(row)
-    return rows, collapses
+    return rows
 
 
 def _functions(pag):
@@ -151,14 +164,21 @@ def _collapse_section(collapses):
     return out
 
 
-def write_definitions_table(out_dir, b_max: int = 12, p_max: int = 9, quiet: bool = True):
-    """Write ``definitions.md`` and ``definitions.csv`` into ``out_dir``."""
-    rows, collapses = definition_rows(range(2, b_max + 1, 2), range(1, p_max + 1), quiet)
-    os.makedirs(out_dir, exist_ok=True)
+def write_definitions_table(out_dir, b_max: int = 12, p_max: int = 9, quiet: bool = True, report=print):
+    """Write ``definitions.md`` and ``definitions.csv`` into ``out_dir``; ``report``
+    gets the line saying what was kept where an input is not there."""
+    b_range, p_range = range(2, b_max + 1, 2), range(1, p_max + 1)
     command = f"pagenum definitions --b-max {b_max} --p-max {p_max}"
+    kept = Kept(out_dir, NEEDS, command, [(b, p) for b in b_range for p in p_range])
+    rows, collapses = definition_rows(b_range, p_range, quiet)
+    equal_to_paper(kept.fill(rows))
+    os.makedirs(out_dir, exist_ok=True)
     paths = [os.path.join(out_dir, "definitions.md"), os.path.join(out_dir, "definitions.csv")]
     csv_rows = [{c: r[c] for c in COLUMNS} for r in rows]
-    for path, text in zip(paths, (to_markdown(rows, collapses, command), csv_text(csv_rows, COLUMNS))):
+    md = kept.splice_md(to_markdown(rows, collapses, command))
+    for path, text in zip(paths, (md, csv_text(csv_rows, COLUMNS))):
         with atomic_output(path) as fh:
             fh.write(text)
+    if kept.note() and report:
+        report(kept.note())
     return paths

@@ -5,7 +5,10 @@ Per cell ``(b, p)``: our exact count (generator G, confirmed by generator T
 where the cell is small enough), the number the paper prints (read from the
 paper's text), and for the authors' catalogs (b <= 10) their rows, how many
 distinct PAGs those rows are, how many of ours they miss and how many rows
-repeat an earlier row.  Every number in the files comes out of this module.
+repeat an earlier row.  Every number in the files comes out of this module;
+where the paper's text or the authors' catalogs are not there, their columns
+and the section computed from them are kept from the existing table
+(:mod:`pagenum.tables.kept`).
 """
 from __future__ import annotations
 
@@ -21,10 +24,15 @@ from ..io.gismo_xml import read_gismo_catalog
 from ..io.reconcile import reconcile
 from ..model.pag import PAG
 from ..shared import authors_catalog_path, paper_table_a3
+from .kept import Kept, Needs
 
 COLUMNS = ["b", "p", "i", "ours", "confirmed_by_T", "paper", "authors_rows", "authors_distinct",
            "authors_missing", "authors_duplicates"]
 
+
+NEEDS = Needs(csv="table_a3.csv", header=",".join(COLUMNS), columns={"paper": ["paper"], "authors": COLUMNS[6:]},
+              md="table_a3.md", sections={"authors": ["## Why the paper's numbers differ"]})
+"""The parts of the table that the paper's text and the authors' catalogs give."""
 
 T_LIMIT = 3000  # generator T confirms a cell with at most this many PAGs ...
 T_P_MAX = 8  # ... and at most this many patches (p = 9 alone costs T about 3 minutes here)
@@ -157,17 +165,22 @@ def _explanation(rows, recs):
 
 
 def write_table(out_dir, b_range=range(2, 13, 2), p_range=range(1, 10), t_limit=T_LIMIT, workers=1, quiet=True,
-                force=False, t_p_max=T_P_MAX):
+                force=False, t_p_max=T_P_MAX, report=print):
     """Compute the table and write ``table_a3.csv`` and ``table_a3.md``
-    atomically into ``out_dir`` (checked first, :func:`pagenum.io.outputs.check_table_files`);
-    returns the two paths."""
+    atomically into ``out_dir`` (checked first, :func:`pagenum.io.outputs.check_table_files`,
+    and :class:`~pagenum.tables.kept.Kept`); ``report`` gets the line saying what
+    was kept where an input is not there.  Returns the two paths."""
     check_table_files(out_dir, {"table_a3.csv": ",".join(COLUMNS), "table_a3.md": GENERATED}, force)
-    rows, recs = compute(b_range, p_range, t_limit, workers, quiet, t_p_max)
-    os.makedirs(out_dir, exist_ok=True)
     command = (f"pagenum table --b-min {b_range.start} --b-max {b_range[-1]} --p-min {p_range.start} "
                f"--p-max {p_range[-1]} --t-limit {t_limit} --t-p-max {t_p_max}")
+    kept = Kept(out_dir, NEEDS, command, [(b, p) for b in b_range for p in p_range])
+    rows, recs = compute(b_range, p_range, t_limit, workers, quiet, t_p_max)
+    kept.fill(rows)
+    os.makedirs(out_dir, exist_ok=True)
     paths = [os.path.join(out_dir, "table_a3.csv"), os.path.join(out_dir, "table_a3.md")]
-    for path, text in zip(paths, (to_csv(rows), to_markdown(rows, recs, command))):
+    for path, text in zip(paths, (to_csv(rows), kept.splice_md(to_markdown(rows, recs, command)))):
         with atomic_output(path) as fh:
             fh.write(text)
+    if kept.note() and report:
+        report(kept.note())
     return paths

@@ -43,7 +43,8 @@ def parse_knot(k):
 def per_segment(value, b, name, where):
     """``value`` for every segment: one shared value, or a list of ``b`` values
     (a degree list, or a list of knot vectors)."""
-    listed = isinstance(value, list) and (name == "degree" or (bool(value) and isinstance(value[0], (list, type(None)))))
+    listed = isinstance(value, list) and (name == "degree" or (bool(value) and (value[0] is None
+                                                                               or isinstance(value[0], list))))
     if listed:
         if len(value) != b:
             raise BoundaryError(f"{where}: $.{name} lists {len(value)} values for {b} segments; give one for all "

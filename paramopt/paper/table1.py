@@ -19,6 +19,7 @@ from pagenum.io.outputs import GENERATED, check_table_files
 from pagenum.io.gismo_xml import read_gismo_catalog
 from pagenum.io.reconcile import reconcile
 from pagenum.shared import authors_catalog_path, shared_dir
+from pagenum.tables.kept import Kept, Needs
 
 from ..errors import ParamoptError
 from ..solver.problem import Problem
@@ -27,6 +28,8 @@ from ..solver.solve import solve, solve_group
 
 PAGS = ("(6|6|16)", "(6|4|1)", "(6|6|19)")
 GEOMETRIES = ("hexagon", "tunnel", "yacht")
+NEEDS = Needs(md="table1.md", whole=("geometries", "authors"))
+"""Every row needs the paper's geometries and the authors' catalogs (:mod:`pagenum.tables.kept`)."""
 
 
 def _parse(label):
@@ -126,6 +129,7 @@ def to_markdown(rows):
 
 def write_table1(out_dir="tables", quiet=True, force=False):
     check_table_files(out_dir, {"table1.md": GENERATED}, force)
+    Kept(out_dir, NEEDS, "paramopt table1", [])  # refuses where ../shared is not there: nothing to keep
     rows = compute(quiet)
     os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, "table1.md")

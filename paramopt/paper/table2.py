@@ -18,6 +18,7 @@ import os
 from pagenum.io.files import atomic_output
 from pagenum.io.outputs import GENERATED, check_table_files
 from pagenum.shared import shared_dir
+from pagenum.tables.kept import Kept, Needs
 
 from ..errors import ParamoptError
 from ..geometry.boundary import Boundary
@@ -26,6 +27,8 @@ from ..solver.settings import PAPER_STEPS
 from .valid_counts import valid_counts
 
 EXAMPLES = ("jet", "hammer", "muffin", "car", "puzzle_piece_1", "puzzle_piece_2", "flow_passage")
+NEEDS = Needs(md="table2.md", whole=("geometries", "authors"))
+"""Every row needs the paper's geometries and the authors' catalogs (:mod:`pagenum.tables.kept`)."""
 
 
 def _label(b, c):
@@ -127,6 +130,7 @@ def to_markdown(rows):
 
 def write_table2(out_dir="tables", examples=EXAMPLES, workers=1, quiet=True, force=False):
     check_table_files(out_dir, {"table2.md": GENERATED}, force)
+    Kept(out_dir, NEEDS, "paramopt table2", [])  # refuses where ../shared is not there: nothing to keep
     rows = compute(examples, workers, quiet)
     os.makedirs(out_dir, exist_ok=True)
     path = os.path.join(out_dir, "table2.md")
