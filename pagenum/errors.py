@@ -7,10 +7,10 @@ a bug and shows its traceback (:mod:`pagenum.cli_support`).  ``PagError`` is a
 ``ValueError``, so ``except ValueError`` keeps working.
 
 What the user should know but is no error (a key a file has and the format does
-not know, a table column kept from the existing table) is a :class:`PagWarning`,
-given with :func:`warnings.warn`; the commands print each one as one line
-``prog: warning: ...`` on stderr (:mod:`pagenum.cli_warnings`), and in Python
-the ``warnings`` filters apply as to any warning.
+not know, ignored) is a :class:`PagWarning`, given with :func:`warnings.warn`; the
+commands print each one as one line ``prog: warning: ...`` on stderr
+(:mod:`pagenum.cli_warnings`), and in Python the ``warnings`` filters apply as to
+any warning.
 """
 from __future__ import annotations
 
