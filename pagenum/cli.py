@@ -14,7 +14,7 @@ import sys
 
 from .cli_pattern import count_valid, parse_pattern, pattern_arg, valid_ids
 from .commands import add_parsers
-from .cli_support import bounded_int, command_parser, run_cli
+from .cli_support import TABLE_FORCE, add_workers, bounded_int, command_parser, run_cli
 from .errors import UsageError
 from .model.cells import check_cell
 
@@ -249,8 +249,7 @@ def _cell_args(c):
 
 
 def _workers(c):
-    c.add_argument("--workers", type=positive, default=1, help="worker processes (default 1); the output is the "
-                                                               "same for every number")
+    add_workers(c, "worker processes (default 1); the output is the same for every number")
 
 
 def _force(c, what="output"):
@@ -334,21 +333,21 @@ def build_parser():
                    help="... and at most this many patches (default 8; 9 adds the p = 9 cells, about 3 more minutes)")
     _workers(c)
     c.add_argument("--out-dir", default="tables", help="folder of the tables (default tables)")
-    _force(c, "file of another origin with a table's name")
+    c.add_argument("--force", action="store_true", help=TABLE_FORCE)
     _yes(c)
     c.set_defaults(func=cmd_table)
 
     c = sub.add_parser("fewest", help="regenerate tables/fewest_patches.md (least p per corner pattern)")
     c.add_argument("--b-max", type=bounded_int(2, 12), default=10, help="largest b (default 10)")
     c.add_argument("--out-dir", default="tables", help="folder of the tables (default tables)")
-    _force(c, "file of another origin with the table's name")
+    c.add_argument("--force", action="store_true", help=TABLE_FORCE)
     c.set_defaults(func=cmd_fewest)
 
     c = sub.add_parser("diagonals", help="regenerate tables/diagonals.{md,csv} (closed forms along i = const)")
     c.add_argument("--n-max", type=bounded_int(2, 12), default=None, help="largest n = b/2 listed by generator G")
     _workers(c)
     c.add_argument("--out-dir", default="tables", help="folder of the tables (default tables)")
-    _force(c, "file of another origin with a table's name")
+    c.add_argument("--force", action="store_true", help=TABLE_FORCE)
     c.set_defaults(func=cmd_diagonals)
     add_parsers(sub)  # random, counts, asymptotics, symmetry, definitions (pagenum.commands)
     return ap

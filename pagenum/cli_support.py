@@ -3,8 +3,15 @@ command with the error policy, and the flags that may stand anywhere.
 
 Policy: a domain error (:class:`pagenum.errors.PagError`, and for
 ``paramopt`` also :class:`paramopt.errors.ParamoptError`) or an ``OSError``
-on a user's file is bad input: one line on stderr, exit code 2.  Ctrl-C:
-exit code 130.  Anything else is a bug: its traceback, exit code 1.
+on a user's file is bad input: one line on stderr, exit code 2.  Ctrl-C,
+SIGTERM and SIGHUP: one line, exit code 130, 143, 129 (128 + the signal); the
+handler raises :class:`Stopped` (a ``KeyboardInterrupt``), so every cleanup
+that Ctrl-C runs runs for them too, and further signals are ignored until the
+cleanup is done.  Whatever happened, the outputs the command claimed are let
+go (:func:`pagenum.io.claims.release_all`) and its worker processes ended
+(:func:`pagenum.processes.stop_all`).  ``--workers`` is at most
+:data:`WORKERS_PER_CORE` times the cores unless ``--workers-unsafe``.
+Anything else is a bug: its traceback, exit code 1.
 ``--debug`` prints the traceback of a domain error too.  ``-q``/``--quiet``
 and ``--debug`` are accepted before or after the subcommand.  A command may
 return its own exit code (``paramopt solve``: 3 when no layout is certified
@@ -13,14 +20,82 @@ regular).  ``--version`` prints the installed version of the distribution.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import os
+import signal
 import sys
+import threading
 import traceback
 
 from .about import DISTRIBUTION, installed_version
 from .errors import PagError, UsageError
 
 GLOBAL_FLAGS = {"-q": "quiet", "--quiet": "quiet", "--debug": "debug"}
+WORKERS_PER_CORE = 4
+TABLE_FORCE = ("a table's own file is rewritten without it; a file of another origin is never replaced (accepted "
+               "for old command lines)")
+SIGNALS = tuple(getattr(signal, n) for n in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, n))
+
+
+class Stopped(KeyboardInterrupt):
+    """SIGTERM or SIGHUP, raised where the main thread is (the cleanup paths of Ctrl-C see it)."""
+
+    def __init__(self, signum):
+        super().__init__(signum)
+        self.signum = signum
+
+
+def _stop(signum, frame):
+    for s in SIGNALS:  # the cleanup that follows is not interrupted again
+        signal.signal(s, signal.SIG_IGN)
+    if signum == signal.SIGINT:
+        raise KeyboardInterrupt
+    raise Stopped(signum)
+
+
+@contextlib.contextmanager
+def signals_stop():
+    """SIGINT, SIGTERM and SIGHUP raise in the main thread for the block (then the old handlers)."""
+    if threading.current_thread() is not threading.main_thread():
+        yield
+        return
+    old = {s: signal.getsignal(s) for s in SIGNALS}
+    try:
+        for s in SIGNALS:
+            if old[s] in (signal.SIG_DFL, signal.default_int_handler):
+                signal.signal(s, _stop)
+        yield
+    finally:
+        for s, h in old.items():
+            signal.signal(s, h)
+
+
+def cores() -> int:
+    """The processor cores this process may run on."""
+    try:
+        return len(os.sched_getaffinity(0)) or 1
+    except (AttributeError, OSError):
+        return os.cpu_count() or 1
+
+
+def add_workers(c, help):
+    """``--workers N`` and ``--workers-unsafe`` on the sub-parser ``c``."""
+    c.add_argument("--workers", type=bounded_int(1, what="a whole number >= 1"), default=1, help=help)
+    c.add_argument("--workers-unsafe", action="store_true",
+                   help=f"allow --workers above {WORKERS_PER_CORE} x the cores of this machine")
+
+
+def check_workers(args):
+    """``--workers`` within 1 .. :data:`WORKERS_PER_CORE` x the cores (or ``--workers-unsafe``), before any work."""
+    workers = getattr(args, "workers", None)
+    if workers is None:
+        return
+    if workers < 1:
+        raise UsageError("--workers must be at least 1")
+    n = cores()
+    if workers > WORKERS_PER_CORE * n and not getattr(args, "workers_unsafe", False):
+        raise UsageError(f"--workers {workers}: at most {WORKERS_PER_CORE * n} ({WORKERS_PER_CORE} x the {n} "
+                         f"core{'s' if n != 1 else ''} here); add --workers-unsafe to start more")
 
 
 def split_global_flags(argv):
@@ -89,13 +164,20 @@ def command_parser(prog, description):
 def run_cli(prog, parser, argv=None, domain_errors=(PagError,)):
     """Parse ``argv`` and run ``args.func`` under the policy of the module
     docstring; returns the exit code."""
+    from .io.claims import release_all
+    from .processes import stop_all
+
     rest, flags = split_global_flags(argv)
     args = parser.parse_args(rest)
     args.quiet, args.debug = flags["quiet"], flags["debug"]
     try:
-        if getattr(args, "workers", 1) < 1:
-            raise UsageError("--workers must be at least 1")
-        code = args.func(args)
+        with signals_stop():
+            try:
+                check_workers(args)
+                code = args.func(args)
+            finally:
+                stop_all()
+                release_all()
     except BrokenPipeError:  # the reader went away (``| head``): stop quietly, as Unix tools do
         devnull = os.open(os.devnull, os.O_WRONLY)
         os.dup2(devnull, sys.stdout.fileno())
@@ -109,6 +191,10 @@ def run_cli(prog, parser, argv=None, domain_errors=(PagError,)):
             msg = str(exc)
         print(f"{prog}: error: {msg}", file=sys.stderr)
         return 2
+    except Stopped as exc:
+        name = signal.Signals(exc.signum).name
+        print(f"{prog}: stopped by {name}; no partial output was left", file=sys.stderr)
+        return 128 + exc.signum
     except KeyboardInterrupt:
         print(f"{prog}: interrupted; no partial output was left", file=sys.stderr)
         return 130

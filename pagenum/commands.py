@@ -16,7 +16,7 @@ of the same name that the command did not write is replaced only with ``--force`
 """
 from __future__ import annotations
 
-from .cli_support import bounded_int
+from .cli_support import TABLE_FORCE, bounded_int
 from .errors import UsageError
 from .model.cells import check_cell
 
@@ -90,7 +90,7 @@ def cmd_definitions(args):
 
 def _out(c):
     c.add_argument("--out-dir", default="tables", help="folder of the tables (default tables)")
-    c.add_argument("--force", action="store_true", help="replace a file of another origin with a table's name")
+    c.add_argument("--force", action="store_true", help=TABLE_FORCE)
 
 
 def _table_args(c, b_max, p_max, b_high, p_high):

@@ -15,7 +15,7 @@ import json
 import os
 import sys
 
-from pagenum.cli_support import bounded_int, command_parser, run_cli
+from pagenum.cli_support import TABLE_FORCE, add_workers, bounded_int, command_parser, run_cli
 from pagenum.errors import PagError
 
 from .cli_search import add_search_options, anytime, check_search_options, scale_out
@@ -170,7 +170,7 @@ def solved(args, given, inputs, options):
         result = search(problem, p_max=args.p_max, corners=args.corners, workers=args.workers, screen=args.screen,
                         prune=args.prune, progress=not args.quiet, **options)
     shown = result.best or result.best_uncertified
-    with output_folder(args.output, args.force, inputs) as tmp:
+    with output_folder(args.output, args.force, inputs, command="paramopt solve") as tmp:
         write_result_json(tmp / "result.json", result, times=not args.no_times, given=args.geometry)
         if shown is not None:
             mp = shown.solution.multipatch
@@ -298,7 +298,7 @@ def build_parser():
                         "are printed")
     c.add_argument("--corners", choices=["geometry", "groups"], default="geometry",
                    help="non-convex corners from the geometry (default) or the authors' corner_groups")
-    c.add_argument("--workers", type=positive, default=1, help="worker processes (default 1)")
+    add_workers(c, "worker processes (default 1); the result is the same for every number")
     add_search_options(c)
     c.add_argument("--steps", type=bounded_int(0), default=None,
                    help="at most this many undamped Gauss-Newton steps (25: the authors' scheme); "
@@ -330,12 +330,12 @@ def build_parser():
     c.set_defaults(func=cmd_examples)
     c = sub.add_parser("table1", help="regenerate tables/table1.md (Table 1 of the paper)")
     c.add_argument("--out-dir", default="tables", help="folder of the tables (default tables)")
-    c.add_argument("--force", action="store_true", help="replace a file of another origin with the table's name")
+    c.add_argument("--force", action="store_true", help=TABLE_FORCE)
     c.set_defaults(func=cmd_table1)
     c = sub.add_parser("table2", help="regenerate tables/table2.md (Table 2 of the paper)")
     c.add_argument("--out-dir", default="tables", help="folder of the tables (default tables)")
-    c.add_argument("--workers", type=positive, default=1, help="worker processes (default 1)")
-    c.add_argument("--force", action="store_true", help="replace a file of another origin with the table's name")
+    add_workers(c, "worker processes (default 1)")
+    c.add_argument("--force", action="store_true", help=TABLE_FORCE)
     c.set_defaults(func=cmd_table2)
     return ap
 

@@ -29,5 +29,5 @@ def test_non_editable_install_solves_an_example_from_an_empty_folder(tmp_path):
     assert out.returncode == 0, out.stderr
     res = json.loads((work / "out" / "result.json").read_text())
     assert res["input"]["format"] == "example" and res["best"]["regularity"]["certified_regular"]
-    assert sorted(p.name for p in (work / "out").iterdir()) == ["layout.png", "multipatch.vtu", "multipatch.xml",
-                                                               "result.json"]
+    assert sorted(p.name for p in (work / "out").iterdir()) == [".pagtoolkit", "layout.png", "multipatch.vtu",
+                                                               "multipatch.xml", "result.json"]

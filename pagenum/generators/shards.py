@@ -3,7 +3,7 @@
 G's depth-first search visits its decision prefixes in increasing code order
 (:mod:`pagenum.generators.g`), so the codes below the prefixes at a fixed depth,
 concatenated in prefix order, are exactly the serial output.  The prefixes are
-handed to a :class:`concurrent.futures.ProcessPoolExecutor` and the results
+handed to a process pool (:func:`pagenum.processes.worker_pool`) and the results
 are taken back in submission order: the same bytes for every number of
 workers.  Under a corner pattern the same holds for the valid-only search,
 and with ``ranked`` every shard starts from the full-cell rank its plan entry
@@ -11,8 +11,7 @@ carries (:func:`pagenum.generators.g.iter_ranked_codes`).
 """
 from __future__ import annotations
 
-from concurrent.futures import ProcessPoolExecutor
-
+from ..processes import worker_pool
 from .g import iter_codes, iter_ranked_codes
 
 
@@ -44,7 +43,7 @@ def iter_codes_sharded(b, p, workers=1, depth=None, progress=None, pattern=None,
         return
     depth = depth if depth is not None else min(2 * p, 6)
     plan = shard_plan(b, p, depth, pattern, ranked)
-    with ProcessPoolExecutor(max_workers=workers) as pool:
+    with worker_pool(workers) as pool:  # ended at once if the consumer stops early (an error, Ctrl-C, SIGTERM)
         jobs = [(b, p, item[1], pattern, ranked, item[2] if ranked else None) for item in plan if item[0] == "prefix"]
         results = pool.map(_shard, jobs, chunksize=max(1, len(jobs) // (8 * workers)))
         for item in plan:

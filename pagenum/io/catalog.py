@@ -31,7 +31,8 @@ import tempfile
 from ..errors import CatalogError, PagError
 from ..model.canonical import canonical_code
 from ..model.pag import PAG
-from .files import atomic_output
+from .claims import user_name
+from .files import atomic_output, naming
 from .jsonio import loads, validate
 
 FORMAT = "pagenum-catalog"
@@ -98,7 +99,7 @@ def write_records(path, b: int, cells, **header_fields) -> dict:
     counts = {}
     digest = hashlib.sha256()
     directory = os.path.dirname(os.path.abspath(os.fspath(path)))
-    with tempfile.TemporaryFile("w+b", dir=directory) as body:
+    with naming(user_name(path)), tempfile.TemporaryFile("w+b", dir=directory) as body:
         for p, records in cells:
             n = 0
             for rec in records:

@@ -37,6 +37,7 @@ from matplotlib.patches import Polygon
 from matplotlib.textpath import TextToPath
 
 from .files import atomic_output
+from .markers import PNG_KEY, PNG_VALUE
 
 SIDE_LETTERS = "SENW"
 """The letters of sides 0..3, as :data:`pagenum.model.pag.SIDES`."""
@@ -332,7 +333,7 @@ def save_png(pag, path, title=None, dpi=110):
     path = os.fspath(path)
     fig = pag_figure(pag, title)
     with atomic_output(path, "wb") as fh:
-        fig.savefig(fh, format="png", dpi=dpi)
+        fig.savefig(fh, format="png", dpi=dpi, metadata={PNG_KEY: PNG_VALUE})
     return path
 
 

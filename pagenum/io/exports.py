@@ -117,10 +117,15 @@ def write_graph_files(folder, items, fmt):
 
     from .graphs import to_scalar_graph
 
+    from .claims import user_name
+    from .files import naming
+
     write = {"graphml": nx.write_graphml, "gml": nx.write_gml}[fmt]
     n = 0
     for pag, ident in items:
-        write(to_scalar_graph(pag, ident), os.path.join(folder, pag_file_name(pag, ident, FOLDER_FORMATS[fmt])))
+        path = os.path.join(folder, pag_file_name(pag, ident, FOLDER_FORMATS[fmt]))
+        with naming(user_name(path)):
+            write(to_scalar_graph(pag, ident), path)
         n += 1
     return n
 
@@ -203,6 +208,7 @@ def export(catalog, fmt, out, force=False, p=None, ident=None, progress=False):
     ``progress`` shows a bar with the total."""
     from tqdm import tqdm
 
+    from .claims import scope
     from .outputs import check_file, output_folder
 
     if fmt not in FORMATS:
@@ -211,16 +217,17 @@ def export(catalog, fmt, out, force=False, p=None, ident=None, progress=False):
     items = tqdm(iter_catalog(catalog, p, ident), total=total, disable=not progress, unit=" PAG",
                  desc=f"export {fmt}", leave=False)
     if fmt in FOLDER_FORMATS:
-        with output_folder(out, force, inputs=[catalog]) as tmp:
+        with output_folder(out, force, inputs=[catalog], command=f"pagenum export {fmt}") as tmp:
             n = write_graph_files(tmp, items, fmt)
         where = f"{out}/ (one {FOLDER_FORMATS[fmt]} file per PAG)"
     else:
-        check_file(out, force, inputs=[catalog])
-        if fmt == "planar_code":
-            from .planar_code import write_planar_code
+        with scope():  # the claim of check_file is let go if reading the catalog fails
+            check_file(out, force, inputs=[catalog])
+            if fmt == "planar_code":
+                from .planar_code import write_planar_code
 
-            n = write_planar_code(out, (pag for pag, _ in items))
-        else:
-            n = write_layout_json(out, items, os.path.basename(os.fspath(catalog)))
+                n = write_planar_code(out, (pag for pag, _ in items))
+            else:
+                n = write_layout_json(out, items, os.path.basename(os.fspath(catalog)))
         where = str(out)
     return f"wrote {n} PAG{'s' if n != 1 else ''} of {catalog} as {fmt} to {where}"

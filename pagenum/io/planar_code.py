@@ -45,7 +45,8 @@ import tempfile
 
 from ..errors import PAGError
 from ..model.pag import BOUNDARY
-from .files import atomic_output
+from .claims import user_name
+from .files import atomic_output, naming
 from .graphs import checked_pag
 
 HEADER = b">>planar_code<<"
@@ -175,14 +176,14 @@ def write_planar_code(path, pags):
     ``>>planar_code le<<`` where some PAG has 256 vertices or more."""
     count, wide = 0, False
     directory = os.path.dirname(os.path.abspath(os.fspath(path)))
-    with tempfile.TemporaryFile("w+b", dir=directory) as body:
+    with naming(user_name(path)), tempfile.TemporaryFile("w+b", dir=directory) as body:
         for pag in pags:
             data = encode(sections(pag))
             wide |= data[0] == 0
             body.write(data)
             count += 1
         body.seek(0)
-        with atomic_output(path, "wb") as out:
+        with atomic_output(path, "wb", mark_beside=True) as out:  # the format has no room for a marker
             out.write(HEADER_LE if wide else HEADER)
             while chunk := body.read(1 << 20):
                 out.write(chunk)

@@ -46,6 +46,7 @@ import numpy as np
 from pagenum.io.files import atomic_output
 from pagenum.io.gismo_xml import TO_GISMO
 from pagenum.io.gismo_xml import TO_OURS as FROM_GISMO
+from pagenum.io.markers import XML_COMMENT
 
 from pagenum.io.xmldoc import parse_xml
 
@@ -53,7 +54,7 @@ from ..errors import GismoXMLError, ParamoptError
 from ..geometry.multipatch import MultiPatch
 from ..geometry.spline import SplineSpace
 
-HEADER = '<?xml version="1.0" encoding="UTF-8"?>\n'
+HEADER = '<?xml version="1.0" encoding="UTF-8"?>\n' + XML_COMMENT + "\n"  # the marker (pagenum.io.markers)
 
 
 def direction(side):

@@ -42,6 +42,7 @@ from matplotlib.colors import Normalize, TwoSlopeNorm
 from matplotlib.figure import Figure
 
 from pagenum.io.files import atomic_output
+from pagenum.io.markers import PNG_KEY, PNG_VALUE
 
 
 def _colours(p):
@@ -244,7 +245,7 @@ def save_layout_png(path, solution_or_multipatch, pag=None, certificate=None, ti
     """Write the picture of a Solution or MultiPatch to ``path`` as PNG, atomically."""
     fig = layout_figure(solution_or_multipatch, pag, certificate, title, quantity)
     with atomic_output(path, "wb") as fh:
-        fig.savefig(fh, format="png", dpi=dpi)
+        fig.savefig(fh, format="png", dpi=dpi, metadata={PNG_KEY: PNG_VALUE})
 
 
 def png_bytes(solution_or_multipatch, pag=None, certificate=None, title=None, dpi=72, quantity="scaled"):

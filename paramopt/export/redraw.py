@@ -28,6 +28,7 @@ import math
 from pathlib import Path
 
 from pagenum.errors import PagError
+from pagenum.io.claims import scope
 from pagenum.io.outputs import check_file
 
 from ..errors import ResultError, UsageError
@@ -88,22 +89,23 @@ def redraw(folder, out=None, force=False, quantity="scaled", dpi=110) -> Path:
     if not (isinstance(dpi, (int, float)) and math.isfinite(dpi) and 10 <= dpi <= 1000):
         raise UsageError(f"dpi {dpi!r}: expected a number from 10 to 1000")
     res_path, xml_path = folder / "result.json", folder / "multipatch.xml"
-    target = check_file(folder / PICTURE if out is None else out, force, inputs=(res_path, xml_path),
-                        option="-o" if out is not None else "output")
-    res = read_result(folder)
-    pick, key = chosen(res)
-    pag = chosen_pag(pick, f"{res_path}: {key}")
-    if not xml_path.is_file():
-        raise ResultError(f"{folder}: no multipatch.xml (result.json names the layout {pick['label']}, "
-                          "but its patches are not there)")
-    from .gismo import read_multipatch_xml
-    from .plot import save_layout_png
+    with scope():  # the claim of check_file is let go if the folder turns out damaged
+        target = check_file(folder / PICTURE if out is None else out, force, inputs=(res_path, xml_path),
+                            option="-o" if out is not None else "output")
+        res = read_result(folder)
+        pick, key = chosen(res)
+        pag = chosen_pag(pick, f"{res_path}: {key}")
+        if not xml_path.is_file():
+            raise ResultError(f"{folder}: no multipatch.xml (result.json names the layout {pick['label']}, "
+                              "but its patches are not there)")
+        from .gismo import read_multipatch_xml
+        from .plot import save_layout_png
 
-    mp = read_multipatch_xml(xml_path)
-    check_fit(pag, mp, xml_path)
-    certificate = mp.certify()
-    name = res["geometry"] or folder.name
-    title = (f"{name}: best PAG {pick['label']}" if key == "best" else
-             f"{name}: NOT certified regular ({pick['regularity']['status']}): {pick['label']}")
-    save_layout_png(target, mp, pag=pag, certificate=certificate, title=title, dpi=dpi, quantity=quantity)
+        mp = read_multipatch_xml(xml_path)
+        check_fit(pag, mp, xml_path)
+        certificate = mp.certify()
+        name = res["geometry"] or folder.name
+        title = (f"{name}: best PAG {pick['label']}" if key == "best" else
+                 f"{name}: NOT certified regular ({pick['regularity']['status']}): {pick['label']}")
+        save_layout_png(target, mp, pag=pag, certificate=certificate, title=title, dpi=dpi, quantity=quantity)
     return target

@@ -25,6 +25,7 @@ import tempfile
 import numpy as np
 
 from pagenum.io.files import atomic_output
+from pagenum.io.markers import XML_COMMENT
 
 
 def quad_cells(samples, offset=0):
@@ -72,5 +73,7 @@ def write_vtu(path, multipatch, samples=21, binary=True):
         name = os.path.join(tmp, "mesh.vtu")
         meshio.write(name, mesh, file_format="vtu", binary=binary)
         with open(name, "rb") as fh:
+            first = fh.readline()  # the XML declaration, then the marker (pagenum.io.markers)
+            out.write(first + XML_COMMENT.encode("ascii") + b"\n" if first.startswith(b"<?xml") else first)
             shutil.copyfileobj(fh, out)
     return mesh

@@ -23,6 +23,7 @@ import xml.etree.ElementTree as ET
 import numpy as np
 
 from pagenum.io.files import atomic_output
+from pagenum.io.markers import XML_COMMENT
 
 from ..errors import BoundaryError
 from .fitting import fit_points, line_segment
@@ -203,6 +204,7 @@ class Boundary:
     def to_gismo_xml(self, path):
         """Write the segments as G+Smo ``<Geometry type="BSpline">`` curves (atomically)."""
         root = ET.Element("xml")
+        root.append(ET.Comment(XML_COMMENT[4:-3]))  # the marker (pagenum.io.markers)
         for k, s in enumerate(self.segments):
             g = ET.SubElement(root, "Geometry", type="BSpline", id=str(k))
             kv = ET.SubElement(ET.SubElement(g, "Basis", type="BSplineBasis"), "KnotVector", degree=str(s.degree))

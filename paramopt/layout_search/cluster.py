@@ -4,13 +4,16 @@
 (``tcp://host:8786``) or a ``distributed.Client``; its workers must have the
 same ``pagtoolkit`` installed (the tasks are the functions of
 :mod:`paramopt.layout_search.shards`, sent by name).  An address that does not
-answer within :data:`CONNECT_TIMEOUT` seconds is a one-line
+answer within :data:`CONNECT_TIMEOUT` seconds (the TCP connection, the dask
+handshake, the Client and its first request each bounded, so a server that
+accepts and never answers does not hang the run) is a one-line
 :class:`~paramopt.errors.SearchError`.
 """
 from __future__ import annotations
 
 import contextlib
-from concurrent.futures import ProcessPoolExecutor
+
+from pagenum.processes import worker_pool
 
 from ..errors import SearchError
 from .dispatch import worker_init
@@ -36,8 +39,8 @@ def reachable(address, timeout):
         raise SearchError(f"scheduler {address!r}: not an address ({exc}); write tcp://HOST:PORT, e.g. "
                           "tcp://127.0.0.1:8786") from None
 
-    async def hello():
-        comm = await handshake(address, timeout=timeout)
+    async def hello():  # distributed bounds the TCP connect, not the handshake's read: bound both together
+        comm = await asyncio.wait_for(handshake(address, timeout=timeout), timeout)
         await comm.close()
 
     try:
@@ -48,7 +51,7 @@ def reachable(address, timeout):
     try:
         asyncio.run(hello())
     except Exception as exc:  # OSError, TimeoutError, or whatever answers is not dask
-        why = str(exc).splitlines()[0][:120] if str(exc) else type(exc).__name__
+        why = str(exc).splitlines()[0][:120] if str(exc) else "it accepts the connection but does not answer"
         raise SearchError(f"scheduler {address}: no dask scheduler answers there within {timeout} s ({why}); start "
                           "one with 'dask scheduler' and workers with 'dask worker tcp://HOST:8786'") from None
 
@@ -67,6 +70,16 @@ def connect(address, timeout=CONNECT_TIMEOUT):
         raise SearchError(f"scheduler {address}: no dask scheduler answered within {timeout} s ({why})") from None
 
 
+def nthreads(client, timeout=CONNECT_TIMEOUT):
+    """``client.nthreads()`` (the first request to the scheduler), or a SearchError after ``timeout`` seconds."""
+    try:
+        return client.nthreads(callback_timeout=timeout)
+    except Exception as exc:  # TimeoutError, OSError, CommClosedError
+        why = str(exc).splitlines()[0][:120] if str(exc) else type(exc).__name__
+        where = getattr(getattr(client, "scheduler", None), "address", "(the client's)")
+        raise SearchError(f"scheduler {where}: no answer to the first request within {timeout} s ({why})") from None
+
+
 @contextlib.contextmanager
 def executor_for(workers=1, executor=None, scheduler=None):
     """``(executor or None for in-process, how many tasks to keep out at once)``;
@@ -77,7 +90,7 @@ def executor_for(workers=1, executor=None, scheduler=None):
         own = isinstance(scheduler, str)
         client = connect(scheduler) if own else scheduler
         try:
-            threads = sum(client.nthreads().values()) or 1
+            threads = sum(nthreads(client).values()) or 1
             yield client.get_executor(), WINDOW_PER_WORKER * threads
         finally:
             if own:
@@ -89,11 +102,5 @@ def executor_for(workers=1, executor=None, scheduler=None):
     if (workers or 1) <= 1:
         yield None, 1
         return
-    pool = ProcessPoolExecutor(max_workers=workers, initializer=worker_init)
-    try:
+    with worker_pool(workers, initializer=worker_init) as pool:  # workers watch this process; ended on any error
         yield pool, WINDOW_PER_WORKER * workers
-    except BaseException:
-        pool.shutdown(wait=False, cancel_futures=True)
-        raise
-    else:
-        pool.shutdown(wait=True)

@@ -34,7 +34,6 @@ import itertools
 import math
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass, field
 
 from tqdm import tqdm
@@ -49,7 +48,8 @@ from ..errors import SearchError
 from ..solver.blas import blas_threads
 from ..solver.problem import Problem
 from .candidates import Candidate, attach_authors_ids, no_valid_pag
-from .dispatch import dispatch, worker_init
+from .cluster import executor_for
+from .dispatch import dispatch
 from .search import corner_pattern
 
 OPTIMAL, SOLVES, TIME, EXHAUSTED = "optimal", "solve-budget", "time-budget", "exhausted"
@@ -210,10 +210,6 @@ def local_search(boundary, settings=None, *, p_max=None, corners="geometry", max
     clock = {"first": None, "best": None, "n_first": None, "n_best": None}
     pruned, tick, trace = 0, itertools.count(), []
     workers = workers or os.cpu_count() or 1
-    own = None
-    if executor is None and workers > 1:
-        executor = own = ProcessPoolExecutor(max_workers=workers, initializer=worker_init)
-    blas = blas_threads(1) if executor is None else None
     bar = tqdm(desc=B.name or "local search", total=max_solves, disable=not progress, unit=" solve", leave=False)
 
     def solve(pags):
@@ -240,48 +236,44 @@ def local_search(boundary, settings=None, *, p_max=None, corners="geometry", max
                     k = ((per_pag(problem, h),) if order == "bound" else (0, obj) if c.regular else (1, -h.p, obj))
                     heapq.heappush(frontier, (*k, h.p, h.code, next(tick), h))
 
-    try:
-        start = start_pags(b, pattern, p_min, p_max, start_cells, start_limit)
-        if max_solves is not None:
-            start = start[:max_solves]
-        seen.update(start)
-        solve(start)
-        status = None
-        while status is None:
-            if best is not None and best.objective <= lower + tie_rtol * abs(lower):
-                status = OPTIMAL
-            elif max_solves is not None and len(cands) >= max_solves:
-                status = SOLVES
-            elif max_seconds is not None and time.perf_counter() - t0 >= max_seconds:
-                status = TIME
-            if status is not None:
-                break
-            room = batch if max_solves is None else min(batch, max_solves - len(cands))
-            chosen = []
-            while frontier and len(chosen) < room:
-                h = heapq.heappop(frontier)[-1]
-                if h in seen:
-                    continue
-                seen.add(h)
-                if per_pag is not None and best is not None and per_pag(problem, h) >= best.objective:
-                    pruned += 1
-                    continue
-                chosen.append(h)
-            if not chosen and not frontier:
-                status = EXHAUSTED
-                break
-            solve(chosen)
-    except BaseException:
-        if own is not None:
-            own.shutdown(wait=False, cancel_futures=True)
-            own = None
-        raise
-    finally:
-        bar.close()
-        if own is not None:
-            own.shutdown(wait=True)
-        if blas:
-            blas_threads(blas)
+    # the pool (or the given executor; None: in-process) is shut down on every exit, its workers ended on an error
+    with executor_for(workers, executor) as (executor, _):
+        blas = blas_threads(1) if executor is None else None
+        try:
+            start = start_pags(b, pattern, p_min, p_max, start_cells, start_limit)
+            if max_solves is not None:
+                start = start[:max_solves]
+            seen.update(start)
+            solve(start)
+            status = None
+            while status is None:
+                if best is not None and best.objective <= lower + tie_rtol * abs(lower):
+                    status = OPTIMAL
+                elif max_solves is not None and len(cands) >= max_solves:
+                    status = SOLVES
+                elif max_seconds is not None and time.perf_counter() - t0 >= max_seconds:
+                    status = TIME
+                if status is not None:
+                    break
+                room = batch if max_solves is None else min(batch, max_solves - len(cands))
+                chosen = []
+                while frontier and len(chosen) < room:
+                    h = heapq.heappop(frontier)[-1]
+                    if h in seen:
+                        continue
+                    seen.add(h)
+                    if per_pag is not None and best is not None and per_pag(problem, h) >= best.objective:
+                        pruned += 1
+                        continue
+                    chosen.append(h)
+                if not chosen and not frontier:
+                    status = EXHAUSTED
+                    break
+                solve(chosen)
+        finally:
+            bar.close()
+            if blas:
+                blas_threads(blas)
     met = len(seen | {h for *_, h in frontier})
     cands.sort(key=lambda c: (c.p, c.pag.code))
     for i, c in enumerate(cands):

@@ -21,7 +21,6 @@ from __future__ import annotations
 
 import os
 import time
-from concurrent.futures import ProcessPoolExecutor
 from dataclasses import dataclass
 
 from tqdm import tqdm
@@ -35,7 +34,7 @@ from ..solver.problem import Problem
 from ..solver.settings import Status
 from .candidates import (Candidate, attach_authors_ids, best_of, check_generate, count_valid, from_catalogs,
                          generated, no_valid_pag)
-from .dispatch import dispatch, worker_init
+from .dispatch import dispatch
 from .cluster import executor_for
 from .pruned import pruned_search
 
@@ -160,14 +159,24 @@ def search(boundary, settings=None, *, p_max=None, corners="geometry", catalog=N
             cands.append(Candidate(len(cands), b, p, i, pag))
             yield len(cands) - 1, pag
 
-    own = None
-    workers = workers or os.cpu_count() or 1
-    if executor is None and workers > 1:
-        executor = own = ProcessPoolExecutor(max_workers=workers, initializer=worker_init)
-    blas = blas_threads(1) if executor is None else None
     total = None
     if progress:  # the bar's total: a counting pass over the candidates first
         total = count_valid(b, p_max, pattern) if catalog is None else len(source)
+    # the pool (or the given executor; None: in-process) is shut down on every exit, its workers ended on an error
+    with executor_for(workers or os.cpu_count() or 1, executor) as (executor, _):
+        pruning, results = _solved(problem, source, executor, numbered, cands, group, tie_rtol, prune, screen,
+                                   progress, total)
+    if not cands:
+        raise no_valid_pag(b, p_max, pattern)
+    for i, sol in results.items():
+        cands[i].solution = sol
+    return finished(cands, problem, pattern, p_max, authors, tie_rtol, t0, screen, pruning)
+
+
+def _solved(problem, source, executor, numbered, cands, group, tie_rtol, prune, screen, progress, total):
+    """``(pruning, {index: Solution})`` of the candidates of ``source`` (the body of :func:`search`)."""
+    B = problem.boundary
+    blas = blas_threads(1) if executor is None else None
     bar = tqdm(desc=B.name or "search", total=total, disable=not progress, unit=" PAG", leave=False)
     pruning = None
     try:
@@ -185,22 +194,11 @@ def search(boundary, settings=None, *, p_max=None, corners="geometry", catalog=N
             bar.set_description(f"{B.name or 'search'}: {len(chosen)} screened in")
             results = dict(starts)
             results.update(dispatch(executor, group, [(i, cands[i].pag) for i in chosen], problem, False, bar))
-    except BaseException:
-        if own is not None:
-            own.shutdown(wait=False, cancel_futures=True)
-            own = None
-        raise
     finally:
         bar.close()
-        if own is not None:
-            own.shutdown(wait=True)
         if blas:
             blas_threads(blas)
-    if not cands:
-        raise no_valid_pag(b, p_max, pattern)
-    for i, sol in results.items():
-        cands[i].solution = sol
-    return finished(cands, problem, pattern, p_max, authors, tie_rtol, t0, screen, pruning)
+    return pruning, results
 
 
 def finished(cands, problem, pattern, p_max, authors, tie_rtol, t0, screen=None, pruning=None) -> SearchResult:

@@ -85,7 +85,7 @@ def test_export_by_full_cell_id(tmp_path, capsys):
     ids = [r["id"] for r in iter_records(part)]
     missing = next(i for i in range(1, 100) if i not in ids)
     assert main(["-q", "export", str(part), "graphml", "--id", str(ids[-1]), "-o", str(tmp_path / "g")]) == 0
-    assert [f.name for f in (tmp_path / "g").iterdir()] == [f"pag-8-6-{ids[-1]:06d}.graphml"]
+    assert sorted(f.name for f in (tmp_path / "g").iterdir()) == [".pagtoolkit", f"pag-8-6-{ids[-1]:06d}.graphml"]
     capsys.readouterr()
     assert main(["-q", "export", str(part), "graphml", "--id", str(missing), "-o", str(tmp_path / "h")]) == 2
     assert "valid for the corner pattern" in capsys.readouterr().err and not (tmp_path / "h").exists()

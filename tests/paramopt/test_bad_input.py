@@ -138,10 +138,16 @@ def test_output_folder_is_a_transaction(tmp_path, monkeypatch):
     expect_error(tmp_path, ["solve", str(geo), "-o", str(out)], "not empty")
     expect_error(tmp_path, ["solve", str(geo), "-o", str(geo)], "is a file")
     expect_error(tmp_path, ["solve", str(geo), "-o", str(tmp_path), "--force"], "the input", "lies inside it")
+    # --force replaces only what the tools wrote: the user's file stays
+    expect_error(tmp_path, ["solve", str(geo), "-o", str(out), "--force"], "not written by pagtoolkit", "mine.txt")
+    assert (out / "mine.txt").read_text() == "keep me"
     monkeypatch.undo()
-    code, _, err = run_main(main, ["solve", str(geo), "-o", str(out), "--force", "-q"])
-    assert code == 0, err
-    assert sorted(p.name for p in out.iterdir()) == ["layout.png", "multipatch.vtu", "multipatch.xml", "result.json"]
+    (out / "mine.txt").unlink()  # an empty folder may be used
+    for extra in ([], ["--force"]):  # a new output, then our own output replaced
+        code, _, err = run_main(main, ["solve", str(geo), "-o", str(out), "-q", *extra])
+        assert code == 0, err
+        assert sorted(p.name for p in out.iterdir()) == [".pagtoolkit", "layout.png", "multipatch.vtu",
+                                                         "multipatch.xml", "result.json"]
     assert [p.name for p in tmp_path.iterdir() if p.name.startswith(".")] == []  # no temporary folder left
 
 
@@ -161,7 +167,7 @@ def test_a_failed_run_leaves_no_folder(tmp_path, monkeypatch):
 
     monkeypatch.setattr(vtk, "write_vtu", broken)
     code, _, err = run_main(main, ["solve", str(geo), "-q", "-o", str(tmp_path / "new" / "out")])
-    assert code == 2 and "No space left on device" in err
+    assert code == 2 and "out: no space left on the device" in err
     assert not (tmp_path / "new").exists()
 
 

@@ -20,7 +20,7 @@ def solved(tmp_path_factory, shared_dir):
 
 
 def test_solve_writes_the_files(solved):
-    assert sorted(p.name for p in solved.iterdir()) == ["layout.png", "multipatch.vtu", "multipatch.xml", "result.json"]
+    assert sorted(p.name for p in solved.iterdir()) == [".pagtoolkit", "layout.png", "multipatch.vtu", "multipatch.xml", "result.json"]
     res = json.loads((solved / "result.json").read_text())
     assert res["b"] == 6 and res["p_max"] == 6 and res["valid_pags"] == 34 == len(res["candidates"])
     assert KEYS <= set(res["best"])

@@ -46,7 +46,8 @@ def test_graph_files_read_back_by_networkx(tmp_path, catalogs, name, fmt, capsys
     assert main(["-q", "export", str(catalogs[name]), fmt, "-o", str(out)]) == 0
     records = _records(catalogs[name])
     files = sorted(out.iterdir())
-    assert len(files) == len(records) > 0
+    assert files[0].name == ".pagtoolkit"  # the folder's marker (pagenum.io.markers), then one file per PAG
+    assert len(files) - 1 == len(records) > 0
     for rec in records:
         pag = pag_from_record(rec)
         path = out / pag_file_name(pag, rec["id"], "." + fmt)
@@ -140,7 +141,7 @@ def test_authors_xml_catalog(tmp_path, reference_catalogs):
     assert [pag.code for pag in read_planar_code(out)] == [pag.code for pag in rows]
     folder = tmp_path / "g"
     assert main(["-q", "export", str(src), "gml", "-o", str(folder), "--p", "6", "--id", "2"]) == 0
-    (path,) = folder.iterdir()
+    (path,) = (f for f in folder.iterdir() if f.name != ".pagtoolkit")
     assert path.name == "pag-4-6-000002.gml"
     assert read_graph_file(path) == catalog[(4, 6)][1]
 
@@ -170,8 +171,12 @@ def test_bad_input_is_one_line_and_leaves_nothing(tmp_path, catalogs, capsys, mo
     assert sorted(p.name for p in tmp_path.iterdir()) == ["damaged.jsonl"]
     (tmp_path / "x.plc").write_bytes(b"keep")
     code, err = run(src, "planar_code", "-o", "x.plc")
-    assert code == 2 and "--force" in err and (tmp_path / "x.plc").read_bytes() == b"keep"
-    assert run(src, "planar_code", "-o", "x.plc", "--force")[0] == 0
+    assert code == 2 and "not written by pagtoolkit" in err and (tmp_path / "x.plc").read_bytes() == b"keep"
+    code, err = run(src, "planar_code", "-o", "x.plc", "--force")  # --force replaces only what the tools wrote
+    assert code == 2 and "not written by pagtoolkit" in err and (tmp_path / "x.plc").read_bytes() == b"keep"
+    (tmp_path / "x.plc").unlink()
+    assert run(src, "planar_code", "-o", "x.plc")[0] == 0
+    assert run(src, "planar_code", "-o", "x.plc", "--force")[0] == 0  # its own file (the sidecar's digest)
     assert (tmp_path / "x.plc").read_bytes().startswith(b">>planar_code<<")
     (tmp_path / "g").mkdir()
     (tmp_path / "g" / "mine.txt").write_text("keep")
@@ -185,13 +190,13 @@ def test_bad_input_is_one_line_and_leaves_nothing(tmp_path, catalogs, capsys, mo
     assert code == 2 and "no PAG with id 19" in err
     code, err = run(src, "gml", "-o", src)
     assert code == 2 and "is a file" in err
-    assert sorted(p.name for p in tmp_path.iterdir()) == ["damaged.jsonl", "g", "x.plc"]
+    assert sorted(p.name for p in tmp_path.iterdir()) == [".x.plc.pagtoolkit", "damaged.jsonl", "g", "x.plc"]
 
 
 def test_damaged_graph_files_are_refused(tmp_path, catalogs):
     folder = tmp_path / "g"
     assert main(["-q", "export", str(catalogs["b4"]), "graphml", "-o", str(folder), "--p", "7", "--id", "1"]) == 0
-    (path,) = folder.iterdir()
+    (path,) = (f for f in folder.iterdir() if f.name != ".pagtoolkit")
     text = path.read_text()
     cut = tmp_path / "cut.graphml"
     cut.write_text(text[: len(text) // 2])

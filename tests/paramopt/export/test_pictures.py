@@ -275,11 +275,16 @@ def test_redraw_draws_what_solve_drew(synthetic, tmp_path):
 def test_redraw_refuses_an_existing_picture_without_force(synthetic, tmp_path):
     sol, ident = synthetic
     folder = _folder(tmp_path, sol, ident)
-    (folder / "layout.png").write_bytes(b"old")
+    (folder / "layout.png").write_bytes(b"old")  # not a picture the tools drew: never replaced
+    for force in (False, True):
+        with pytest.raises(OutputError, match="layout.png: exists and was not written by pagtoolkit"):
+            redraw(folder, force=force)
+        assert (folder / "layout.png").read_bytes() == b"old"
+    (folder / "layout.png").unlink()
+    redraw(folder, dpi=30)
     with pytest.raises(OutputError, match="layout.png: exists; use --force"):
         redraw(folder)
-    assert (folder / "layout.png").read_bytes() == b"old"
-    redraw(folder, force=True, dpi=30)
+    redraw(folder, force=True, dpi=30)  # its own picture (PNG key Software: pagtoolkit)
     assert (folder / "layout.png").read_bytes()[:8] == PNG_MAGIC
     other = tmp_path / "elsewhere.png"
     assert redraw(folder, out=other, dpi=30) == other and other.read_bytes()[:8] == PNG_MAGIC

@@ -92,8 +92,8 @@ def test_exit_3_when_nothing_is_certified(tmp_path):
     validate(res, "result")
     assert res["best"] is None and res["best_uncertified"] is not None
     assert res["best_uncertified"]["regularity"]["certified_regular"] is False
-    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == ["layout.png", "multipatch.vtu", "multipatch.xml",
-                                                                 "result.json"]
+    assert sorted(p.name for p in (tmp_path / "o").iterdir()) == [".pagtoolkit", "layout.png", "multipatch.vtu",
+                                                                 "multipatch.xml", "result.json"]
     code, out, err = run_main(main, ["show", str(tmp_path / "o")])
     assert code == 0 and "NOT certified regular" in out
 
