@@ -112,7 +112,7 @@ def check_file(path, force=False, inputs=(), option="-o") -> Path:
         if not force:
             raise OutputError(f"{option} {path}: exists; use --force to replace it")
 
-    _claimed(p.absolute(), path, existing)
+    _claimed(p.absolute(), f"{option} {path}", existing)
     return p
 
 
@@ -148,7 +148,7 @@ def check_folder(path, force=False, inputs=(), option="-o") -> Path:
         if not force:
             raise OutputError(f"{option} {path}: exists and is not empty; use --force to replace it as a whole")
 
-    _claimed(p.absolute(), path, existing, make_parents=True)
+    _claimed(p.absolute(), f"{option} {path}", existing, make_parents=True)
     return p
 
 

@@ -40,6 +40,8 @@ def test_rerun_with_two_workers_is_byte_identical(solved, tmp_path, shared_dir):
                  "--workers", "2", "-o", str(out)]) == 0
     assert (out / "result.json").read_bytes() == (solved / "result.json").read_bytes()
     assert (out / "multipatch.xml").read_bytes() == (solved / "multipatch.xml").read_bytes()
+    # every file, the folder's marker (.pagtoolkit) and the picture included
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == {p.name: p.read_bytes() for p in solved.iterdir()}
 
 
 def test_show(solved, capsys):

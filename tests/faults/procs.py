@@ -1,0 +1,105 @@
+"""Real processes for the fault tests: start a command, find its workers through
+/proc (the ppid chain), send signals, and look for what a run left behind."""
+import os
+import re
+import signal
+import subprocess
+import sys
+import time
+from pathlib import Path
+
+SQUARE = {"name": "square", "degree": 2, "knots": [0, 0, 0, 1, 1, 1], "p_max": 1,
+          "segments": [[[0, 0], [1, 0], [2, 0]], [[2, 0], [2, 1], [2, 2]], [[2, 2], [1, 2], [0, 2]],
+                       [[0, 2], [0, 1], [0, 0]]]}
+DEBRIS = re.compile(r"(\.lock$|pagtoolkit-(tmp|old)-|^\.tmp-|\.old-)")
+
+
+def _default_signals():
+    for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
+        signal.signal(s, signal.SIG_DFL)
+
+
+def start(tool, args, cwd):
+    """``python -m tool args`` in ``cwd`` with the default signal actions (as from a terminal)."""
+    return subprocess.Popen([sys.executable, "-m", tool, *args], cwd=cwd, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, preexec_fn=_default_signals)
+
+
+def start_python(code, cwd, args=()):
+    return subprocess.Popen([sys.executable, "-c", code, *args], cwd=cwd, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True, preexec_fn=_default_signals)
+
+
+def stat(pid):
+    """``(state, ppid, start time)`` of a process from /proc, or None if it is gone."""
+    try:
+        text = Path(f"/proc/{pid}/stat").read_text()
+    except OSError:
+        return None
+    fields = text.rsplit(")", 1)[1].split()
+    return fields[0], int(fields[1]), int(fields[19])
+
+
+def children(pid):
+    out = []
+    for entry in os.listdir("/proc"):
+        if entry.isdigit():
+            st = stat(int(entry))
+            if st is not None and st[1] == pid and st[0] != "Z":
+                out.append(int(entry))
+    return out
+
+
+def descendants(pid):
+    """Every live process below ``pid``, with its start time (to tell a reused pid)."""
+    found, todo = {}, [pid]
+    while todo:
+        for c in children(todo.pop()):
+            st = stat(c)
+            if st is not None:
+                found[c] = st[2]
+                todo.append(c)
+    return found
+
+
+def running(procs):
+    """The processes of ``{pid: start time}`` that still run (a zombie has ended)."""
+    out = []
+    for pid, started in procs.items():
+        st = stat(pid)
+        if st is not None and st[2] == started and st[0] != "Z":
+            out.append(pid)
+    return out
+
+
+def wait_until(condition, timeout, step=0.05):
+    deadline = time.monotonic() + timeout
+    while time.monotonic() < deadline:
+        if condition():
+            return True
+        time.sleep(step)
+    return condition()
+
+
+def wait_for_workers(proc, n=2, timeout=60):
+    """The descendants of ``proc`` once it has ``n`` children (its pool is up)."""
+    assert wait_until(lambda: proc.poll() is not None or len(children(proc.pid)) >= n, timeout), \
+        "the workers never started"
+    assert proc.poll() is None, proc.communicate()
+    return descendants(proc.pid)
+
+
+def debris(folder):
+    """Names below ``folder`` that a run must not leave behind (locks, temporaries)."""
+    return sorted(str(p.relative_to(folder)) for p in Path(folder).rglob(".*") if DEBRIS.search(p.name))
+
+
+def error_lines(stderr, prog):
+    return [ln for ln in stderr.replace("\r", "\n").splitlines() if ln.startswith(f"{prog}:")]
+
+
+def dead_pid():
+    """The pid of a process that has ended."""
+    p = subprocess.Popen(["true"])
+    p.wait()
+    return p.pid
