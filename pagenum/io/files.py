@@ -36,14 +36,17 @@ def describe(exc: OSError) -> str:
 
 
 @contextlib.contextmanager
-def naming(user):
-    """An ``OSError`` of writing (:data:`WRITE_ERRORS`) raised in the block
-    becomes an :class:`~pagenum.errors.OutputError` naming ``user``."""
+def naming(user, temporary=None):
+    """An ``OSError`` of writing (:data:`WRITE_ERRORS`) raised in the block, or
+    any ``OSError`` about the file ``temporary``, becomes an
+    :class:`~pagenum.errors.OutputError` naming ``user``."""
     try:
         yield
     except OSError as exc:
         if exc.errno in WRITE_ERRORS:
             raise OutputError(f"{user}: {WRITE_ERRORS[exc.errno]}") from None
+        if temporary is not None and exc.filename is not None and os.fspath(exc.filename) == os.fspath(temporary):
+            raise OutputError(f"{user}: cannot write: {describe(exc)}") from None
         raise
 
 
@@ -92,7 +95,7 @@ def atomic_output(path, mode="w", mark_beside=False):
         except OSError as exc:
             raise OutputError(f"{user}: cannot write: {describe(exc)}") from None
         try:
-            with naming(user):
+            with naming(user, tmp):
                 with os.fdopen(fd, mode, encoding=None if "b" in mode else "utf-8",
                                newline=None if "b" in mode else "\n") as fh:
                     yield fh

@@ -191,6 +191,22 @@ def output_folder(path, force=False, inputs=(), option="-o", command=TOOL):
             c.release(remove_made=not ok)
 
 
+@contextlib.contextmanager
+def _signals_held():
+    """SIGINT, SIGTERM and SIGHUP wait until the block is done (then their handlers run)."""
+    import signal
+
+    held = {getattr(signal, n) for n in ("SIGINT", "SIGTERM", "SIGHUP") if hasattr(signal, n)}
+    if not hasattr(signal, "pthread_sigmask"):
+        yield
+        return
+    before = signal.pthread_sigmask(signal.SIG_BLOCK, held)
+    try:
+        yield
+    finally:
+        signal.pthread_sigmask(signal.SIG_SETMASK, before)
+
+
 def _commit(tmp: Path, target: Path, user_path, option):
     try:
         if os.path.lexists(target):
@@ -199,12 +215,13 @@ def _commit(tmp: Path, target: Path, user_path, option):
                 raise OutputError(_foreign_message(option, user_path, foreign))
             old = Path(tempfile.mkdtemp(prefix=claims.temp_prefix(target, "old"), dir=target.parent))
             old.rmdir()
-            os.rename(target, old)
-            try:
-                os.rename(tmp, target)
-            except OSError:
-                os.rename(old, target)
-                raise
+            with _signals_held():  # no Ctrl-C/SIGTERM between the two renames
+                os.rename(target, old)
+                try:
+                    os.rename(tmp, target)
+                except OSError:
+                    os.rename(old, target)
+                    raise
             late = foreign_entries(old)
             if late:
                 print(f"{user_path}: {_names(late)} appeared in it during the run; the earlier output, with "
