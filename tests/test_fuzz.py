@@ -256,7 +256,7 @@ def test_paramopt_options(folder, opts):
             assert after == before and len([ln for ln in err.splitlines() if ln.startswith("paramopt")]) == 1
         else:  # a run that worked wrote the output folder, and nothing else
             assert set(after) - set(before) <= {"out", "out/result.json", "out/multipatch.xml", "out/multipatch.vtu",
-                                                "out/layout.png"}
+                                                "out/layout.png", "out/.pagtoolkit"}
     finally:
         shutil.rmtree(os.path.join(folder, "out"), ignore_errors=True)
         os.unlink(geo)

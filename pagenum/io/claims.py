@@ -22,7 +22,6 @@ from __future__ import annotations
 import atexit
 import contextlib
 import errno
-import fcntl
 import os
 import re
 import shutil
@@ -31,6 +30,11 @@ from pathlib import Path
 
 from ..errors import OutputError
 from .markers import FOLDER_MARKER, read_marker
+
+try:
+    import fcntl
+except ImportError:  # not POSIX: the lock file is written, but nothing holds it
+    fcntl = None
 
 TEMP = "pagtoolkit-{kind}-{pid}-"
 _HELD = {}  # absolute target -> Claim held by this process
@@ -96,7 +100,8 @@ def _lock(lock: Path, user):
             raise OutputError(f"{user}: cannot create the lock file {lock.name} beside it: "
                               f"{exc.strerror or exc}") from None
         try:
-            fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            if fcntl is not None:
+                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
         except OSError as exc:
             pid = _read_pid(fd)
             os.close(fd)

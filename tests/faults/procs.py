@@ -14,20 +14,32 @@ SQUARE = {"name": "square", "degree": 2, "knots": [0, 0, 0, 1, 1, 1], "p_max": 1
 DEBRIS = re.compile(r"(\.lock$|pagtoolkit-(tmp|old)-|^\.tmp-|\.old-)")
 
 
-def _default_signals():
-    for s in (signal.SIGINT, signal.SIGTERM, signal.SIGHUP):
-        signal.signal(s, signal.SIG_DFL)
+# the signal actions and mask of a terminal, whatever the test process inherited or blocked (set in the
+# child itself: a preexec_fn is not safe in a process with threads)
+AS_FROM_A_TERMINAL = """
+import signal
+for s in (signal.SIGTERM, signal.SIGHUP):
+    signal.signal(s, signal.SIG_DFL)
+signal.signal(signal.SIGINT, signal.default_int_handler)
+signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM, signal.SIGHUP})
+"""
+RUN_MODULE = AS_FROM_A_TERMINAL + """
+import runpy, sys
+sys.argv = sys.argv[1:]
+runpy.run_module(sys.argv[0], run_name="__main__", alter_sys=True)
+"""
 
 
 def start(tool, args, cwd):
-    """``python -m tool args`` in ``cwd`` with the default signal actions (as from a terminal)."""
-    return subprocess.Popen([sys.executable, "-m", tool, *args], cwd=cwd, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, preexec_fn=_default_signals)
+    """``python -m tool args`` in ``cwd``, signals as from a terminal."""
+    return subprocess.Popen([sys.executable, "-c", RUN_MODULE, tool, *args], cwd=cwd, stdout=subprocess.PIPE,
+                            stderr=subprocess.PIPE, text=True)
 
 
 def start_python(code, cwd, args=()):
-    return subprocess.Popen([sys.executable, "-c", code, *args], cwd=cwd, stdout=subprocess.PIPE,
-                            stderr=subprocess.PIPE, text=True, preexec_fn=_default_signals)
+    """``python -c code args`` in ``cwd``, signals as from a terminal."""
+    return subprocess.Popen([sys.executable, "-c", AS_FROM_A_TERMINAL + code, *args], cwd=cwd,
+                            stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True)
 
 
 def stat(pid):

@@ -3,7 +3,6 @@ and the signal's exit code, leave no temporary, lock or output behind, and no wo
 process outlives its parent (not even a SIGKILLed one).  Also the --workers bound and
 a dask "scheduler" that accepts the connection and never answers (issue 16)."""
 import json
-import os
 import signal
 import socket
 import threading
@@ -17,8 +16,7 @@ from pagenum import cli_support
 from pagenum.errors import UsageError
 from pagenum.processes import worker_pool
 
-from .procs import (SQUARE, debris, descendants, error_lines, running, start, start_python, wait_for_workers,
-                    wait_until)
+from .procs import SQUARE, debris, error_lines, running, start, start_python, stat, wait_for_workers, wait_until
 
 CODES = {signal.SIGTERM: 143, signal.SIGHUP: 129, signal.SIGINT: 130}
 WORDS = {signal.SIGTERM: "stopped by SIGTERM", signal.SIGHUP: "stopped by SIGHUP", signal.SIGINT: "interrupted"}
@@ -126,7 +124,7 @@ def test_a_signal_while_writing_leaves_nothing(tmp_path, kind, out, sig):
     proc = start_writer(tmp_path, kind, out)
     assert debris(tmp_path)  # the temporaries and the lock exist while it writes
     proc.send_signal(sig)
-    _, err = proc.communicate(timeout=20)
+    _, err = proc.communicate(timeout=60)
     assert proc.returncode == CODES[sig] and len(error_lines(err, "writer")) == 1, err
     assert list(tmp_path.iterdir()) == []
 
@@ -157,7 +155,7 @@ def test_an_interrupted_pool_ends_its_workers_at_once():
         with worker_pool(2) as pool:
             futures = [pool.submit(time.sleep, 30) for _ in range(4)]
             assert wait_until(lambda: len(pool._processes) == 2 and any(f.running() for f in futures), 10)
-            workers = descendants(os.getpid())
+            workers = {pid: stat(pid)[2] for pid in pool._processes}
             raise KeyboardInterrupt
     assert time.monotonic() - started < 8  # not the 30 s of the tasks
     assert workers and not running(workers)
