@@ -253,7 +253,8 @@ def _workers(c):
 
 
 def _force(c, what="output"):
-    c.add_argument("--force", action="store_true", help=f"replace an existing {what}")
+    c.add_argument("--force", action="store_true", help=f"replace an existing {what} that pagtoolkit wrote (never "
+                                                        "anything else)")
 
 
 def _yes(c):

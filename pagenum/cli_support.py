@@ -164,12 +164,12 @@ def command_parser(prog, description):
 def run_cli(prog, parser, argv=None, domain_errors=(PagError,)):
     """Parse ``argv`` and run ``args.func`` under the policy of the module
     docstring; returns the exit code."""
-    from .io.claims import release_all
-    from .processes import stop_all
-
     rest, flags = split_global_flags(argv)
     args = parser.parse_args(rest)
     args.quiet, args.debug = flags["quiet"], flags["debug"]
+    from .io.claims import release_all  # after the parse: --help stays fast
+    from .processes import stop_all
+
     try:
         with signals_stop():
             try:

@@ -305,7 +305,8 @@ def build_parser():
                         "default: the damped solver")
     c.add_argument("--no-times", action="store_true", help="write null times (byte-identical reruns)")
     c.add_argument("-o", "--output", required=True, help="output folder (new, or replaced with --force)")
-    c.add_argument("--force", action="store_true", help="replace an existing output folder as a whole")
+    c.add_argument("--force", action="store_true",
+                   help="replace an output folder that paramopt wrote, as a whole (never a folder of other files)")
     add_space_options(c)
     c.set_defaults(func=cmd_solve)
     c = sub.add_parser("check", help="read and check a geometry, and describe it (no solve)")
@@ -320,7 +321,7 @@ def build_parser():
     c = sub.add_parser("plot", help="redraw the picture of a solve folder from result.json and multipatch.xml")
     c.add_argument("dir", help="a folder written by 'paramopt solve'")
     c.add_argument("-o", "--output", default=None, help="the PNG to write (default DIR/layout.png, with --force)")
-    c.add_argument("--force", action="store_true", help="replace an existing picture")
+    c.add_argument("--force", action="store_true", help="replace an existing picture that paramopt drew")
     c.add_argument("--det", action="store_true",
                    help="shade det J (robust range: 1st to 99th percentile) instead of the scaled Jacobian")
     c.add_argument("--dpi", type=bounded_int(10, 1000), default=110, help="resolution (default 110)")

@@ -8,6 +8,8 @@ import sys
 import time
 from pathlib import Path
 
+from ..helpers import run_main, snapshot
+
 SQUARE = {"name": "square", "degree": 2, "knots": [0, 0, 0, 1, 1, 1], "p_max": 1,
           "segments": [[[0, 0], [1, 0], [2, 0]], [[2, 0], [2, 1], [2, 2]], [[2, 2], [1, 2], [0, 2]],
                        [[0, 2], [0, 1], [0, 0]]]}
@@ -115,3 +117,27 @@ def dead_pid():
     p = subprocess.Popen(["true"])
     p.wait()
     return p.pid
+
+
+def run(main, args, cwd):
+    """``(code, stdout, stderr)`` of a command run in ``cwd`` (in this process)."""
+    old = os.getcwd()
+    os.chdir(cwd)
+    try:
+        return run_main(main, ["-q", *args])
+    finally:
+        os.chdir(old)
+
+
+def refused(main, args, cwd, *words):
+    """The command exits 2 with one line holding ``words`` and changes nothing in ``cwd``."""
+    before = snapshot(cwd)
+    code, out, err = run(main, args, cwd)
+    prog = main.__module__.split(".")[0]  # pagenum.cli.main -> pagenum
+    lines = error_lines(err, prog)
+    assert code == 2 and len(lines) == 1, (code, out, err)
+    for w in words:
+        assert w in lines[0], (w, lines[0])
+    assert len(lines[0]) <= 300 and ".tmp" not in lines[0]
+    assert snapshot(cwd) == before
+    return lines[0]

@@ -20,34 +20,10 @@ from pagenum.io import claims
 from pagenum.io.outputs import check_folder, output_folder
 from paramopt.cli import main as paramopt
 
-from ..helpers import run_main, snapshot
-from .procs import SQUARE, debris, dead_pid, error_lines, start, wait_until
+from ..helpers import snapshot
+from .procs import SQUARE, debris, dead_pid, error_lines, refused, run, start, wait_until
 
 SOLVE_FILES = [".pagtoolkit", "layout.png", "multipatch.vtu", "multipatch.xml", "result.json"]
-
-
-def run(main, args, cwd):
-    """``(code, stdout, stderr)`` of a command run in ``cwd`` (in this process)."""
-    old = os.getcwd()
-    os.chdir(cwd)
-    try:
-        return run_main(main, ["-q", *args])
-    finally:
-        os.chdir(old)
-
-
-def refused(main, args, cwd, *words):
-    """The command exits 2 with one line holding ``words`` and changes nothing in ``cwd``."""
-    before = snapshot(cwd)
-    code, out, err = run(main, args, cwd)
-    prog = "pagenum" if main is pagenum else "paramopt"
-    lines = error_lines(err, prog)
-    assert code == 2 and len(lines) == 1, (code, out, err)
-    for w in words:
-        assert w in lines[0], (w, lines[0])
-    assert len(lines[0]) <= 300 and ".tmp" not in lines[0]
-    assert snapshot(cwd) == before
-    return lines[0]
 
 
 @pytest.fixture
