@@ -20,7 +20,7 @@ def solved(tmp_path_factory, shared_dir):
 
 
 def test_solve_writes_the_files(solved):
-    assert sorted(p.name for p in solved.iterdir()) == ["layout.png", "multipatch.vtu", "multipatch.xml", "result.json"]
+    assert sorted(p.name for p in solved.iterdir()) == [".pagtoolkit", "layout.png", "multipatch.vtu", "multipatch.xml", "result.json"]
     res = json.loads((solved / "result.json").read_text())
     assert res["b"] == 6 and res["p_max"] == 6 and res["valid_pags"] == 34 == len(res["candidates"])
     assert KEYS <= set(res["best"])
@@ -40,6 +40,8 @@ def test_rerun_with_two_workers_is_byte_identical(solved, tmp_path, shared_dir):
                  "--workers", "2", "-o", str(out)]) == 0
     assert (out / "result.json").read_bytes() == (solved / "result.json").read_bytes()
     assert (out / "multipatch.xml").read_bytes() == (solved / "multipatch.xml").read_bytes()
+    # every file, the folder's marker (.pagtoolkit) and the picture included
+    assert {p.name: p.read_bytes() for p in out.iterdir()} == {p.name: p.read_bytes() for p in solved.iterdir()}
 
 
 def test_show(solved, capsys):
