@@ -19,7 +19,10 @@ between segments ``k`` and ``k+1``; ``pinched`` the patches two of whose corners
 are one layout vertex; ``orbit`` the orbit size under rotating the boundary
 labels.  JSON is written with sorted-free fixed key order and no spaces, so
 the same cells give byte-identical files.  Writing is atomic (temporary file,
-then rename); reading checks the header, the count and the digest.
+then rename); reading checks the header, the count and the digest.  Reading
+is bounded: no line may exceed :data:`~pagenum.io.limits.MAX_LINE_BYTES`
+(64 KiB, some 30 times the longest record) and no more lines are read than
+the header promises, so a wrong file (``/dev/zero``) ends in one line at once.
 """
 from __future__ import annotations
 
@@ -33,6 +36,7 @@ from ..model.canonical import canonical_code
 from ..model.pag import PAG
 from .files import atomic_output
 from .jsonio import loads, validate
+from .limits import MAX_LINE_BYTES, size_text
 
 FORMAT = "pagenum-catalog"
 VERSION = 1
@@ -122,16 +126,33 @@ RECORD_SCHEMA = ("pagenum", "catalog-record")
 DERIVED = ("interior_valences", "corner_patches", "multi_edge", "pinched", "orbit")
 
 
+def _lines(fh, path, lineno=2):
+    """``(line number, line)`` of the rest of ``fh``, each at most :data:`MAX_LINE_BYTES`."""
+    while line := fh.readline(MAX_LINE_BYTES + 1):
+        if len(line) > MAX_LINE_BYTES:
+            raise CatalogError(f"{path}:{lineno}: a line longer than {size_text(MAX_LINE_BYTES)}; no catalog line "
+                               "is that long (a damaged file, or not a catalog)")
+        yield lineno, line
+        lineno += 1
+
+
 def read_header(path) -> dict:
     """The header of a catalog file, checked against its schema."""
     try:
         with open(path, "rb") as fh:
-            first = fh.readline()
+            first = fh.readline(MAX_LINE_BYTES + 1)
     except OSError as exc:
         raise CatalogError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    if len(first) > MAX_LINE_BYTES:
+        raise CatalogError(f"{path} is not a pagenum catalog: its first line is longer than "
+                           f"{size_text(MAX_LINE_BYTES)} (a header is one short line)")
     try:
         header = loads(first.decode("utf-8"), f"{path}:1", CatalogError)
-    except (UnicodeDecodeError, CatalogError):
+    except UnicodeDecodeError:
+        header = None
+    except CatalogError:
+        if f'"format":"{FORMAT}"'.encode() in first.replace(b" ", b""):
+            raise  # a damaged header: say what is wrong with it
         header = None
     if not isinstance(header, dict) or header.get("format") != FORMAT:
         raise CatalogError(f"{path} is not a pagenum catalog (its first line is not a pagenum-catalog header)")
@@ -146,19 +167,22 @@ def read_header(path) -> dict:
 
 def _check_digest(path, header):
     digest = hashlib.sha256()
-    n = 0
-    last = b"\n"
+    count, n, last, lineno = header["count"], 0, b"\n", 1
     with open(path, "rb") as fh:
-        fh.readline()
-        for line in fh:
-            digest.update(line)
+        fh.readline(MAX_LINE_BYTES + 1)
+        for lineno, line in _lines(fh, path):
             n += 1
+            if n > count:
+                raise CatalogError(f"{path}:{lineno}: more lines than the {count} PAGs its header promises (lines "
+                                   "added, or the header altered); regenerate it with 'pagenum catalog'")
+            digest.update(line)
             last = line
-    if n != header["count"] or not last.endswith(b"\n"):
-        raise CatalogError(
-            f"{path} is truncated or altered: the header promises {header['count']} PAGs, "
-            f"the file has {n}; regenerate it with 'pagenum catalog'"
-        )
+    if not last.endswith(b"\n"):
+        raise CatalogError(f"{path}:{lineno}: the last line stops without its newline: the file is truncated (cut "
+                           "inside a record); regenerate it with 'pagenum catalog'")
+    if n < count:
+        raise CatalogError(f"{path} is truncated: its header promises {count} PAGs, the file has {n} lines after "
+                           "it; regenerate it with 'pagenum catalog'")
     if digest.hexdigest() != header["sha256"]:
         raise CatalogError(f"{path} was altered: its body does not match the sha256 in its header; regenerate it")
 
@@ -251,8 +275,8 @@ def iter_records(path, verify_codes=True):
     _check_digest(path, header)
     order = _Order(path, header)
     with open(path, "rb") as fh:
-        fh.readline()
-        for lineno, line in enumerate(fh, 2):
+        fh.readline(MAX_LINE_BYTES + 1)
+        for lineno, line in _lines(fh, path):
             where = f"{path}:{lineno}"
             try:
                 rec = loads(line.decode("utf-8"), where, CatalogError)

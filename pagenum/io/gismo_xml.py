@@ -36,6 +36,7 @@ from __future__ import annotations
 from ..errors import GismoFormatError, PAGError, PagError
 from ..model.pag import BOUNDARY, PAG, SIDES
 from .files import atomic_output
+from .limits import MAX_INT_DIGITS, excerpt
 from .xmldoc import check_document, parse_xml
 
 TO_OURS = {3: 0, 2: 1, 4: 2, 1: 3}
@@ -122,6 +123,19 @@ def parse_row(values, b_expected=None, where=None):
 SCHEMA = ("pagenum", "gismo-catalog")
 
 
+def _integer(text, what, err):
+    """``int(text)`` for an entry of a row or a Matrix attribute, at most
+    :data:`MAX_INT_DIGITS` digits; ``err(reason)`` makes the error, quoting an excerpt."""
+    t = text.strip()
+    digits = t.lstrip("+-")
+    if not digits.isdigit() or not digits.isascii() or len(t) - len(digits) > 1:
+        raise err(f"{what} {excerpt(t)} is not an integer")
+    if len(digits) > MAX_INT_DIGITS:
+        raise err(f"{what} is an integer of {len(digits)} digits ({excerpt(t, 30)}); at most {MAX_INT_DIGITS} "
+                  "are accepted")
+    return int(t)
+
+
 def read_gismo_catalog(path, strict=False) -> GismoCatalog:
     """Read a ``Top{b}.xml`` file: ``{(b, p): [PAG, ...]}`` in row order (see
     :class:`GismoCatalog`).  The file is checked against
@@ -136,20 +150,27 @@ def read_gismo_catalog(path, strict=False) -> GismoCatalog:
     out = GismoCatalog(path)
     for m in root.findall("Matrix"):
         mid = m.get("id")
-        nrows, ncols = int(m.get("rows")), int(m.get("cols"))
+        shown = mid if mid is None or len(mid) <= 20 else excerpt(mid, 20)  # the id as messages quote it
+
+        def merr(reason, m=m, shown=shown):
+            return GismoFormatError(path, reason, shown, line=m.line)
+        nrows, ncols = (_integer(m.get(a), f"<Matrix {a}=...>", merr) for a in ("rows", "cols"))
         raw = m.text.split("\n")
         numbered = [(m.text_line + i, ln) for i, ln in enumerate(raw) if ln.strip()]
         if len(numbered) != nrows:
-            raise GismoFormatError(path, f"has {len(numbered)} rows, declares rows={nrows}", mid, line=m.line)
+            raise merr(f"has {len(numbered)} rows, declares rows={nrows}")
         cell = None
         pags = []
         for r, (lineno, line) in enumerate(numbered, 1):
             def err(reason, r=r, lineno=lineno):
-                return GismoFormatError(path, reason, mid, r, line=lineno)
-            try:
-                values = [int(x) for x in line.split()]
-            except ValueError as e:
-                raise err(f"not a list of integers: {e}") from None
+                return GismoFormatError(path, reason, shown, r, line=lineno)
+            tokens = line.split()
+            try:  # the fast path; the slow one names the bad entry
+                values = list(map(int, tokens)) if max(map(len, tokens)) <= MAX_INT_DIGITS else None
+            except ValueError:
+                values = None
+            if values is None:
+                values = [_integer(x, f"entry {k}", err) for k, x in enumerate(tokens, 1)]
             if len(values) != ncols:
                 raise err(f"has {len(values)} entries, the matrix declares cols={ncols}")
             if cell is None and len(values) >= 2:
@@ -165,9 +186,9 @@ def read_gismo_catalog(path, strict=False) -> GismoCatalog:
                 out.problems.setdefault(cell, []).append((r, problem))
             pags.append(pag)
         if cell is None:
-            raise GismoFormatError(path, "empty Matrix", mid, line=m.line)
+            raise merr("empty Matrix")
         if cell in out:
-            raise GismoFormatError(path, f"second Matrix for (b={cell[0]}, p={cell[1]})", mid, line=m.line)
+            raise merr(f"second Matrix for (b={cell[0]}, p={cell[1]})")
         out[cell] = pags
         out.matrix_ids[cell] = mid
     return out

@@ -5,8 +5,10 @@ wrong file can only end in one domain error that names the file, the place
 (a line and column for a syntax error, a JSON path such as
 ``$.segments[3][1]`` for a structural one) and what was expected:
 
-* :func:`loads` parses strictly: ``NaN``/``Infinity`` literals and numbers
-  that overflow to infinity are refused (JSON has no such numbers);
+* :func:`loads` parses strictly: ``NaN``/``Infinity`` literals, numbers
+  that overflow to infinity and integers of more than
+  :data:`~pagenum.io.limits.MAX_INT_DIGITS` digits are refused (JSON has no
+  such numbers, and Python would raise on 4300 digits), with their line;
 * :func:`validate` checks an object against a JSON Schema (draft-07) shipped
   in a package's ``schemas/`` folder (:func:`schema`): ``fastjsonschema``
   (the schema compiled to Python, fast enough for every line of a catalog)
@@ -25,29 +27,49 @@ from functools import lru_cache
 from importlib import resources
 
 from ..errors import PagError
+from .limits import MAX_INT_DIGITS, MAX_JSON_BYTES, clip, excerpt, size_text
 
 
-class _NotFinite(ValueError):
-    pass
+class _Refused(ValueError):
+    """A number JSON cannot mean: ``text`` as written and ``why``."""
+
+    def __init__(self, text, why):
+        super().__init__(why)
+        self.text, self.why = text, why
 
 
 def _constant(name):
-    raise _NotFinite(f"{name} is not a JSON number")
+    raise _Refused(name, f"{name} is not a JSON number; every number must be finite")
 
 
 def _float(text):
     value = float(text)
     if not math.isfinite(value):
-        raise _NotFinite(f"{text} is too large for a number")
+        raise _Refused(text, f"the number {excerpt(text, 30)} is too large (not finite); every number must be finite")
     return value
+
+
+def _int(text):
+    digits = len(text.lstrip("-"))
+    if digits > MAX_INT_DIGITS:
+        raise _Refused(text, f"an integer of {digits} digits; at most {MAX_INT_DIGITS} digits are accepted (no "
+                             "count, id or coordinate of these files is that large)")
+    return int(text)
+
+
+def _place(text, needle):
+    """``line L, column C`` of the first ``needle`` in ``text``."""
+    at = max(0, text.find(needle))
+    line, start = text.count("\n", 0, at) + 1, text.rfind("\n", 0, at)
+    return f"line {line}, column {at - start}"
 
 
 def loads(text, where="<input>", error=PagError):
     """Parse JSON text strictly; ``where`` names the source in messages."""
     try:
-        return json.loads(text, parse_constant=_constant, parse_float=_float)
-    except _NotFinite as exc:
-        raise error(f"{where}: {exc}; every number must be finite") from None
+        return json.loads(text, parse_constant=_constant, parse_float=_float, parse_int=_int)
+    except _Refused as exc:
+        raise error(f"{where}: {_place(text, exc.text)}: {exc.why}") from None
     except json.JSONDecodeError as exc:
         raise error(f"{where}: line {exc.lineno}, column {exc.colno}: not valid JSON ({exc.msg})") from None
     except RecursionError:
@@ -59,9 +81,12 @@ def read_json(path, schema_ref=None, error=PagError):
     (``(package, name)``, see :func:`schema`) if given."""
     try:
         with open(path, "rb") as fh:
-            raw = fh.read()
+            raw = fh.read(MAX_JSON_BYTES + 1)
     except OSError as exc:
         raise error(f"{path}: cannot read: {exc.strerror or exc}") from None
+    if len(raw) > MAX_JSON_BYTES:
+        raise error(f"{path}: larger than {size_text(MAX_JSON_BYTES)}, the limit for a JSON file read whole; "
+                    "is this the right file?")
     try:
         text = raw.decode("utf-8")
     except UnicodeDecodeError as exc:
@@ -124,7 +149,10 @@ def problems(obj, schema_ref):
     if not errors:
         return 0, (), ""
     e = best_match(errors)
-    return len(errors), tuple(e.absolute_path), e.message
+    message, shown = e.message, repr(e.instance)
+    if len(shown) > 60 and shown in message:  # quote an excerpt of a long value, never all of it
+        message = message.replace(shown, clip(shown), 1)
+    return len(errors), tuple(e.absolute_path), clip(message, 160)
 
 
 def validate(obj, schema_ref, where="<input>", error=PagError, locate=None):

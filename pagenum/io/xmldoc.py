@@ -8,6 +8,13 @@ into plain JSON data (attributes as ``"@name"``, text as ``"#text"``,
 children grouped by tag in lists) so that the same JSON Schema machinery as
 for the JSON inputs (:mod:`pagenum.io.jsonio`) checks the structure;
 :func:`check_document` reports the first violation with its element and line.
+
+Hostile XML is refused by the reader itself, whatever the libexpat version
+allows: any ``<!DOCTYPE`` (no format here has a DTD, and entity expansion and
+external entities need one) and elements nested deeper than
+:data:`~pagenum.io.limits.MAX_XML_DEPTH`, each with one line naming the file
+and the line.  :func:`screen_xml` applies the same rules to a file that
+another library then reads (SVG, GraphML).
 """
 from __future__ import annotations
 
@@ -16,6 +23,18 @@ from dataclasses import dataclass, field
 
 from ..errors import PagError
 from .jsonio import problems
+from .limits import MAX_XML_DEPTH
+
+TRUNCATION = ("no element found", "unclosed token", "unclosed CDATA section", "partial character")
+"""libexpat's messages for a document that stops early (only these say "truncated?")."""
+
+
+class _Refused(Exception):
+    """Raised from a handler: the XML is well-formed so far but refused (``why``, at ``line``)."""
+
+    def __init__(self, line, why):
+        super().__init__(why)
+        self.line, self.why = line, why
 
 
 @dataclass
@@ -51,16 +70,57 @@ class Node:
         return f"line {self.line}, <{self.tag}>"
 
 
-class _Builder(xml.sax.ContentHandler):
-    def __init__(self):
+class _Screen(xml.sax.ContentHandler):
+    """Refuses a DTD (as the parser's lexical handler) and deep nesting; builds
+    nothing.  ``check(tag, attributes)`` may return a reason to refuse an element."""
+
+    def __init__(self, check=None):
         super().__init__()
-        self.stack, self.root, self.locator = [], None, None
-        self.texts = []
+        self.locator, self.depth, self.check = None, 0, check
+
+    def line(self):
+        return self.locator.getLineNumber() if self.locator else 0
 
     def setDocumentLocator(self, locator):
         self.locator = locator
 
+    def startDTD(self, name, public_id, system_id):
+        raise _Refused(self.line(), f"a <!DOCTYPE {name}> declaration, refused: these files need no DTD (entity "
+                                    "expansion and external entities come with one); delete it")
+
+    def endDTD(self):
+        pass
+
+    def startCDATA(self):
+        pass
+
+    def endCDATA(self):
+        pass
+
+    def comment(self, content):
+        pass
+
     def startElement(self, name, attrs):
+        self.depth += 1
+        if self.depth > MAX_XML_DEPTH:
+            raise _Refused(self.line(), f"<{name}> is nested {self.depth} elements deep; at most {MAX_XML_DEPTH} "
+                                        "levels are accepted")
+        why = self.check(name, attrs) if self.check else None
+        if why:
+            raise _Refused(self.line(), f"<{name}> {why}")
+
+    def endElement(self, name):
+        self.depth -= 1
+
+
+class _Builder(_Screen):
+    def __init__(self):
+        super().__init__()
+        self.stack, self.root = [], None
+        self.texts = []
+
+    def startElement(self, name, attrs):
+        super().startElement(name, attrs)
         node = Node(name, dict(attrs.items()), self.locator.getLineNumber())
         if self.stack:
             self.stack[-1].children.append(node)
@@ -76,26 +136,47 @@ class _Builder(xml.sax.ContentHandler):
             self.texts[-1].append(content)
 
     def endElement(self, name):
+        super().endElement(name)
         node = self.stack.pop()
         node.text = "".join(self.texts.pop())
 
 
-def parse_xml(path, error=PagError) -> Node:
-    """The element tree of the XML file ``path``; a file that cannot be read
-    or is not well-formed XML raises ``error`` naming the file and the line."""
-    builder = _Builder()
+def _run(path, handler, error):
+    """Parse ``path`` with ``handler`` (a :class:`_Screen`) under the rules of the module docstring."""
     parser = xml.sax.make_parser()
     for feature in (xml.sax.handler.feature_external_ges, xml.sax.handler.feature_external_pes):
         parser.setFeature(feature, False)  # never fetch external entities
-    parser.setContentHandler(builder)
+    parser.setContentHandler(handler)
+    parser.setProperty(xml.sax.handler.property_lexical_handler, handler)  # startDTD refuses a DOCTYPE
     try:
         with open(path, "rb") as fh:
             parser.parse(fh)
     except OSError as exc:
         raise error(f"{path}: cannot read: {exc.strerror or exc}") from None
+    except _Refused as exc:
+        raise error(f"{path}: line {exc.line}: {exc.why}") from None
     except xml.sax.SAXParseException as exc:
+        msg = exc.getMessage()
+        hint = "; truncated?" if msg.startswith(TRUNCATION) else ""
+        if msg == "undefined entity":
+            hint = "; these files use no entities beyond &lt; &gt; &amp; &quot; &apos;"
         raise error(f"{path}: line {exc.getLineNumber()}, column {exc.getColumnNumber()}: not well-formed XML "
-                    f"({exc.getMessage()}); truncated or damaged?") from None
+                    f"({msg}){hint}") from None
+
+
+def screen_xml(path, error=PagError, check=None):
+    """Check that ``path`` is well-formed XML without a DTD and not nested too
+    deeply (the module docstring), before another library reads it;
+    ``check(tag, attributes)`` returns what is wrong with an element, or None."""
+    _run(path, _Screen(check), error)
+
+
+def parse_xml(path, error=PagError) -> Node:
+    """The element tree of the XML file ``path``; a file that cannot be read,
+    is not well-formed XML or is refused (a DTD, deep nesting) raises
+    ``error`` naming the file and the line."""
+    builder = _Builder()
+    _run(path, builder, error)
     if builder.root is None:
         raise error(f"{path}: no XML element found")
     return builder.root

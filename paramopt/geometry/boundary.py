@@ -26,7 +26,8 @@ from pagenum.io.files import atomic_output
 
 from ..errors import BoundaryError
 from .fitting import fit_points, line_segment
-from .readers import csv_boundary_data, read_geometry_json, read_gismo_curves, segments_from_json
+from .limits import MAX_CONTROL_POINTS, MIN_EXTENT
+from .readers import check_segment_count, csv_boundary_data, read_geometry_json, read_gismo_curves, segments_from_json
 from .segments import KNOT_TOL, SAMPLES_PER_SPAN, Segment, SpaceReport, knot_multiplicities
 from .spaces import default_space
 from .spline import SplineSpace
@@ -77,13 +78,20 @@ class Boundary:
         if len(degrees) != b or len(vectors) != b:
             raise BoundaryError(f"{len(degrees) if len(degrees) != b else len(vectors)} degrees or knot vectors "
                                 f"for {b} segments: give one for all segments or one per segment")
+        check_segment_count(b, "the geometry")
         out = []
         for k, (P, d, t) in enumerate(zip(segments, degrees, vectors)):
             m = len(P)
+            if m > MAX_CONTROL_POINTS:
+                raise BoundaryError(f"segment {k + 1}: {m} control points; at most {MAX_CONTROL_POINTS} per segment "
+                                    "are accepted")
             if d is None:
                 d = m - 1 if t is None else len(t) - m - 1
             if t is None:
-                t = SplineSpace.uniform(d, m).knots if m > d else [0] * (d + 1) + [1] * (d + 1)
+                if not 1 <= d < m:
+                    raise BoundaryError(f"segment {k + 1}: degree {d} with {m} control points: need 1 <= degree <= "
+                                        f"{m - 1} (or give the knots)")
+                t = SplineSpace.uniform(d, m).knots
             out.append(Segment.make(d, t, P, where=f"segment {k + 1}"))
         return cls(out, **kw)
 
@@ -228,7 +236,7 @@ class Boundary:
     @property
     def size(self):
         lo, hi = self.bbox
-        return float(np.linalg.norm(hi - lo))
+        return float(np.hypot(*(hi - lo)))  # no underflow for tiny domains
 
     @property
     def area(self):
@@ -282,6 +290,9 @@ class Boundary:
         diam = self.size
         if not diam > 0:
             raise BoundaryError("all control points coincide: the domain is empty")
+        if diam < MIN_EXTENT:
+            raise BoundaryError(f"the domain's extent (bounding-box diagonal) is {diam:.3g}, below {MIN_EXTENT:g}: "
+                                "the 4th powers of lengths in (6) would underflow; scale the domain")
         eps = self.rel_tol * diam
         polys = []
         for k, s in enumerate(segs):

@@ -11,23 +11,26 @@ that fit the control points) are checked while the segments are built.
 from __future__ import annotations
 
 import pathlib
-from fractions import Fraction
 
 import numpy as np
 
 from pagenum.io.jsonio import read_json, validate
+from pagenum.io.limits import MAX_INT_DIGITS, excerpt
 from pagenum.io.xmldoc import check_document, parse_xml
 
 from ..errors import BoundaryError
-from .segments import Segment
+from .limits import COORDINATE_LIMIT, MAX_CONTROL_POINTS, MAX_SEGMENTS, coordinate_message, coordinate_problem
+from .segments import Segment, check_points, parse_knot
 
 SCHEMA = ("paramopt", "geometry")
 XML_SCHEMA = ("paramopt", "gismo-curves")
 
 
-def parse_knot(k):
-    """A knot given as a number or an exact fraction string (``"1/3"``)."""
-    return float(Fraction(k.strip())) if isinstance(k, str) else float(k)
+def check_segment_count(b, where):
+    """At most :data:`~paramopt.geometry.limits.MAX_SEGMENTS` segments."""
+    if b > MAX_SEGMENTS:
+        raise BoundaryError(f"{where}: {b} segments; at most {MAX_SEGMENTS} are accepted (a domain that can be "
+                            "solved has at most 30)")
 
 
 def per_segment(value, b, name, where):
@@ -53,10 +56,22 @@ def read_geometry_json(source):
 def segments_from_json(data, where):
     """The segments' ``(degree, knots, control points)`` of validated geometry data
     (``scale_to_square`` applied; default knots: clamped uniform, default degree: one Bézier piece)."""
-    segs = [np.asarray(s, dtype=float) for s in data["segments"]]
+    check_segment_count(len(data["segments"]), where)
+    segs = []
+    for k, s in enumerate(data["segments"]):
+        if len(s) > MAX_CONTROL_POINTS:
+            raise BoundaryError(f"{where}: $.segments[{k}]: {len(s)} control points; at most {MAX_CONTROL_POINTS} "
+                                "per segment are accepted")
+        segs.append(np.asarray(s, dtype=float))  # the schema made them pairs of numbers of <= 40 digits
+        bad = coordinate_problem(segs[-1])
+        if bad is not None:
+            (i, j), value = bad
+            raise BoundaryError(f"{where}: $.segments[{k}][{i}][{j}] {coordinate_message(value)}")
     b = len(segs)
     size = data.get("scale_to_square")
     if size is not None:  # the authors scale the bounding box of the control points
+        if not 0 < float(size) <= COORDINATE_LIMIT:
+            raise BoundaryError(f"{where}: $.scale_to_square: {float(size):.6g} must lie in (0, {COORDINATE_LIMIT:g}]")
         allp = np.vstack(segs)
         lo, ext = allp.min(axis=0), np.ptp(allp, axis=0).max()
         if not ext > 0:
@@ -64,7 +79,15 @@ def segments_from_json(data, where):
         segs = [(P - lo) * (float(size) / ext) for P in segs]
     degrees = per_segment(data.get("degree"), b, "degree", where)
     knots = per_segment(data.get("knots"), b, "knots", where)
-    return [(d, None if t is None else [parse_knot(x) for x in t], P) for d, t, P in zip(degrees, knots, segs)]
+    out = []
+    for k, (d, t, P) in enumerate(zip(degrees, knots, segs)):
+        try:
+            out.append((d, None if t is None else [parse_knot(x) for x in t], P))
+        except ValueError as exc:
+            place = f"$.knots[{k}]" if isinstance(data.get("knots"), list) and data["knots"] and \
+                isinstance(data["knots"][0], list) else "$.knots"
+            raise BoundaryError(f"{where}: {place}: {exc}") from None
+    return out
 
 
 def _curve_elements(root, path):
@@ -115,15 +138,27 @@ def read_gismo_curves(path, rel_tol=1e-4):
     root = parse_xml(path, BoundaryError)
     check_document(root, XML_SCHEMA, str(path), BoundaryError)
     raw = []
-    for k, g in enumerate(_curve_elements(root, path)):
-        where = f"{path}: {g.where()} (curve {k + 1}, id={g.get('id')})"
+    curves = _curve_elements(root, path)
+    check_segment_count(len(curves), str(path))
+    for k, g in enumerate(curves):
+        ident = g.get("id")
+        ident = ident if ident is None or len(ident) < 20 else excerpt(ident, 20)
+        where = f"{path}: {g.where()} (curve {k + 1}, id={ident})"
         kv, weights = _spline_parts(g, where)
-        vals = np.array(g.find("coefs").text.split(), dtype=float)
+        coefs = g.find("coefs")
+        vals = np.array(coefs.text.split(), dtype=float)  # the schema made them numbers
         if vals.size % 2:
             raise BoundaryError(f"{where}: <coefs geoDim=\"2\"> holds {vals.size} numbers, not pairs (x y)")
-        if not np.all(np.isfinite(vals)) or not np.all(np.isfinite(np.array(kv.text.split(), dtype=float))):
-            raise BoundaryError(f"{where}: a number is too large (not finite)")
-        raw.append((where, int(kv.get("degree")), kv.text.split(), vals.reshape(-1, 2), weights))
+        if vals.size > 2 * MAX_CONTROL_POINTS:
+            raise BoundaryError(f"{where}: {vals.size // 2} control points; at most {MAX_CONTROL_POINTS} per curve "
+                                "are accepted")
+        check_points(vals.reshape(-1, 2), f"{path}: line {coefs.line}, <coefs> (curve {k + 1})", "point")
+        if not np.all(np.isfinite(np.array(kv.text.split(), dtype=float))):
+            raise BoundaryError(f"{where}: <KnotVector>: a knot is too large (not finite)")
+        degree = kv.get("degree").strip()
+        if len(degree) > MAX_INT_DIGITS:
+            raise BoundaryError(f"{where}: <KnotVector degree=...> has {len(degree)} digits; no degree is that large")
+        raw.append((where, int(degree), kv.text.split(), vals.reshape(-1, 2), weights))
     allp = np.vstack([r[3] for r in raw])
     tol = rel_tol * float(np.linalg.norm(np.ptp(allp, axis=0)))
     segs, notes, approx = [], [], []
@@ -171,9 +206,9 @@ def read_csv_rows(path):
         try:
             x = float(text)
         except ValueError:
-            raise BoundaryError(f"{path}: line {n}: {what} {text!r} is not a number") from None
-        if not np.isfinite(x):
-            raise BoundaryError(f"{path}: line {n}: {what} {text!r} is not finite")
+            raise BoundaryError(f"{path}: line {n}: {what} {excerpt(text)} is not a number") from None
+        if not abs(x) <= COORDINATE_LIMIT:
+            raise BoundaryError(f"{path}: line {n}: {what} {coordinate_message(x)}")
         return x
 
     def numeric(r):

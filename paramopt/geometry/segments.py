@@ -14,11 +14,39 @@ from fractions import Fraction
 import numpy as np
 from scipy.interpolate import BSpline
 
+from pagenum.io.limits import excerpt
+
 from ..errors import BoundaryError
+from .limits import MAX_CONTROL_POINTS, coordinate_message, coordinate_problem
 from .spline import SplineSpace
 
 SAMPLES_PER_SPAN = 32  # polyline points per knot span for the intersection test
 KNOT_TOL = 1e-12
+
+
+def check_points(P, where, what="control point"):
+    """Raise :class:`BoundaryError` naming the first point of ``P`` (m, 2) with a
+    coordinate that is not finite or out of range (:mod:`paramopt.geometry.limits`);
+    points are numbered from 0, as in the file."""
+    bad = coordinate_problem(P)
+    if bad is not None:
+        (i, *j), value = bad
+        axis = "xy"[j[0]] if j else "coordinate"
+        if not np.isfinite(value):
+            raise BoundaryError(f"{where}: {what} {i} is not finite ({axis} = {value}); fix the data")
+        raise BoundaryError(f"{where}: {what} {i}: {axis} {coordinate_message(value)}")
+
+
+def parse_knot(k):
+    """A knot given as a number or an exact fraction string (``"1/3"``); a
+    :class:`ValueError` where it is not a finite number."""
+    try:
+        x = float(Fraction(k.strip())) if isinstance(k, str) else float(k)
+    except (ValueError, ZeroDivisionError, OverflowError, TypeError):
+        raise ValueError(f"knot {excerpt(k, 30)} is not a finite number") from None
+    if not np.isfinite(x):
+        raise ValueError(f"knot {excerpt(k, 30)} is not a finite number")
+    return x
 
 
 @dataclass(frozen=True, eq=False)
@@ -32,14 +60,21 @@ class Segment:
     @classmethod
     def make(cls, degree, knots, ctrl, where="segment"):
         """Check and normalise the parameter domain to [0, 1]."""
-        P = np.asarray(ctrl, dtype=float)
+        try:
+            P = np.asarray(ctrl, dtype=float)
+        except (ValueError, TypeError, OverflowError):
+            raise BoundaryError(f"{where}: control points must be an (m, 2) array of numbers") from None
         if P.ndim != 2 or P.shape[1] != 2:
             raise BoundaryError(f"{where}: control points must be an (m, 2) array, got shape {P.shape}")
-        if not np.all(np.isfinite(P)):
-            bad = int(np.argwhere(~np.isfinite(P))[0, 0])
-            raise BoundaryError(f"{where}: control point {bad} is not finite ({P[bad].tolist()}); fix the data")
+        if len(P) > MAX_CONTROL_POINTS:
+            raise BoundaryError(f"{where}: {len(P)} control points; at most {MAX_CONTROL_POINTS} per segment are "
+                                "accepted (split the segment or fit it with fewer)")
+        check_points(P, where)
         d = int(degree)
-        t = np.array([float(Fraction(k)) if isinstance(k, str) else float(k) for k in knots])
+        try:
+            t = np.array([parse_knot(k) for k in knots])
+        except ValueError as exc:
+            raise BoundaryError(f"{where}: {exc}") from None
         if d < 1 or len(t) != len(P) + d + 1:
             raise BoundaryError(f"{where}: degree {d} with {len(P)} control points needs {len(P) + d + 1} "
                                 f"knots, got {len(t)}")

@@ -34,6 +34,7 @@ import numpy as np
 from scipy.interpolate import BSpline
 
 from ..errors import SpaceError
+from .limits import MAX_CONTROL_POINTS
 
 
 def side_indices(n, side):
@@ -46,22 +47,40 @@ def side_indices(n, side):
 
 @dataclass(frozen=True)
 class SplineSpace:
-    """Degree ``d`` and clamped knot vector ``knots`` (floats) on [0, 1]."""
+    """Degree ``d`` and clamped knot vector ``knots`` (floats) on [0, 1]:
+    finite, non-decreasing, clamped, every interior knot of multiplicity at
+    most ``d`` (the space is continuous) and at most
+    :data:`~paramopt.geometry.limits.MAX_CONTROL_POINTS` control points;
+    anything else raises :class:`~paramopt.errors.SpaceError`."""
 
     degree: int
     knots: tuple
 
     def __post_init__(self):
-        t = np.asarray(self.knots, dtype=float)
         d = self.degree
-        if d < 1:
-            raise SpaceError(f"degree {d}: need degree >= 1")
-        if len(t) < 2 * d + 2 or not np.all(np.isfinite(t)) or np.any(np.diff(t) < 0):
-            raise SpaceError("the knot vector must be finite and non-decreasing with at least 2(d+1) knots")
+        if not isinstance(d, (int, np.integer)) or isinstance(d, bool) or d < 1:
+            raise SpaceError(f"degree {d!r}: need a whole number >= 1")
+        if not d < MAX_CONTROL_POINTS or len(self.knots) > MAX_CONTROL_POINTS + d + 1:
+            raise SpaceError(f"{len(self.knots)} knots of degree {d}: at most {MAX_CONTROL_POINTS} control points "
+                             f"({MAX_CONTROL_POINTS + d + 1} knots) are accepted")
+        t = np.asarray(self.knots, dtype=float)
+        if t.ndim != 1 or len(t) < 2 * d + 2:
+            raise SpaceError(f"{t.size} knots: degree {d} needs at least 2(d+1) = {2 * d + 2}")
+        if not np.all(np.isfinite(t)):
+            raise SpaceError(f"knot {int(np.argmin(np.isfinite(t))) + 1} is {t[~np.isfinite(t)][0]}: every knot "
+                             "must be a finite number")
+        if np.any(np.diff(t) < 0):
+            k = int(np.argmax(np.diff(t) < 0))
+            raise SpaceError(f"knot {k + 2} ({t[k + 1]:.6g}) is smaller than knot {k + 1} ({t[k]:.6g}): the knot "
+                             "vector must be non-decreasing")
         if not (np.all(t[:d + 1] == t[0]) and np.all(t[-d - 1:] == t[-1])):
-            raise SpaceError("the knot vector must be clamped (first and last knot repeated d+1 times)")
+            raise SpaceError(f"the knot vector must be clamped (first and last knot repeated d+1 = {d + 1} times)")
         if t[0] != 0 or t[-1] != 1:
             raise SpaceError("the knot vector must run from 0 to 1")
+        inner, mult = np.unique(t[d + 1:-d - 1], return_counts=True)
+        if np.any(mult > d):
+            raise SpaceError(f"the interior knot {inner[mult > d][0]:.6g} has multiplicity {mult.max()}, more than "
+                             f"the degree {d} (the patches would be discontinuous there)")
 
     @classmethod
     def uniform(cls, degree, n_ctrl):
@@ -69,6 +88,8 @@ class SplineSpace:
         inner = n_ctrl - degree - 1
         if inner < 0:
             raise SpaceError(f"{n_ctrl} control points are too few for degree {degree}")
+        if n_ctrl > MAX_CONTROL_POINTS:
+            raise SpaceError(f"{n_ctrl} control points: at most {MAX_CONTROL_POINTS} are accepted")
         knots = [0.0] * (degree + 1) + [k / (inner + 1) for k in range(1, inner + 1)] + [1.0] * (degree + 1)
         return cls(degree, tuple(knots))
 

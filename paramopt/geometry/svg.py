@@ -18,22 +18,70 @@ With ``join_smooth=True`` consecutive pieces that meet with a common tangent
 pieces, degree-elevated to the largest degree, concatenated with knots of
 full multiplicity at the joints (exact).  A clockwise path is reversed (and
 ``meta["orientation"]`` says so).
+
+Before :mod:`svgelements` sees the file, :func:`pagenum.io.xmldoc.screen_xml`
+refuses a ``<!DOCTYPE`` (an SVG needs none), deep nesting and badly formed
+XML, and every ``transform`` attribute is checked against the SVG grammar
+(:func:`transform_problem`), so that a bad ``matrix(...)`` is named by its
+element, line and attribute; coordinates must be finite and within
+:data:`~paramopt.geometry.limits.COORDINATE_LIMIT`.
 """
 from __future__ import annotations
 
 import math
 import pathlib
+import re
 import xml.etree.ElementTree as ET
 
 import numpy as np
 
+from pagenum.io.limits import clip, excerpt
+from pagenum.io.xmldoc import screen_xml
+
 from ..errors import BoundaryError
 from .fitting import approximate
+from .limits import MIN_EXTENT, coordinate_message, coordinate_problem
 from .segments import Segment, knot_multiplicities
 from .spline import SplineSpace
 
 APPROX_REL_TOL = 1e-4  # arcs: largest error, relative to the bounding-box diagonal of the path
 JOIN_ANGLE = math.radians(0.5)  # join_smooth: pieces meeting within this turning angle are joined
+TRANSFORM_ARITY = {"matrix": (6,), "translate": (1, 2), "scale": (1, 2), "rotate": (1, 3), "skewx": (1,),
+                   "skewy": (1,)}
+"""How many numbers each SVG transform takes (SVG 1.1, 7.6)."""
+_NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?(?:deg|rad|grad|turn|px|pt|pc|mm|cm|in|em|ex|%)?"
+_TRANSFORM = re.compile(r"\s*([A-Za-z]+)\s*\(([^()]*)\)\s*,?")
+
+
+def transform_problem(text):
+    """What is wrong with an SVG ``transform`` attribute value, or None."""
+    pos, end = 0, len(text.rstrip())
+    while pos < end:
+        m = _TRANSFORM.match(text, pos)
+        if m is None:
+            return f"{excerpt(text[pos:].strip(), 40)} is not a transform such as matrix(a b c d e f)"
+        name, values = m.group(1), [v for v in re.split(r"[\s,]+", m.group(2).strip()) if v]
+        arity = TRANSFORM_ARITY.get(name.lower())
+        if arity is None:
+            return f"{excerpt(name, 20)}(...) is not an SVG transform (matrix, translate, scale, rotate, skewX, skewY)"
+        bad = next((v for v in values if not re.fullmatch(_NUMBER, v)), None)
+        if bad is not None:
+            return f"{name}(...): {excerpt(bad, 30)} is not a number"
+        if len(values) not in arity:
+            return f"{name}(...) takes {' or '.join(map(str, arity))} numbers, got {len(values)}"
+        pos = m.end()
+    return None
+
+
+def _check_element(tag, attrs):
+    """:func:`~pagenum.io.xmldoc.screen_xml`'s check: the ``transform`` attributes."""
+    for name in ("transform", "gradientTransform", "patternTransform"):
+        value = attrs.get(name)
+        if value is not None:
+            why = transform_problem(value)
+            if why:
+                return f"attribute {name}={clip(repr(value), 50)}: {why}"
+    return None
 
 
 def _xy(point):
@@ -44,16 +92,16 @@ def _shapes(path):
     """The shapes of the SVG file with at least one drawable piece."""
     import svgelements as se
 
+    screen_xml(path, BoundaryError, _check_element)  # no DTD, bounded depth, the transforms
     try:
         doc = se.SVG.parse(str(path), reify=True)
     except ET.ParseError as exc:
         line, col = getattr(exc, "position", (0, 0))
-        raise BoundaryError(f"{path}: line {line}, column {col}: not well-formed SVG/XML; truncated or damaged?") \
-            from None
+        raise BoundaryError(f"{path}: line {line}, column {col}: not well-formed SVG/XML") from None
     except OSError as exc:
         raise BoundaryError(f"{path}: cannot read: {exc.strerror or exc}") from None
     except Exception as exc:  # svgelements raises plain errors on bad attribute values
-        raise BoundaryError(f"{path}: not a readable SVG file ({type(exc).__name__}: {exc})") from None
+        raise BoundaryError(f"{path}: not a readable SVG file ({type(exc).__name__}: {clip(exc, 80)})") from None
     if not isinstance(doc, se.SVG):
         raise BoundaryError(f"{path}: no <svg> element in the SVG namespace (xmlns=\"http://www.w3.org/2000/svg\")")
     out = []
@@ -65,13 +113,14 @@ def _shapes(path):
                 if pieces:
                     out.append((e, p))
     except Exception as exc:  # svgelements raises plain errors on values it cannot use
-        raise BoundaryError(f"{path}: not a usable SVG drawing ({type(exc).__name__}: {exc})") from None
+        raise BoundaryError(f"{path}: not a usable SVG drawing ({type(exc).__name__}: {clip(exc, 80)})") from None
     return out
 
 
 def _piece(s, where):
     """``(kind, points, arc)`` of one path piece: its control points (y
-    flipped; for an arc, samples of it), checked to exist and be finite."""
+    flipped; for an arc, samples of it), checked to exist, be finite and lie
+    in range (an arc's end points and radii before it is evaluated)."""
     import svgelements as se
 
     kinds = [(se.Close, "close", ("start", "end")), (se.Line, "line", ("start", "end")),
@@ -85,14 +134,23 @@ def _piece(s, where):
     points = [getattr(s, n, None) for n in names]
     if any(q is None for q in points):
         raise BoundaryError(f"{where}: a {kind} piece without a start point; does the path begin with M?")
-    try:
-        pts = np.array([_xy(q) for q in points], dtype=float)
-        if kind == "arc":
-            pts = np.vstack([pts[:1], [(q[0], -q[1]) for q in s.npoint(np.linspace(0, 1, 9))], pts[1:]])
-    except Exception as exc:  # svgelements: an arc it cannot evaluate
-        raise BoundaryError(f"{where}: a {kind} piece that cannot be evaluated ({type(exc).__name__}: {exc})") from None
-    if not np.all(np.isfinite(pts)):
-        raise BoundaryError(f"{where}: a {kind} piece with a coordinate that is not finite: {pts.tolist()}")
+    pts = np.array([_xy(q) for q in points], dtype=float)
+    radii = [float(getattr(s, r, 0.0) or 0.0) for r in ("rx", "ry")] if kind == "arc" else []
+    for what, values in (("a point", pts), ("a radius", np.array(radii))):
+        bad = coordinate_problem(values)
+        if bad is not None:
+            raise BoundaryError(f"{where}: {'an' if kind == 'arc' else 'a'} {kind} piece: {what} "
+                                f"{coordinate_message(bad[1])}")
+    if kind == "arc":
+        try:
+            with np.errstate(all="ignore"):
+                samples = [(q[0], -q[1]) for q in s.npoint(np.linspace(0, 1, 9))]
+            pts = np.vstack([pts[:1], np.array(samples, dtype=float).reshape(-1, 2), pts[1:]])
+        except Exception as exc:  # svgelements: an arc it cannot evaluate
+            raise BoundaryError(f"{where}: an arc piece that cannot be evaluated ({type(exc).__name__}: "
+                                f"{clip(exc, 60)})") from None
+        if coordinate_problem(pts) is not None:
+            raise BoundaryError(f"{where}: an arc piece whose points are out of range (radii {radii}); check the arc")
     return kind, pts, s if kind == "arc" else None
 
 
@@ -123,9 +181,12 @@ def read_svg_segments(path, join_smooth=False, rel_tol=APPROX_REL_TOL):
                             "without holes (§2.1): draw it as a single subpath")
     pieces = [_piece(s, where) for s in p if not isinstance(s, se.Move)]
     allp = np.vstack([pts for _, pts, _ in pieces])
-    diam = float(np.linalg.norm(np.ptp(allp, axis=0)))
+    diam = float(np.hypot(*np.ptp(allp, axis=0)))
     if not diam > 0:
         raise BoundaryError(f"{where}: the path has no extent")
+    if diam < MIN_EXTENT:
+        raise BoundaryError(f"{where}: the path's extent {diam:.3g} is below {MIN_EXTENT:g}: the 4th powers of "
+                            "lengths in (6) would underflow; scale the drawing")
     first, last = pieces[0][1][0], pieces[-1][1][-1]
     closed = pieces[-1][0] == "close" or np.linalg.norm(first - last) <= 1e-9 * diam
     if not closed:
@@ -134,7 +195,7 @@ def read_svg_segments(path, join_smooth=False, rel_tol=APPROX_REL_TOL):
     segs, notes, approx = [], [], []
     for kind, pts, arc in pieces:
         if kind in ("line", "close"):
-            if np.linalg.norm(pts[1] - pts[0]) > 1e-9 * diam:
+            if np.hypot(*(pts[1] - pts[0])) > 1e-9 * diam:
                 segs.append(Segment(1, np.array([0.0, 0, 1, 1]), pts))
         elif kind == "arc":
             k = len(segs) + 1

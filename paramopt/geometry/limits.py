@@ -1,0 +1,83 @@
+"""The ranges in which the parameterization is sound and fits in memory, checked before any work.
+
+Every reader and every constructor of the API checks against these, so a
+value out of range ends in one line naming the file, the place and the limit
+(:class:`~paramopt.errors.BoundaryError`, :class:`~paramopt.errors.SpaceError`):
+
+* :data:`COORDINATE_LIMIT`, :data:`MIN_EXTENT`: every coordinate lies in
+  ``[-1e50, 1e50]`` and the domain's bounding box has a diagonal of at least
+  ``1e-50``.  The functionals of (6) are 4th powers of lengths (Q_o, Q_a:
+  ``(g_u . g_v)^2``, ``det^2``) times derivative factors ``(d (n - d + 1))^4 <=
+  1e16`` summed over at most ``1e8`` Gauss points: ``(1e50)^4 1e24 = 1e224`` is
+  far below the largest double, 1.8e308, and ``(1e-50)^4 = 1e-200`` far above
+  the smallest normal one, 2.2e-308 (the closure, degeneracy and intersection
+  tolerances are relative to the extent, so the scale is free inside the range).
+* :data:`MAX_DEGREE`: the patches have degree at most 6.  det J has degree
+  ``2d - 1`` and the certificate (:mod:`paramopt.regularity`) subdivides its
+  Bezier nets of ``(2d)^2`` coefficients: measured on the hexagon (34 PAGs,
+  ``paramopt solve hexagon --degree d``) 0.2 GB at d = 3, 0.45 GB at 4,
+  0.9 GB at 5, 1.8 GB and 83 s at 6, 3.4 GB and 190 s at 7, and at 10 more
+  than 12 GB and 10 minutes (stopped).  A segment of a file may have a higher
+  degree (it is fitted into the patches' space).
+* :data:`KERNEL_BYTES`: the patch kernel of (6) (:class:`~paramopt.solver.kernel.PatchKernel`,
+  the basis derivatives on the Gauss points) takes about ``56 (2 d s)^2 N^2``
+  bytes for ``N`` control points per side and ``s`` knot spans (measured:
+  128 MB at d = 2, N = 20; 1.4 GB at d = 3, N = 30; 4.6 GB at d = 3, N = 40);
+  at most 2 GiB per process, so ``N <= 55`` at degree 1, 39 at degree 2, 33 at
+  degree 3 and 27 at degree 6 with uniform knots (:func:`max_control_points`).
+* :data:`MAX_CONTROL_POINTS`: any spline space (a segment, a fit, a knot
+  vector given) has at most 1000 control points, and a geometry at most
+  :data:`MAX_SEGMENTS` = 1000 segments (the intersection test compares every
+  pair of segments; a solvable domain has b <= 30 since p >= b/2 - 1 and the
+  listings stop at p = 14).
+"""
+from __future__ import annotations
+
+import numpy as np
+
+COORDINATE_LIMIT = 1e50
+MIN_EXTENT = 1e-50
+MAX_DEGREE = 6
+MAX_CONTROL_POINTS = 1000
+MAX_SEGMENTS = 1000
+KERNEL_BYTES = 2 << 30
+KERNEL_BYTES_PER_ENTRY = 56  # the arrays of PatchKernel: 7 float64 entries per (Gauss point, basis pair)
+
+
+def kernel_bytes(degree, n_ctrl, spans=None) -> float:
+    """Estimated bytes of the patch kernel of a space (see the module docstring);
+    ``spans`` defaults to the uniform knots' ``n_ctrl - degree``."""
+    s = n_ctrl - degree if spans is None else spans
+    return float(KERNEL_BYTES_PER_ENTRY) * (2 * degree * s) ** 2 * float(n_ctrl) ** 2
+
+
+def max_control_points(degree) -> int:
+    """The most control points per side with uniform knots whose kernel fits :data:`KERNEL_BYTES`."""
+    n = degree + 1
+    while n < MAX_CONTROL_POINTS and kernel_bytes(degree, n + 1) <= KERNEL_BYTES:
+        n += 1
+    return n
+
+
+def gigabytes(n_bytes) -> str:
+    return f"{n_bytes / 1e9:.2g} GB" if n_bytes < 1e12 else f"{n_bytes / 1e9:.1e} GB"
+
+
+def coordinate_problem(P):
+    """``(index, value)`` of the first coordinate of the array ``P`` that is not
+    finite or lies outside ``±COORDINATE_LIMIT``, else None (no warnings)."""
+    P = np.asarray(P, dtype=float)
+    bad = ~(np.abs(P) <= COORDINATE_LIMIT)  # NaN compares False: bad too
+    if not bad.any():
+        return None
+    index = tuple(int(i) for i in np.argwhere(bad)[0])
+    return index, float(P[index])
+
+
+def coordinate_message(value) -> str:
+    """What is wrong with one coordinate ``value`` (see :func:`coordinate_problem`),
+    to follow its name: ``"is not finite (nan)"``, ``"= 1e+300 is outside ..."``."""
+    if not np.isfinite(value):
+        return f"is not finite ({value})"
+    return (f"= {value:.6g} is outside ±{COORDINATE_LIMIT:g}, the range in which the 4th powers of lengths in (6) "
+            "are sound; scale the domain")
