@@ -26,6 +26,7 @@ from pagenum.io.files import atomic_output
 
 from ..errors import BoundaryError
 from .fitting import fit_points, line_segment
+from .intersections import check_intersections
 from .limits import MAX_CONTROL_POINTS, MIN_EXTENT
 from .readers import check_segment_count, csv_boundary_data, read_geometry_json, read_gismo_curves, segments_from_json
 from .segments import KNOT_TOL, SAMPLES_PER_SPAN, Segment, SpaceReport, knot_multiplicities
@@ -34,18 +35,6 @@ from .spline import SplineSpace
 from .svg import read_svg_segments
 
 REL_TOL = 1e-9  # closure / degeneracy tolerance, relative to the bounding-box diagonal
-
-
-def _crossings(P, Q, eps, eps_area):
-    """Boolean matrix: edge i of polyline P meets (crosses or touches) edge j
-    of polyline Q; ``eps`` a length, ``eps_area`` the orientation tolerance."""
-    p1, p2, q1, q2 = P[:-1, None], P[1:, None], Q[None, :-1], Q[None, 1:]
-    orient = lambda a, b, c: (b - a)[..., 0] * (c - a)[..., 1] - (b - a)[..., 1] * (c - a)[..., 0]  # noqa: E731
-    sgn = [np.where(np.abs(o) <= eps_area, 0.0, np.sign(o))
-           for o in (orient(p1, p2, q1), orient(p1, p2, q2), orient(q1, q2, p1), orient(q1, q2, p2))]
-    box = np.all((np.maximum(p1, p2) >= np.minimum(q1, q2) - eps) & (np.maximum(q1, q2) >= np.minimum(p1, p2) - eps),
-                 axis=-1)
-    return (sgn[0] * sgn[1] <= 0) & (sgn[2] * sgn[3] <= 0) & box
 
 
 class Boundary:
@@ -320,31 +309,7 @@ class Boundary:
                 "segment's control points)")
 
     def _check_intersections(self, polys, eps, diam):
-        b = len(polys)
-        boxes = [(P.min(axis=0) - eps, P.max(axis=0) + eps) for P in polys]
-        for i in range(b):
-            for j in range(i, b):
-                if np.any(boxes[i][1] < boxes[j][0]) or np.any(boxes[j][1] < boxes[i][0]):
-                    continue
-                P, Q = polys[i], polys[j]
-                hit = _crossings(P, Q, eps, eps * diam)
-                if i == j:
-                    a, c = np.indices(hit.shape)
-                    hit &= np.abs(a - c) > 1
-                else:  # neighbours share their common corner
-                    if j == i + 1:
-                        hit[-1, 0] = False
-                    if i == 0 and j == b - 1:
-                        hit[0, -1] = False
-                if np.any(hit):
-                    e, f = np.argwhere(hit)[0]
-                    A = np.column_stack([P[e + 1] - P[e], Q[f] - Q[f + 1]])
-                    st = np.linalg.lstsq(A, Q[f] - P[e], rcond=None)[0]
-                    where = np.round(P[e] + np.clip(st[0], 0, 1) * (P[e + 1] - P[e]), 6).tolist()
-                    what = f"segment {i + 1} intersects itself" if i == j else \
-                        f"segments {i + 1} and {j + 1} intersect"
-                    raise BoundaryError(f"{what} near {where}: the segments may meet only at the common end "
-                                        "points of neighbours (§2.1); fix the curves")
+        check_intersections(polys, eps, diam)
 
     # ----------------------------------------------------------- common space
     def default_space(self):

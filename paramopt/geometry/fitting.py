@@ -22,6 +22,7 @@ import numpy as np
 from scipy.interpolate import BSpline
 
 from ..errors import BoundaryError
+from .limits import MAX_CONTROL_POINTS
 from .segments import Segment
 from .spline import SplineSpace
 
@@ -99,7 +100,10 @@ def approximate(f, degree, inner, tol, where="curve", what="curve"):
     inner = list(inner)
     check = np.linspace(0, 1, 2049)
     xg, wg = np.polynomial.legendre.leggauss(degree + 4)
-    for _ in range(MAX_HALVINGS + 1):
+    halvings, err = 0, float("inf")
+    for halvings in range(MAX_HALVINGS + 1):
+        if len(inner) + degree + 1 > MAX_CONTROL_POINTS:
+            break  # the next space would be too large: give up as after the last halving
         space = SplineSpace(degree, tuple([0.0] * (degree + 1) + sorted(inner) + [1.0] * (degree + 1)))
         br = space.breaks
         x = np.concatenate([(a + b) / 2 + (b - a) / 2 * xg for a, b in zip(br[:-1], br[1:])])
@@ -110,7 +114,7 @@ def approximate(f, degree, inner, tol, where="curve", what="curve"):
         if err <= tol:
             return seg, err
         inner += [(a + b) / 2 for a, b in zip(br[:-1], br[1:])]
-    raise BoundaryError(f"{where}: with its knot spans halved {MAX_HALVINGS} times, the B-spline approximation of "
+    raise BoundaryError(f"{where}: with its knot spans halved {halvings} times, the B-spline approximation of "
                         f"this {what} is still {err:.3g} off (tolerance {tol:.3g}); convert it to a B-spline "
                         "first or accept a larger tolerance")
 

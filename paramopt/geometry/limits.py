@@ -22,9 +22,10 @@ value out of range ends in one line naming the file, the place and the limit
 * :data:`KERNEL_BYTES`: the patch kernel of (6) (:class:`~paramopt.solver.kernel.PatchKernel`,
   the basis derivatives on the Gauss points) takes about ``56 (2 d s)^2 N^2``
   bytes for ``N`` control points per side and ``s`` knot spans (measured:
-  128 MB at d = 2, N = 20; 1.4 GB at d = 3, N = 30; 4.6 GB at d = 3, N = 40);
-  at most 2 GiB per process, so ``N <= 55`` at degree 1, 39 at degree 2, 33 at
-  degree 3 and 27 at degree 6 with uniform knots (:func:`max_control_points`).
+  128 MB at d = 2, N = 20; 1.4 GB at d = 3, N = 30; 4.6 GB at d = 3, N = 40;
+  ``python bench/limits.py``); at most 2 GiB per process, so ``N <= 56`` at
+  degree 1, 40 at degree 2, 33 at degree 3 and 25 at degree 6 with uniform
+  knots (:func:`max_control_points`).
 * :data:`MAX_CONTROL_POINTS`: any spline space (a segment, a fit, a knot
   vector given) has at most 1000 control points, and a geometry at most
   :data:`MAX_SEGMENTS` = 1000 segments (the intersection test compares every
@@ -33,7 +34,7 @@ value out of range ends in one line naming the file, the place and the limit
 """
 from __future__ import annotations
 
-import numpy as np
+from ..errors import SpaceError
 
 COORDINATE_LIMIT = 1e50
 MIN_EXTENT = 1e-50
@@ -63,9 +64,25 @@ def gigabytes(n_bytes) -> str:
     return f"{n_bytes / 1e9:.2g} GB" if n_bytes < 1e12 else f"{n_bytes / 1e9:.1e} GB"
 
 
+def check_patch_space(degree, n_ctrl, spans=None):
+    """Raise :class:`~paramopt.errors.SpaceError` unless the patches' space of
+    ``degree`` and ``n_ctrl`` control points per side (``spans`` knot spans,
+    default uniform) is within :data:`MAX_DEGREE` and :data:`KERNEL_BYTES`."""
+    if degree > MAX_DEGREE:
+        raise SpaceError(f"degree {degree}: the patches' degree is at most {MAX_DEGREE} (the certificate of det J, "
+                         "of degree 2d-1, needs 1.8 GB at degree 6 and about twice that per degree above)")
+    need = kernel_bytes(degree, n_ctrl, spans)
+    if need > KERNEL_BYTES:
+        raise SpaceError(f"{n_ctrl} control points per side at degree {degree}: the patch kernel of (6) would need "
+                         f"about {gigabytes(need)} (limit {gigabytes(KERNEL_BYTES)}); at most "
+                         f"{max_control_points(degree)} per side at degree {degree} with uniform knots")
+
+
 def coordinate_problem(P):
     """``(index, value)`` of the first coordinate of the array ``P`` that is not
     finite or lies outside ``±COORDINATE_LIMIT``, else None (no warnings)."""
+    import numpy as np
+
     P = np.asarray(P, dtype=float)
     bad = ~(np.abs(P) <= COORDINATE_LIMIT)  # NaN compares False: bad too
     if not bad.any():
@@ -77,7 +94,7 @@ def coordinate_problem(P):
 def coordinate_message(value) -> str:
     """What is wrong with one coordinate ``value`` (see :func:`coordinate_problem`),
     to follow its name: ``"is not finite (nan)"``, ``"= 1e+300 is outside ..."``."""
-    if not np.isfinite(value):
+    if not abs(value) < float("inf"):
         return f"is not finite ({value})"
     return (f"= {value:.6g} is outside ±{COORDINATE_LIMIT:g}, the range in which the 4th powers of lengths in (6) "
             "are sound; scale the domain")

@@ -80,13 +80,15 @@ def segments_from_json(data, where):
     degrees = per_segment(data.get("degree"), b, "degree", where)
     knots = per_segment(data.get("knots"), b, "knots", where)
     out = []
+    listed = isinstance(data.get("knots"), list) and bool(data["knots"]) and isinstance(data["knots"][0], list)
     for k, (d, t, P) in enumerate(zip(degrees, knots, segs)):
-        try:
-            out.append((d, None if t is None else [parse_knot(x) for x in t], P))
-        except ValueError as exc:
-            place = f"$.knots[{k}]" if isinstance(data.get("knots"), list) and data["knots"] and \
-                isinstance(data["knots"][0], list) else "$.knots"
-            raise BoundaryError(f"{where}: {place}: {exc}") from None
+        values = []
+        for i, x in enumerate(t or []):
+            try:
+                values.append(parse_knot(x))
+            except ValueError as exc:
+                raise BoundaryError(f"{where}: $.knots{f'[{k}]' if listed else ''}[{i}]: {exc}") from None
+        out.append((d, None if t is None else values, P))
     return out
 
 

@@ -14,7 +14,7 @@ from fractions import Fraction
 import numpy as np
 from scipy.interpolate import BSpline
 
-from pagenum.io.limits import excerpt
+from pagenum.io.limits import MAX_INT_DIGITS, excerpt
 
 from ..errors import BoundaryError
 from .limits import MAX_CONTROL_POINTS, coordinate_message, coordinate_problem
@@ -38,15 +38,30 @@ def check_points(P, where, what="control point"):
 
 
 def parse_knot(k):
-    """A knot given as a number or an exact fraction string (``"1/3"``); a
-    :class:`ValueError` where it is not a finite number."""
+    """A knot given as a number or a string: a decimal (``"0.25"``, ``"1e-3"``)
+    or an exact fraction of whole numbers (``"1/3"``, at most
+    :data:`~pagenum.io.limits.MAX_INT_DIGITS` digits each); a
+    :class:`ValueError` naming it where it is not a finite number."""
     try:
-        x = float(Fraction(k.strip())) if isinstance(k, str) else float(k)
+        if isinstance(k, str) and "/" in k:
+            num, den = (part.strip() for part in k.split("/", 1))
+            if max(len(num), len(den)) > MAX_INT_DIGITS:
+                raise ValueError
+            x = float(Fraction(int(num), int(den)))
+        else:  # float() rounds a decimal exactly as Fraction would, and never expands 1e-999999999
+            x = float(k.strip()) if isinstance(k, str) else float(k)
     except (ValueError, ZeroDivisionError, OverflowError, TypeError):
-        raise ValueError(f"knot {excerpt(k, 30)} is not a finite number") from None
+        raise ValueError(f"{excerpt(k, 30)} is not a finite number or fraction") from None
     if not np.isfinite(x):
-        raise ValueError(f"knot {excerpt(k, 30)} is not a finite number")
+        raise ValueError(f"{excerpt(k, 30)} is not a finite number")
     return x
+
+
+def _knot(i, k, where):
+    try:
+        return parse_knot(k)
+    except ValueError as exc:
+        raise BoundaryError(f"{where}: knot {i}: {exc}") from None
 
 
 @dataclass(frozen=True, eq=False)
@@ -71,10 +86,7 @@ class Segment:
                                 "accepted (split the segment or fit it with fewer)")
         check_points(P, where)
         d = int(degree)
-        try:
-            t = np.array([parse_knot(k) for k in knots])
-        except ValueError as exc:
-            raise BoundaryError(f"{where}: {exc}") from None
+        t = np.array([_knot(i, k, where) for i, k in enumerate(knots)])
         if d < 1 or len(t) != len(P) + d + 1:
             raise BoundaryError(f"{where}: degree {d} with {len(P)} control points needs {len(P) + d + 1} "
                                 f"knots, got {len(t)}")
@@ -83,6 +95,9 @@ class Segment:
         if np.any(t[:d + 1] != t[0]) or np.any(t[-d - 1:] != t[-1]):
             raise BoundaryError(f"{where}: the knot vector must be clamped (end knots repeated {d + 1} times)")
         inner, mult = np.unique(t[d + 1:-d - 1], return_counts=True)
+        if np.any((inner <= t[0]) | (inner >= t[-1])):
+            raise BoundaryError(f"{where}: an end knot is repeated more than d+1 = {d + 1} times (a basis function "
+                                "would vanish); give each end knot exactly d+1 times")
         if np.any(mult > d):
             raise BoundaryError(f"{where}: knot {inner[mult > d][0]} has multiplicity > degree {d} "
                                 "(the curve would be discontinuous); split it into two segments")

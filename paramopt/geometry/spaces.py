@@ -30,6 +30,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from ..errors import SpaceError
+from .limits import MAX_DEGREE, check_patch_space
 from .segments import KNOT_TOL, knot_multiplicities
 from .spline import SplineSpace
 
@@ -97,7 +98,18 @@ def default_space(segments, degree=None) -> SplineSpace:
 
 
 def choose_space(segments, space=None, degree=None, n_ctrl=None) -> SpaceChoice:
-    """The patches' space from what the user gave (see the module docstring)."""
+    """The patches' space from what the user gave (see the module docstring),
+    within the limits of :func:`~paramopt.geometry.limits.check_patch_space`
+    (checked before any array is built)."""
+    if degree is not None and degree > MAX_DEGREE:
+        check_patch_space(degree, degree + 1)
+    choice = _choose(segments, space, degree, n_ctrl)
+    s = choice.space
+    check_patch_space(s.degree, s.n + 1, len(s.breaks) - 1)
+    return choice
+
+
+def _choose(segments, space, degree, n_ctrl):
     if space is not None:
         if degree is not None or n_ctrl is not None:
             raise SpaceError("give either a spline space or a degree and a number of control points, not both")
@@ -113,6 +125,7 @@ def choose_space(segments, space=None, degree=None, n_ctrl=None) -> SpaceChoice:
         D = degree if degree is not None else base.degree
         if n_ctrl < D + 1:
             raise SpaceError(f"{n_ctrl} control points per side are too few for degree {D}: need at least {D + 1}")
+        check_patch_space(D, n_ctrl)
         return SpaceChoice(SplineSpace.uniform(D, n_ctrl),
                            f"degree {D}" + (" (given)" if degree is not None else " (the segments')")
                            + f", {n_ctrl} control points per side (given), uniform knots")

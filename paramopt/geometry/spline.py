@@ -78,6 +78,9 @@ class SplineSpace:
         if t[0] != 0 or t[-1] != 1:
             raise SpaceError("the knot vector must run from 0 to 1")
         inner, mult = np.unique(t[d + 1:-d - 1], return_counts=True)
+        if np.any((inner <= 0) | (inner >= 1)):
+            raise SpaceError(f"the knot {inner[(inner <= 0) | (inner >= 1)][0]:.6g} is repeated more than d+1 = "
+                             f"{d + 1} times at an end (a basis function would vanish)")
         if np.any(mult > d):
             raise SpaceError(f"the interior knot {inner[mult > d][0]:.6g} has multiplicity {mult.max()}, more than "
                              f"the degree {d} (the patches would be discontinuous there)")
