@@ -20,6 +20,8 @@ from .model.cells import check_cell
 
 P_LIMIT = 14  # cells beyond this many patches are out of reach of a listing
 LISTING_LIMIT = 1_000_000  # larger listings need --yes
+FORMULA_LIMIT = 60.0  # seconds: a counting-formula run estimated longer needs --yes (a listing at the limit: ~67 s)
+FORMULA_BAR = 2.0  # seconds: a formula run estimated longer shows a progress bar
 RATE = {"G": 15_000, "T": 300}  # PAGs listed a second on one core, measured (bench/enumerate.py)
 count_arg = bounded_int(0, what="a whole number")
 positive = bounded_int(1, what="a whole number >= 1")
@@ -30,7 +32,11 @@ def _duration(seconds):
         return f"{seconds:.0f} s"
     if seconds < 5400:
         return f"{seconds / 60:.0f} min"
-    return f"{seconds / 3600:.1f} h"
+    if seconds < 3 * 86400:
+        return f"{seconds / 3600:.1f} h"
+    if seconds < 3e7:
+        return f"{seconds / 86400:.0f} days"
+    return f"{seconds / 3.15e7:.2g} years"
 
 
 def announce(cells, yes, what, method="G", workers=1, catalog=False):
@@ -51,6 +57,27 @@ def announce(cells, yes, what, method="G", workers=1, catalog=False):
         raise UsageError(f"{what} lists {total:,} PAGs (the exact count): about {eta} with generator {method} "
                          f"on {workers} worker{'s' if workers > 1 else ''}{disk}; add --yes to go ahead")
     return total
+
+
+def formula_count(b, p, yes, quiet):
+    """The count of ``(b, p)`` by the counting formula; a run estimated
+    (:func:`pagenum.theory.counting.estimated_seconds`) above
+    :data:`FORMULA_LIMIT` is refused with its estimate unless ``yes``, and
+    one above :data:`FORMULA_BAR` shows a bar of the estimated share done."""
+    from .theory.counting import count_cell, count_cell_with_progress, estimated_seconds
+
+    check_cell(b, p)
+    eta = estimated_seconds(b, p)
+    if eta > FORMULA_LIMIT and not yes:
+        raise UsageError(f"'pagenum count {b} {p}' takes about {_duration(eta)} with the counting formula on one core "
+                         f"(estimated from b and p: bench/limits.py); add --yes to go ahead")
+    if eta <= FORMULA_BAR:
+        return count_cell(b, p)
+    from tqdm import tqdm
+
+    with tqdm(total=100, desc=f"formula b={b} p={p}, about {_duration(eta)}", unit="%", disable=quiet, leave=False,
+              mininterval=0.5, bar_format="{desc}: {percentage:3.0f}%|{bar}| {elapsed}<{remaining}") as bar:
+        return count_cell_with_progress(b, p, lambda f: bar.update(100 * f - bar.n))
 
 
 def _cell(b, p):
@@ -74,9 +101,7 @@ def cmd_count(args):
     if args.pattern is not None:
         return count_valid(args, _cell)
     if args.method == "formula":
-        from . import count
-
-        n = count(args.b, args.p)
+        n = formula_count(args.b, args.p, args.yes, args.quiet)
     else:
         _cell(args.b, args.p)
         total = announce([(args.b, args.p)], args.yes, f"'pagenum count {args.b} {args.p} --method {args.method}'",
@@ -272,7 +297,9 @@ def build_parser():
                    help="formula (default: the exact count without listing, proofs/counting.md), or list every PAG "
                         "with generator G or with the paper's method T")
     _workers(c)
-    _yes(c)
+    c.add_argument("--yes", action="store_true",
+                   help=f"go ahead with a listing of more than {LISTING_LIMIT:,} PAGs, or a formula run estimated "
+                        f"above {FORMULA_LIMIT:.0f} s (refused otherwise, with the estimate)")
     c.add_argument("--json", action="store_true", help="print one JSON object instead")
     pattern_arg(c, "count only the PAGs valid for it")
     c.set_defaults(func=cmd_count)

@@ -271,11 +271,13 @@ def cmd_check(args):
 
 
 def cmd_examples(args):
+    from pagenum.io.jsonio import loads
+
     from . import examples
 
     rows = []
     for name in examples.names():  # the shipped files are checked by the tests; read only what is listed
-        data = json.loads(examples.path(name).read_text(encoding="utf-8"))
+        data = loads(examples.path(name).read_text(encoding="utf-8"), name, ParamoptError)
         rows.append({"name": name, "b": len(data["segments"]), "p_max": data.get("p_max"),
                      "description": data.get("paper_name") or data.get("description") or ""})
     if args.json:

@@ -22,7 +22,11 @@ In generating-function form ``Q3(x, w) = G(x/E, z) - x (E - 1)/E`` with
 
 Cost: ``O((n + p)^2 p^2)`` for (R), ``O(p^3)`` for (F), ``O(n p^3)`` for (S')
 big-integer operations; (12, 10) takes about a millisecond, the whole table
-``b <= 40, p <= 30`` a tenth of a second.  This is the production count
+``b <= 40, p <= 30`` a tenth of a second.  The numbers grow with ``p``, so
+the time is about ``2.1e-9 p^3.55 (n + p)^0.94`` seconds on one core
+(:func:`estimated_seconds`, fitted to cold runs of cells up to (120, 200),
+within a factor 1.7; ``python bench/limits.py`` measures it again): (400, 240)
+takes about 4 minutes, and the command line asks for ``--yes`` above a minute.  This is the production count
 (:func:`pagenum.count`); generator G's filling polynomial
 (:func:`pagenum.generators.g.count`) and the listings are its independent checks.
 """
@@ -33,9 +37,13 @@ from functools import lru_cache
 from ..errors import PagError
 from ..model.cells import check_cell
 from .fillers import filler_series
-from .general_layouts import general_count_closed, general_tables
+from .general_layouts import evaluate_tables, general_count_closed, general_tables
 from .series import mul, power, shift_down
 
+COST = (2.1e-9, 3.55, 0.94)
+"""``(a, alpha, beta)`` of the time model ``a p^alpha (n + p)^beta`` seconds (see the module docstring)."""
+TABLES_SHARE = 0.8
+"""The share of (R) in the time of one cell (profiled: (F) and (S') take the rest)."""
 METHODS = ("recursion", "closed")
 """Where ``G(n, p)`` comes from: the recursion (R) (default) or Brown's closed form (a check)."""
 
@@ -78,6 +86,29 @@ def count_cell(b: int, p: int, method: str = "recursion") -> int:
     if p < n - 1:
         return 0
     return core_row(n, p, method)[p]
+
+
+def estimated_seconds(b: int, p: int) -> float:
+    """The time model of :func:`count_cell` for ``(b, p)`` on one core, cold (0 where the count is 0)."""
+    n = b // 2
+    if p < n - 1:
+        return 0.0
+    a, alpha, beta = COST
+    return a * float(p) ** alpha * float(n + p) ** beta
+
+
+def count_cell_with_progress(b: int, p: int, progress) -> int:
+    """:func:`count_cell` (method "recursion", not cached), calling
+    ``progress(fraction)`` with the estimated share of the work done, 0..1."""
+    check_cell(b, p)
+    n = b // 2
+    if p < n - 1:
+        progress(1.0)
+        return 0
+    tables = evaluate_tables(n, p, lambda q: progress(TABLES_SHARE * (q / p) ** COST[1]))
+    row = _solve_row(n, [tables.count(n, q) for q in range(p + 1)], p)
+    progress(1.0)
+    return row[p]
 
 
 def count_table(b_max: int, p_max: int, method: str = "recursion") -> dict:

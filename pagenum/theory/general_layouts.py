@@ -52,7 +52,13 @@ class GeneralTables:
 
 @lru_cache(maxsize=16)
 def general_tables(n_max: int, p_max: int) -> GeneralTables:
-    """Evaluate (R) up to ``(n_max, p_max)``.
+    """Evaluate (R) up to ``(n_max, p_max)`` (cached; :func:`evaluate_tables`)."""
+    return evaluate_tables(n_max, p_max)
+
+
+def evaluate_tables(n_max: int, p_max: int, progress=None) -> GeneralTables:
+    """Evaluate (R) up to ``(n_max, p_max)``; ``progress(p)`` is called after
+    each level ``p = 1..p_max`` (the levels cost more as ``p`` grows).
 
     Level by level in the number of faces ``q``: with the boundary polynomials
     ``S_a(y) = sum_k s_k(a) y^k``, ``T2`` at level ``q`` is ``sum_a S_a S_{q-a}``
@@ -92,6 +98,8 @@ def general_tables(n_max: int, p_max: int) -> GeneralTables:
         for n in range(1, top):
             s[n][p] = s[n + 1][q] + 2 * T2[n + 1][q] + T3[n + 1][q]
         bits = max(bits, max(max(T2q), max(s[n][p] for n in range(1, top))).bit_length())
+        if progress is not None:
+            progress(p)
     freeze = lambda rows: tuple(tuple(r) for r in rows)  # noqa: E731
     return GeneralTables(n_max, p_max, freeze(s), freeze(T2), freeze(T3))
 
