@@ -11,44 +11,18 @@ modules are imported inside the commands, so ``--help`` is fast.
 """
 from __future__ import annotations
 
-import argparse
 import json
 import os
 import sys
 
 from pagenum.cli_support import bounded_int, command_parser, run_cli
 from pagenum.errors import PagError
-from pagenum.io.limits import excerpt
 
 from .cli_search import add_search_options, anytime, check_search_options, scale_out
+from .cli_space import add_space_options, given_space, problem_of
 from .errors import ParamoptError, UsageError
-from .geometry.limits import KERNEL_BYTES, MAX_CONTROL_POINTS, MAX_DEGREE, gigabytes, max_control_points
 
 positive = bounded_int(1, what="a whole number >= 1")
-MAX_KNOTS = MAX_CONTROL_POINTS + MAX_DEGREE + 1
-
-
-def _space_int(low, high, why):
-    """An argparse type: a whole number in ``low..high``, ``why`` the reason for ``high``."""
-    def parse(text):
-        t = text.strip()
-        if not (t.lstrip("+-").isdigit() and t.isascii()):
-            raise argparse.ArgumentTypeError(f"{excerpt(t, 30)} is not a whole number")
-        value = int(t) if len(t) <= 20 else (high + 1 if t[0] != "-" else low - 1)  # no int() of 5000 digits
-        if not low <= value <= high:
-            shown = value if len(t) <= 20 else excerpt(t, 30)
-            raise argparse.ArgumentTypeError(f"{shown} is out of range: need {low}..{high} ({why})")
-        return value
-    parse.__name__ = "int"
-    return parse
-
-
-degree_arg = _space_int(1, MAX_DEGREE, "the certificate of det J needs 1.8 GB at degree 6, twice that per degree "
-                                       "above")
-ctrl_arg = _space_int(2, max_control_points(1), f"the solver's patch kernel fits {gigabytes(KERNEL_BYTES)}: at most "
-                                                f"{max_control_points(2)} at degree 2, {max_control_points(3)} at 3")
-
-
 def parse_weights(text) -> dict:
     """``length=1,area=5`` -> ``{name: value}`` (full names or one-letter
     aliases), each value checked; :func:`merged_weights` combines them with
@@ -92,86 +66,6 @@ GEOMETRY_HELP = ("the domain: a file (.json: our geometry schema; .xml: G+Smo BS
 
 def _geometry_inputs(spec):
     return [spec] if os.path.exists(spec) else []
-
-
-def parse_knots(text):
-    """``0,0,0,0.5,1,1,1`` (numbers or fractions such as 1/3) -> floats, each
-    finite, at most :data:`MAX_KNOTS` of them (the order and the rest:
-    :class:`~paramopt.geometry.spline.SplineSpace`)."""
-    from .geometry.segments import parse_knot
-
-    parts = [t.strip() for t in text.split(",") if t.strip()]
-    if len(parts) > MAX_KNOTS:
-        raise UsageError(f"--knots: {len(parts)} knots; at most {MAX_KNOTS} are accepted ({MAX_CONTROL_POINTS} "
-                         f"control points of degree {MAX_DEGREE})")
-    out = []
-    for k, t in enumerate(parts, 1):
-        try:
-            out.append(parse_knot(t))
-        except ValueError as exc:
-            raise UsageError(f"--knots: knot {k}: {exc}; write the clamped knot vector as numbers separated by "
-                             "commas, e.g. 0,0,0,1/3,2/3,1,1,1") from None
-    return tuple(out)
-
-
-def given_space(args):
-    """The :class:`SplineSpace` of ``--knots`` (with ``--degree``, default 2),
-    or None: every check that needs no geometry, so ``check`` and ``solve``
-    refuse the same values, before any work."""
-    from .errors import SpaceError
-    from .geometry.limits import check_patch_space
-    from .geometry.spaces import choose_space
-    from .geometry.spline import SplineSpace
-
-    if args.knots is None:
-        if args.degree is not None and args.ctrl is not None:
-            try:
-                check_patch_space(args.degree, args.ctrl)
-            except SpaceError as exc:
-                raise UsageError(f"--ctrl {args.ctrl} --degree {args.degree}: {exc}") from None
-        return None
-    if args.ctrl is not None:
-        raise UsageError("--knots and --ctrl both fix the number of control points; give one of them")
-    what = f"--knots {excerpt(args.knots, 40)} with degree {args.degree or 2}"
-    try:
-        space = SplineSpace(args.degree or 2, parse_knots(args.knots))
-        choose_space(None, space)  # the closure under reversal, within the limits
-    except SpaceError as exc:
-        raise UsageError(f"{what}: {exc}") from None
-    return space
-
-
-def add_space_options(c):
-    """--degree, --ctrl, --knots, --join-smooth (the patches' spline space, §3.1)."""
-    c.add_argument("--degree", type=degree_arg, default=None,
-                   help=f"degree of the patches, 1..{MAX_DEGREE} (default: the segments' largest, at least 2; "
-                        "straight segments get degree 2 with 5 control points per side, never bilinear)")
-    c.add_argument("--ctrl", type=ctrl_arg, default=None, metavar="N",
-                   help="control points per patch side, uniform knots (default: the smallest space containing "
-                        "every segment, closed under reversal t -> 1-t); segments outside it are fitted by least "
-                        f"squares, the error is printed; at most {max_control_points(2)} at degree 2, "
-                        f"{max_control_points(3)} at degree 3 (memory)")
-    c.add_argument("--knots", default=None,
-                   help="the patches' clamped knot vector on [0, 1], comma-separated (with --degree, default 2); "
-                        "closed under reversal if not symmetric")
-    c.add_argument("--join-smooth", action="store_true",
-                   help="SVG input: pieces of the path that meet with a common tangent become one segment")
-
-
-def problem_of(args, **settings):
-    """The :class:`Problem` of the command's geometry and space options."""
-    from .errors import SpaceError
-    from .geometry.resolve import load_boundary
-    from .solver.problem import Problem
-
-    space = given_space(args)
-    B = load_boundary(args.geometry, join_smooth=args.join_smooth)
-    degree = None if space is not None else args.degree
-    try:
-        return Problem.of(B, space=space, degree=degree, n_ctrl=args.ctrl, **settings)
-    except SpaceError as exc:  # the space the segments need (or --ctrl with their degree) is out of range
-        raise SpaceError(f"{B.meta.get('source') or args.geometry}: {exc}; give a smaller space with --degree and "
-                         "--ctrl") from None
 
 
 def describe_space(problem, given=None):
