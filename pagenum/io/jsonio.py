@@ -58,10 +58,10 @@ def _int(text):
 
 
 def _place(text, needle):
-    """``line L, column C`` of the first ``needle`` in ``text``."""
+    """``line L, column C`` of the first ``needle`` in ``text`` (``column C`` for one line of text)."""
     at = max(0, text.find(needle))
     line, start = text.count("\n", 0, at) + 1, text.rfind("\n", 0, at)
-    return f"line {line}, column {at - start}"
+    return f"line {line}, column {at - start}" if "\n" in text.rstrip("\n") else f"column {at - start}"
 
 
 def loads(text, where="<input>", error=PagError):

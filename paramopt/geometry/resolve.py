@@ -13,6 +13,8 @@ import os
 import pathlib
 from importlib import resources
 
+from pagenum.io.limits import excerpt
+
 from .. import examples
 from ..errors import BoundaryError
 from .boundary import Boundary
@@ -36,6 +38,9 @@ def load_boundary(spec, join_smooth=False) -> Boundary:
     if not isinstance(spec, (str, os.PathLike)):
         raise BoundaryError(f"a geometry is a Boundary, a file or an example name, not {type(spec).__name__}")
     path = pathlib.Path(spec)
+    if path.exists() and not path.is_file() and str(spec) not in example_names():  # a folder 'hexagon': the example
+        kind = "folder" if path.is_dir() else "device, pipe or socket"
+        raise BoundaryError(f"{path}: a {kind}, not a geometry file; give a {', '.join(READERS)} file")
     if path.is_file():
         reader = READERS.get(path.suffix.lower())
         if reader is None:
@@ -48,5 +53,6 @@ def load_boundary(spec, join_smooth=False) -> Boundary:
             boundary = Boundary.from_json(file)
         boundary.meta["source"] = f"example {spec}"
         return boundary
-    raise BoundaryError(f"no geometry file {str(spec)!r}: give a file ({', '.join(READERS)}) or the name of an "
-                        f"example: {', '.join(names)} ('paramopt examples' lists them)")
+    shown = ", ".join(names) if len(", ".join(names)) <= 60 else ", ".join(names[:4]) + ", ..."
+    raise BoundaryError(f"no geometry file {excerpt(str(spec), 60)}: give a file ({', '.join(READERS)}) or an "
+                        f"example name ({shown}; 'paramopt examples' lists them)")
