@@ -20,12 +20,13 @@ value out of range ends in one line naming the file, the place and the limit
   than 12 GB and 10 minutes (stopped).  A segment of a file may have a higher
   degree (it is fitted into the patches' space).
 * :data:`KERNEL_BYTES`: the patch kernel of (6) (:class:`~paramopt.solver.kernel.PatchKernel`,
-  the basis derivatives on the Gauss points) takes about ``56 (2 d s)^2 N^2``
-  bytes for ``N`` control points per side and ``s`` knot spans (measured:
-  128 MB at d = 2, N = 20; 1.4 GB at d = 3, N = 30; 4.6 GB at d = 3, N = 40;
-  ``python bench/limits.py``); at most 2 GiB per process, so ``N <= 56`` at
-  degree 1, 40 at degree 2, 33 at degree 3 and 25 at degree 6 with uniform
-  knots (:func:`max_control_points`).
+  the basis derivatives on the Gauss points) has arrays of about
+  ``56 (2 d s)^2 N^2`` bytes for ``N`` control points per side and ``s`` knot
+  spans (measured: 128 MB at d = 2, N = 20; 1.4 GB at d = 3, N = 30; 4.6 GB
+  at d = 3, N = 40; ``python bench/limits.py``), and building it peaks at
+  about 2.5 times that; at most 1 GiB per process (peak about 2.7 GB), so
+  ``N <= 47`` at degree 1, 34 at degree 2, 28 at degree 3 and 22 at degree 6
+  with uniform knots (:func:`max_control_points`; the paper uses 5 to 10).
 * :data:`MAX_CONTROL_POINTS`: any spline space (a segment, a fit, a knot
   vector given) has at most 1000 control points, and a geometry at most
   :data:`MAX_SEGMENTS` = 1000 segments (the intersection test compares every
@@ -41,7 +42,7 @@ MIN_EXTENT = 1e-50
 MAX_DEGREE = 6
 MAX_CONTROL_POINTS = 1000
 MAX_SEGMENTS = 1000
-KERNEL_BYTES = 2 << 30
+KERNEL_BYTES = 1 << 30
 KERNEL_BYTES_PER_ENTRY = 56  # the arrays of PatchKernel: 7 float64 entries per (Gauss point, basis pair)
 
 
@@ -61,6 +62,7 @@ def max_control_points(degree) -> int:
 
 
 def gigabytes(n_bytes) -> str:
+    """``1.1 GB``: bytes in words."""
     return f"{n_bytes / 1e9:.2g} GB" if n_bytes < 1e12 else f"{n_bytes / 1e9:.1e} GB"
 
 
