@@ -13,7 +13,7 @@ import argparse
 from pagenum.io.limits import excerpt
 
 from .errors import UsageError
-from .geometry.limits import KERNEL_BYTES, MAX_CONTROL_POINTS, MAX_DEGREE, gigabytes, max_control_points
+from .geometry.limits import DEGREE_WHY, KERNEL_BYTES, MAX_CONTROL_POINTS, MAX_DEGREE, gigabytes, max_control_points
 
 MAX_KNOTS = MAX_CONTROL_POINTS + MAX_DEGREE + 1
 
@@ -26,16 +26,15 @@ def _space_int(low, high, why):
             raise argparse.ArgumentTypeError(f"{excerpt(t, 30)} is not a whole number")
         value = int(t) if len(t) <= 20 else (high + 1 if t[0] != "-" else low - 1)  # no int() of 5000 digits
         if not low <= value <= high:
-            shown = value if len(t) <= 20 else excerpt(t, 30)
+            shown = value if len(t) <= 20 else f"a number of {len(t.lstrip('+-'))} digits"
             raise argparse.ArgumentTypeError(f"{shown} is out of range: need {low}..{high} ({why})")
         return value
     parse.__name__ = "int"
     return parse
 
 
-degree_arg = _space_int(1, MAX_DEGREE, "the certificate of det J needs 1.8 GB at degree 6, twice that per degree "
-                                       "above")
-ctrl_arg = _space_int(2, max_control_points(1), f"the solver's patch kernel fits {gigabytes(KERNEL_BYTES)}: at most "
+degree_arg = _space_int(1, MAX_DEGREE, DEGREE_WHY)
+ctrl_arg = _space_int(2, max_control_points(1), f"the patch kernel's {gigabytes(KERNEL_BYTES)}: at most "
                                                 f"{max_control_points(2)} at degree 2, {max_control_points(3)} at 3")
 
 
@@ -77,7 +76,8 @@ def given_space(args):
         return None
     if args.ctrl is not None:
         raise UsageError("--knots and --ctrl both fix the number of control points; give one of them")
-    what = f"--knots {excerpt(args.knots, 40)} with degree {args.degree or 2}"
+    shown = repr(args.knots) if len(args.knots) <= 30 else f"({args.knots.count(',') + 1} knots)"
+    what = f"--knots {shown} with degree {args.degree or 2}"
     try:
         space = SplineSpace(args.degree or 2, parse_knots(args.knots))
         choose_space(None, space)  # the closure under reversal, within the limits
@@ -115,5 +115,6 @@ def problem_of(args, **settings):
     try:
         return Problem.of(B, space=space, degree=degree, n_ctrl=args.ctrl, **settings)
     except SpaceError as exc:  # the space the segments need (or --ctrl with their degree) is out of range
-        raise SpaceError(f"{B.meta.get('source') or args.geometry}: {exc}; give a smaller space with --degree and "
-                         "--ctrl") from None
+        if args.ctrl is not None:
+            raise SpaceError(f"--ctrl {args.ctrl}: {exc}") from None
+        raise SpaceError(f"{B.meta.get('source') or args.geometry}: {exc}; give --degree and --ctrl") from None

@@ -127,7 +127,7 @@ class Boundary:
         P = np.asarray(corners, dtype=float)
         if P.ndim != 2 or P.shape[1] != 2 or len(P) < 3:
             raise BoundaryError(f"a polygon needs at least 3 corners as a (k, 2) array, got shape {P.shape}")
-        if len(P) > 3 and np.allclose(P[0], P[-1]):
+        if len(P) > 3 and _repeated_first(P):
             P = P[:-1]  # the first corner repeated at the end
         segs = [line_segment(P[k], P[(k + 1) % len(P)], degree, n_ctrl) for k in range(len(P))]
         return cls._counter_clockwise(segs, kw)
@@ -179,7 +179,7 @@ class Boundary:
         meta = {"source": str(path)}
         try:
             if kind == "polygon":
-                if len(data) > 3 and np.allclose(data[0], data[-1]):
+                if len(data) > 3 and _repeated_first(data):
                     data = data[:-1]
                 if len(data) < 3:
                     raise BoundaryError(f"{len(data)} corner rows: a polygon needs at least 3 corners")
@@ -345,6 +345,11 @@ class Boundary:
             out.append(new)
         return Boundary(out, meta=self.meta, validate=validate, rel_tol=self.rel_tol,
                         samples_per_span=self.samples_per_span), report
+
+
+def _repeated_first(P):
+    """Is the last corner of the polygon ``P`` its first again (relative to its extent, at any scale)?"""
+    return bool(np.hypot(*(P[0] - P[-1])) <= REL_TOL * np.hypot(*np.ptp(P, axis=0)))
 
 
 def _located(where, exc):

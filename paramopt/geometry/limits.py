@@ -43,6 +43,7 @@ MAX_DEGREE = 6
 MAX_CONTROL_POINTS = 1000
 MAX_SEGMENTS = 1000
 KERNEL_BYTES = 1 << 30
+DEGREE_WHY = "the det J certificate needs 1.8 GB at degree 6, doubling per degree"
 KERNEL_BYTES_PER_ENTRY = 56  # the arrays of PatchKernel: 7 float64 entries per (Gauss point, basis pair)
 
 
@@ -62,8 +63,9 @@ def max_control_points(degree) -> int:
 
 
 def gigabytes(n_bytes) -> str:
-    """``1.1 GB``: bytes in words."""
-    return f"{n_bytes / 1e9:.2g} GB" if n_bytes < 1e12 else f"{n_bytes / 1e9:.1e} GB"
+    """``1.2 GiB``: bytes in words."""
+    g = n_bytes / (1 << 30)
+    return f"{g:.2g} GiB" if g < 1000 else f"{g:.1e} GiB"
 
 
 def check_patch_space(degree, n_ctrl, spans=None):
@@ -71,13 +73,12 @@ def check_patch_space(degree, n_ctrl, spans=None):
     ``degree`` and ``n_ctrl`` control points per side (``spans`` knot spans,
     default uniform) is within :data:`MAX_DEGREE` and :data:`KERNEL_BYTES`."""
     if degree > MAX_DEGREE:
-        raise SpaceError(f"degree {degree}: the patches' degree is at most {MAX_DEGREE} (the certificate of det J, "
-                         "of degree 2d-1, needs 1.8 GB at degree 6 and about twice that per degree above)")
+        raise SpaceError(f"degree {degree}: the patches' degree is at most {MAX_DEGREE} ({DEGREE_WHY})")
     need = kernel_bytes(degree, n_ctrl, spans)
     if need > KERNEL_BYTES:
-        raise SpaceError(f"{n_ctrl} control points per side at degree {degree}: the patch kernel of (6) would need "
-                         f"about {gigabytes(need)} (limit {gigabytes(KERNEL_BYTES)}); at most "
-                         f"{max_control_points(degree)} per side at degree {degree} with uniform knots")
+        raise SpaceError(f"{n_ctrl} control points per side at degree {degree}: the patch kernel of (6) needs about "
+                         f"{gigabytes(need)} (limit {gigabytes(KERNEL_BYTES)}), at most {max_control_points(degree)} "
+                         f"fit at degree {degree}")
 
 
 def coordinate_problem(P):
