@@ -21,7 +21,7 @@ labels.  JSON is written with sorted-free fixed key order and no spaces, so
 the same cells give byte-identical files.  Writing is atomic (temporary file,
 then rename); reading checks the header, the count and the digest.  Reading
 is bounded: no line may exceed :data:`~pagenum.io.limits.MAX_LINE_BYTES`
-(64 KiB, some 30 times the longest record) and no more lines are read than
+(64 KiB, some 90 times the longest record) and no more lines are read than
 the header promises, so a wrong file (``/dev/zero``) ends in one line at once.
 """
 from __future__ import annotations

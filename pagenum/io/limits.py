@@ -11,9 +11,9 @@ anything the formats hold:
   ``2^128 ~ 3.4e38`` (39 digits); Python refuses to convert more than 4300
   digits at all, and an integer above ~1.8e308 (309 digits) is no float.
 * :data:`MAX_LINE_BYTES`: a catalog line (header or record) has at most
-  64 KiB.  A record of the largest cell a listing reaches (p <= 14, hence
-  b <= 30) has about 2 KiB, the header a few hundred bytes; so ``pagenum
-  verify /dev/zero`` stops after 64 KiB.
+  64 KiB.  A record of the largest cells a listing reaches (p <= 14, hence
+  b <= 30) has under 1 KiB (730 bytes at (30, 14)), the header a few hundred
+  bytes; so ``pagenum verify /dev/zero`` stops after 64 KiB.
 * :data:`MAX_JSON_BYTES`: a JSON document read whole (geometry,
   ``result.json``) has at most 256 MiB; the ``result.json`` of the largest
   search in the README (8608 PAGs) is a few MiB.
