@@ -15,8 +15,9 @@ anything the formats hold:
   b <= 30) has under 1 KiB (730 bytes at (30, 14)), the header a few hundred
   bytes; so ``pagenum verify /dev/zero`` stops after 64 KiB.
 * :data:`MAX_JSON_BYTES`: a JSON document read whole (geometry,
-  ``result.json``) has at most 256 MiB; the ``result.json`` of the largest
-  search in the README (8608 PAGs) is a few MiB.
+  ``result.json``) has at most 256 MiB; ``result.json`` holds under 1 KiB
+  per PAG solved (33 KB for the hexagon's 34), so the largest search in the
+  README (8608 PAGs) writes about 7 MiB.
 * :data:`MAX_XML_DEPTH`: XML elements nest at most 100 deep.  G+Smo files
   nest 6 deep, SVG drawings rarely 20; thousands of levels would otherwise
   end in a ``RecursionError``.
