@@ -145,15 +145,17 @@ def test_coordinates(exponent, mantissa, sign):
         segs = [P[[k, (k + 1) % 4]] for k in range(4)]
         biggest, extent = float(np.max(np.abs(P))), math.hypot(2 * s, 2 * s) if math.isfinite(s) else math.inf
         ok = math.isfinite(biggest) and biggest <= 1e50 and extent >= 1e-50
-        try:
-            Boundary.from_arrays(segs, degree=1)  # s < 0: turned by 180 degrees, still CCW
-        except BoundaryError as exc:
-            assert not ok, str(exc)
-            assert "\n" not in str(exc) and len(str(exc)) <= 200
-            expected = "coincide" if extent == 0 else ("1e-50" if extent < 1e-50 else ("1e+50", "not finite"))
-            assert any(w in str(exc) for w in ([expected] if isinstance(expected, str) else expected)), str(exc)
-        else:
-            assert ok, (s, biggest, extent)
+        expected = ["coincide"] if extent == 0 else (["1e-50"] if extent < 1e-50 else ["1e+50", "not finite"])
+        for build in (lambda: Boundary.from_arrays(segs, degree=1), lambda: Boundary.polygon(P),
+                      lambda: Boundary.from_points(segs, degree=1, n_ctrl=2)):  # s < 0: turned by 180 degrees, still CCW
+            try:
+                build()
+            except BoundaryError as exc:
+                assert not ok, str(exc)
+                assert "\n" not in str(exc) and len(str(exc)) <= 200
+                assert any(w in str(exc) for w in expected), str(exc)
+            else:
+                assert ok, (s, biggest, extent)
 
 
 @settings(max_examples=40, deadline=None, derandomize=True)

@@ -27,9 +27,9 @@ from pagenum.io.files import atomic_output
 from ..errors import BoundaryError
 from .fitting import fit_points, line_segment
 from .intersections import check_intersections
-from .limits import MAX_CONTROL_POINTS, MIN_EXTENT
+from .limits import DERIVED_LIMIT, MAX_CONTROL_POINTS, extent_problem
 from .readers import check_segment_count, csv_boundary_data, read_geometry_json, read_gismo_curves, segments_from_json
-from .segments import KNOT_TOL, SAMPLES_PER_SPAN, Segment, SpaceReport, knot_multiplicities
+from .segments import KNOT_TOL, SAMPLES_PER_SPAN, Segment, SpaceReport, check_points, knot_multiplicities
 from .spaces import default_space
 from .spline import SplineSpace
 from .svg import read_svg_segments
@@ -44,6 +44,8 @@ class Boundary:
                  samples_per_span=SAMPLES_PER_SPAN):
         segs = [s if isinstance(s, Segment) else Segment.make(*s, where=f"segment {k + 1}")
                 for k, s in enumerate(segments)]
+        for k, s in enumerate(segs):  # a Segment built directly (or fitted, elevated) skipped Segment.make's
+            check_points(s.ctrl, f"segment {k + 1}", limit=DERIVED_LIMIT)
         self.meta = dict(meta or {})
         if reverse:
             segs = [s.reversed() for s in segs[::-1]]
@@ -127,6 +129,10 @@ class Boundary:
         P = np.asarray(corners, dtype=float)
         if P.ndim != 2 or P.shape[1] != 2 or len(P) < 3:
             raise BoundaryError(f"a polygon needs at least 3 corners as a (k, 2) array, got shape {P.shape}")
+        check_segment_count(len(P), "the polygon")
+        check_points(P, "the polygon", "corner")
+        if extent_problem(P):
+            raise BoundaryError(f"the polygon: {extent_problem(P)}")
         if len(P) > 3 and _repeated_first(P):
             P = P[:-1]  # the first corner repeated at the end
         segs = [line_segment(P[k], P[(k + 1) % len(P)], degree, n_ctrl) for k in range(len(P))]
@@ -143,10 +149,14 @@ class Boundary:
         b, segs, fit = len(lists), [], []
         if b < 2:
             raise BoundaryError(f"{b} point lists: give the points of at least 2 segments")
+        check_segment_count(b, "the point lists")
         for k, P in enumerate(lists):
             if P.ndim != 2 or P.shape[1:] != (2,) or len(P) == 0:
                 raise BoundaryError(f"segment {k + 1}: points must be a non-empty (m, 2) array, got shape {P.shape}")
+            check_points(P, f"segment {k + 1}", "point")
         allp = np.vstack(lists)
+        if extent_problem(allp):
+            raise BoundaryError(extent_problem(allp))
         eps = REL_TOL * float(np.linalg.norm(np.ptp(allp, axis=0)))
         for k, P in enumerate(lists):
             nxt = lists[(k + 1) % b]
@@ -277,11 +287,9 @@ class Boundary:
                 f"{b} boundary segments: b must be even (§2.1 and Lemma 1: (R1) pairs the 4p patch sides and "
                 "the b segments, so a valid PAG exists iff b is even); split one segment into two")
         diam = self.size
-        if not diam > 0:
-            raise BoundaryError("all control points coincide: the domain is empty")
-        if diam < MIN_EXTENT:
-            raise BoundaryError(f"the domain's extent (bounding-box diagonal) is {diam:.3g}, below {MIN_EXTENT:g}: "
-                                "the 4th powers of lengths in (6) would underflow; scale the domain")
+        problem = extent_problem(self.bbox)
+        if problem:
+            raise BoundaryError(problem)
         eps = self.rel_tol * diam
         polys = []
         for k, s in enumerate(segs):
@@ -349,7 +357,8 @@ class Boundary:
 
 def _repeated_first(P):
     """Is the last corner of the polygon ``P`` its first again (relative to its extent, at any scale)?"""
-    return bool(np.hypot(*(P[0] - P[-1])) <= REL_TOL * np.hypot(*np.ptp(P, axis=0)))
+    extent = np.hypot(*np.ptp(P, axis=0))
+    return bool(extent > 0 and np.hypot(*(P[0] - P[-1])) <= REL_TOL * extent)
 
 
 def _located(where, exc):

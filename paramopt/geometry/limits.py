@@ -38,6 +38,7 @@ from __future__ import annotations
 from ..errors import SpaceError
 
 COORDINATE_LIMIT = 1e50
+DERIVED_LIMIT = 10 * COORDINATE_LIMIT  # a fit or an elevation of segments in range may overshoot a little
 MIN_EXTENT = 1e-50
 MAX_DEGREE = 6
 MAX_CONTROL_POINTS = 1000
@@ -81,23 +82,36 @@ def check_patch_space(degree, n_ctrl, spans=None):
                          f"fit at degree {degree}")
 
 
-def coordinate_problem(P):
+def coordinate_problem(P, limit=COORDINATE_LIMIT):
     """``(index, value)`` of the first coordinate of the array ``P`` that is not
-    finite or lies outside ``±COORDINATE_LIMIT``, else None (no warnings)."""
+    finite or lies outside ``±limit``, else None (no warnings)."""
     import numpy as np
 
     P = np.asarray(P, dtype=float)
-    bad = ~(np.abs(P) <= COORDINATE_LIMIT)  # NaN compares False: bad too
+    bad = ~(np.abs(P) <= limit)  # NaN compares False: bad too
     if not bad.any():
         return None
     index = tuple(int(i) for i in np.argwhere(bad)[0])
     return index, float(P[index])
 
 
-def coordinate_message(value) -> str:
+def extent_problem(points):
+    """What is wrong with the extent (bounding-box diagonal) of ``points`` (k, 2), or None."""
+    import numpy as np
+
+    diam = float(np.hypot(*np.ptp(np.asarray(points, dtype=float).reshape(-1, 2), axis=0)))  # no underflow
+    if not diam > 0:
+        return "all control points coincide: the domain is empty"
+    if diam < MIN_EXTENT:
+        return (f"the domain's extent (bounding-box diagonal) is {diam:.3g}, below {MIN_EXTENT:g}: the 4th powers "
+                "of lengths in (6) would underflow; scale the domain")
+    return None
+
+
+def coordinate_message(value, limit=COORDINATE_LIMIT) -> str:
     """What is wrong with one coordinate ``value`` (see :func:`coordinate_problem`),
     to follow its name: ``"is not finite (nan)"``, ``"= 1e+300 is outside ..."``."""
     if not abs(value) < float("inf"):
         return f"is not finite ({value})"
-    return (f"= {value:.6g} is outside ±{COORDINATE_LIMIT:g}, the range in which the 4th powers of lengths in (6) "
+    return (f"= {value:.6g} is outside ±{limit:g}, the range in which the 4th powers of lengths in (6) "
             "are sound; scale the domain")

@@ -17,24 +17,24 @@ from scipy.interpolate import BSpline
 from pagenum.io.limits import MAX_INT_DIGITS, excerpt
 
 from ..errors import BoundaryError
-from .limits import MAX_CONTROL_POINTS, coordinate_message, coordinate_problem
+from .limits import COORDINATE_LIMIT, MAX_CONTROL_POINTS, coordinate_message, coordinate_problem
 from .spline import SplineSpace
 
 SAMPLES_PER_SPAN = 32  # polyline points per knot span for the intersection test
 KNOT_TOL = 1e-12
 
 
-def check_points(P, where, what="control point"):
+def check_points(P, where, what="control point", limit=COORDINATE_LIMIT):
     """Raise :class:`BoundaryError` naming the first point of ``P`` (m, 2) with a
     coordinate that is not finite or out of range (:mod:`paramopt.geometry.limits`);
     points are numbered from 0, as in the file."""
-    bad = coordinate_problem(P)
+    bad = coordinate_problem(P, limit)
     if bad is not None:
         (i, *j), value = bad
         axis = "xy"[j[0]] if j else "coordinate"
         if not np.isfinite(value):
             raise BoundaryError(f"{where}: {what} {i} is not finite ({axis} = {value}); fix the data")
-        raise BoundaryError(f"{where}: {what} {i}: {axis} {coordinate_message(value)}")
+        raise BoundaryError(f"{where}: {what} {i}: {axis} {coordinate_message(value, limit)}")
 
 
 def parse_knot(k):
