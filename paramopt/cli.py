@@ -19,11 +19,10 @@ from pagenum.cli_support import TABLE_FORCE, add_workers, bounded_int, command_p
 from pagenum.errors import PagError
 
 from .cli_search import add_search_options, anytime, check_search_options, scale_out
+from .cli_space import add_space_options, given_space, problem_of
 from .errors import ParamoptError, UsageError
 
 positive = bounded_int(1, what="a whole number >= 1")
-
-
 def parse_weights(text) -> dict:
     """``length=1,area=5`` -> ``{name: value}`` (full names or one-letter
     aliases), each value checked; :func:`merged_weights` combines them with
@@ -69,53 +68,6 @@ def _geometry_inputs(spec):
     return [spec] if os.path.exists(spec) else []
 
 
-def parse_knots(text):
-    """``0,0,0,0.5,1,1,1`` (numbers or fractions such as 1/3) -> floats."""
-    from fractions import Fraction
-
-    try:
-        return tuple(float(Fraction(t.strip())) for t in text.split(",") if t.strip())
-    except (ValueError, ZeroDivisionError):
-        raise UsageError(f"--knots {text!r}: write the clamped knot vector as numbers separated by commas, "
-                         "e.g. 0,0,0,1/3,2/3,1,1,1") from None
-
-
-def add_space_options(c):
-    """--degree, --ctrl, --knots, --join-smooth (the patches' spline space, §3.1)."""
-    c.add_argument("--degree", type=positive, default=None,
-                   help="degree of the patches (default: the segments' largest, at least 2; straight segments "
-                        "get degree 2 with 5 control points per side, never bilinear)")
-    c.add_argument("--ctrl", type=bounded_int(2, what="a whole number >= 2"), default=None, metavar="N",
-                   help="control points per patch side, uniform knots (default: the smallest space containing "
-                        "every segment, closed under reversal t -> 1-t); segments outside it are fitted by least "
-                        "squares, the error is printed")
-    c.add_argument("--knots", default=None,
-                   help="the patches' clamped knot vector on [0, 1], comma-separated (with --degree, default 2); "
-                        "closed under reversal if not symmetric")
-    c.add_argument("--join-smooth", action="store_true",
-                   help="SVG input: pieces of the path that meet with a common tangent become one segment")
-
-
-def problem_of(args, **settings):
-    """The :class:`Problem` of the command's geometry and space options."""
-    from .errors import SpaceError
-    from .geometry.resolve import load_boundary
-    from .geometry.spline import SplineSpace
-    from .solver.problem import Problem
-
-    space = None
-    if args.knots is not None:
-        if args.ctrl is not None:
-            raise UsageError("--knots and --ctrl both fix the number of control points; give one of them")
-        try:
-            space = SplineSpace(args.degree or 2, parse_knots(args.knots))
-        except SpaceError as exc:
-            raise UsageError(f"--knots {args.knots!r} with degree {args.degree or 2}: {exc}") from None
-    B = load_boundary(args.geometry, join_smooth=args.join_smooth)
-    degree = None if space is not None else args.degree
-    return Problem.of(B, space=space, degree=degree, n_ctrl=args.ctrl, **settings)
-
-
 def describe_space(problem, given=None):
     """Lines saying which spline space the patches use and how the segments got there."""
     space, choice = problem.space, problem.space_choice
@@ -139,6 +91,7 @@ def cmd_solve(args):
     given = parse_weights(args.weights) if args.weights else {}
     inputs = _geometry_inputs(args.geometry)
     check_search_options(args)
+    given_space(args)  # the space options, as 'check' does
     check_folder(args.output, args.force, inputs)  # before any work
     with scale_out(args) as options:
         return solved(args, given, inputs, options)
@@ -212,11 +165,13 @@ def cmd_check(args):
 
 
 def cmd_examples(args):
+    from pagenum.io.jsonio import loads
+
     from . import examples
 
     rows = []
     for name in examples.names():  # the shipped files are checked by the tests; read only what is listed
-        data = json.loads(examples.path(name).read_text(encoding="utf-8"))
+        data = loads(examples.path(name).read_text(encoding="utf-8"), name, ParamoptError)
         rows.append({"name": name, "b": len(data["segments"]), "p_max": data.get("p_max"),
                      "description": data.get("paper_name") or data.get("description") or ""})
     if args.json:

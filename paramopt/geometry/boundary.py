@@ -27,25 +27,15 @@ from pagenum.io.markers import XML_COMMENT
 
 from ..errors import BoundaryError
 from .fitting import fit_points, line_segment
-from .readers import csv_boundary_data, read_geometry_json, read_gismo_curves, segments_from_json
-from .segments import KNOT_TOL, SAMPLES_PER_SPAN, Segment, SpaceReport, knot_multiplicities
+from .intersections import check_intersections
+from .limits import DERIVED_LIMIT, MAX_CONTROL_POINTS, extent_problem
+from .readers import check_segment_count, csv_boundary_data, read_geometry_json, read_gismo_curves, segments_from_json
+from .segments import KNOT_TOL, SAMPLES_PER_SPAN, Segment, SpaceReport, check_points, knot_multiplicities
 from .spaces import default_space
 from .spline import SplineSpace
 from .svg import read_svg_segments
 
 REL_TOL = 1e-9  # closure / degeneracy tolerance, relative to the bounding-box diagonal
-
-
-def _crossings(P, Q, eps, eps_area):
-    """Boolean matrix: edge i of polyline P meets (crosses or touches) edge j
-    of polyline Q; ``eps`` a length, ``eps_area`` the orientation tolerance."""
-    p1, p2, q1, q2 = P[:-1, None], P[1:, None], Q[None, :-1], Q[None, 1:]
-    orient = lambda a, b, c: (b - a)[..., 0] * (c - a)[..., 1] - (b - a)[..., 1] * (c - a)[..., 0]  # noqa: E731
-    sgn = [np.where(np.abs(o) <= eps_area, 0.0, np.sign(o))
-           for o in (orient(p1, p2, q1), orient(p1, p2, q2), orient(q1, q2, p1), orient(q1, q2, p2))]
-    box = np.all((np.maximum(p1, p2) >= np.minimum(q1, q2) - eps) & (np.maximum(q1, q2) >= np.minimum(p1, p2) - eps),
-                 axis=-1)
-    return (sgn[0] * sgn[1] <= 0) & (sgn[2] * sgn[3] <= 0) & box
 
 
 class Boundary:
@@ -55,6 +45,8 @@ class Boundary:
                  samples_per_span=SAMPLES_PER_SPAN):
         segs = [s if isinstance(s, Segment) else Segment.make(*s, where=f"segment {k + 1}")
                 for k, s in enumerate(segments)]
+        for k, s in enumerate(segs):  # a Segment built directly (or fitted, elevated) skipped Segment.make's
+            check_points(s.ctrl, f"segment {k + 1}", limit=DERIVED_LIMIT)
         self.meta = dict(meta or {})
         if reverse:
             segs = [s.reversed() for s in segs[::-1]]
@@ -78,13 +70,20 @@ class Boundary:
         if len(degrees) != b or len(vectors) != b:
             raise BoundaryError(f"{len(degrees) if len(degrees) != b else len(vectors)} degrees or knot vectors "
                                 f"for {b} segments: give one for all segments or one per segment")
+        check_segment_count(b, "the geometry")
         out = []
         for k, (P, d, t) in enumerate(zip(segments, degrees, vectors)):
             m = len(P)
+            if m > MAX_CONTROL_POINTS:
+                raise BoundaryError(f"segment {k + 1}: {m} control points; at most {MAX_CONTROL_POINTS} per segment "
+                                    "are accepted")
             if d is None:
                 d = m - 1 if t is None else len(t) - m - 1
             if t is None:
-                t = SplineSpace.uniform(d, m).knots if m > d else [0] * (d + 1) + [1] * (d + 1)
+                if not 1 <= d < m:
+                    raise BoundaryError(f"segment {k + 1}: degree {d} with {m} control points: need 1 <= degree <= "
+                                        f"{m - 1} (or give the knots)")
+                t = SplineSpace.uniform(d, m).knots
             out.append(Segment.make(d, t, P, where=f"segment {k + 1}"))
         return cls(out, **kw)
 
@@ -131,7 +130,11 @@ class Boundary:
         P = np.asarray(corners, dtype=float)
         if P.ndim != 2 or P.shape[1] != 2 or len(P) < 3:
             raise BoundaryError(f"a polygon needs at least 3 corners as a (k, 2) array, got shape {P.shape}")
-        if len(P) > 3 and np.allclose(P[0], P[-1]):
+        check_segment_count(len(P), "the polygon")
+        check_points(P, "the polygon", "corner")
+        if extent_problem(P):
+            raise BoundaryError(f"the polygon: {extent_problem(P)}")
+        if len(P) > 3 and _repeated_first(P):
             P = P[:-1]  # the first corner repeated at the end
         segs = [line_segment(P[k], P[(k + 1) % len(P)], degree, n_ctrl) for k in range(len(P))]
         return cls._counter_clockwise(segs, kw)
@@ -147,10 +150,14 @@ class Boundary:
         b, segs, fit = len(lists), [], []
         if b < 2:
             raise BoundaryError(f"{b} point lists: give the points of at least 2 segments")
+        check_segment_count(b, "the point lists")
         for k, P in enumerate(lists):
             if P.ndim != 2 or P.shape[1:] != (2,) or len(P) == 0:
                 raise BoundaryError(f"segment {k + 1}: points must be a non-empty (m, 2) array, got shape {P.shape}")
+            check_points(P, f"segment {k + 1}", "point")
         allp = np.vstack(lists)
+        if extent_problem(allp):
+            raise BoundaryError(extent_problem(allp))
         eps = REL_TOL * float(np.linalg.norm(np.ptp(allp, axis=0)))
         for k, P in enumerate(lists):
             nxt = lists[(k + 1) % b]
@@ -183,7 +190,7 @@ class Boundary:
         meta = {"source": str(path)}
         try:
             if kind == "polygon":
-                if len(data) > 3 and np.allclose(data[0], data[-1]):
+                if len(data) > 3 and _repeated_first(data):
                     data = data[:-1]
                 if len(data) < 3:
                     raise BoundaryError(f"{len(data)} corner rows: a polygon needs at least 3 corners")
@@ -230,7 +237,7 @@ class Boundary:
     @property
     def size(self):
         lo, hi = self.bbox
-        return float(np.linalg.norm(hi - lo))
+        return float(np.hypot(*(hi - lo)))  # no underflow for tiny domains
 
     @property
     def area(self):
@@ -282,8 +289,9 @@ class Boundary:
                 f"{b} boundary segments: b must be even (§2.1 and Lemma 1: (R1) pairs the 4p patch sides and "
                 "the b segments, so a valid PAG exists iff b is even); split one segment into two")
         diam = self.size
-        if not diam > 0:
-            raise BoundaryError("all control points coincide: the domain is empty")
+        problem = extent_problem(self.bbox)
+        if problem:
+            raise BoundaryError(problem)
         eps = self.rel_tol * diam
         polys = []
         for k, s in enumerate(segs):
@@ -311,31 +319,7 @@ class Boundary:
                 "segment's control points)")
 
     def _check_intersections(self, polys, eps, diam):
-        b = len(polys)
-        boxes = [(P.min(axis=0) - eps, P.max(axis=0) + eps) for P in polys]
-        for i in range(b):
-            for j in range(i, b):
-                if np.any(boxes[i][1] < boxes[j][0]) or np.any(boxes[j][1] < boxes[i][0]):
-                    continue
-                P, Q = polys[i], polys[j]
-                hit = _crossings(P, Q, eps, eps * diam)
-                if i == j:
-                    a, c = np.indices(hit.shape)
-                    hit &= np.abs(a - c) > 1
-                else:  # neighbours share their common corner
-                    if j == i + 1:
-                        hit[-1, 0] = False
-                    if i == 0 and j == b - 1:
-                        hit[0, -1] = False
-                if np.any(hit):
-                    e, f = np.argwhere(hit)[0]
-                    A = np.column_stack([P[e + 1] - P[e], Q[f] - Q[f + 1]])
-                    st = np.linalg.lstsq(A, Q[f] - P[e], rcond=None)[0]
-                    where = np.round(P[e] + np.clip(st[0], 0, 1) * (P[e + 1] - P[e]), 6).tolist()
-                    what = f"segment {i + 1} intersects itself" if i == j else \
-                        f"segments {i + 1} and {j + 1} intersect"
-                    raise BoundaryError(f"{what} near {where}: the segments may meet only at the common end "
-                                        "points of neighbours (§2.1); fix the curves")
+        check_intersections(polys, eps, diam)
 
     # ----------------------------------------------------------- common space
     def default_space(self):
@@ -371,6 +355,12 @@ class Boundary:
             out.append(new)
         return Boundary(out, meta=self.meta, validate=validate, rel_tol=self.rel_tol,
                         samples_per_span=self.samples_per_span), report
+
+
+def _repeated_first(P):
+    """Is the last corner of the polygon ``P`` its first again (relative to its extent, at any scale)?"""
+    extent = np.hypot(*np.ptp(P, axis=0))
+    return bool(extent > 0 and np.hypot(*(P[0] - P[-1])) <= REL_TOL * extent)
 
 
 def _located(where, exc):

@@ -14,11 +14,54 @@ from fractions import Fraction
 import numpy as np
 from scipy.interpolate import BSpline
 
+from pagenum.io.limits import MAX_INT_DIGITS, excerpt
+
 from ..errors import BoundaryError
+from .limits import COORDINATE_LIMIT, MAX_CONTROL_POINTS, coordinate_message, coordinate_problem
 from .spline import SplineSpace
 
 SAMPLES_PER_SPAN = 32  # polyline points per knot span for the intersection test
 KNOT_TOL = 1e-12
+
+
+def check_points(P, where, what="control point", limit=COORDINATE_LIMIT):
+    """Raise :class:`BoundaryError` naming the first point of ``P`` (m, 2) with a
+    coordinate that is not finite or out of range (:mod:`paramopt.geometry.limits`);
+    points are numbered from 0, as in the file."""
+    bad = coordinate_problem(P, limit)
+    if bad is not None:
+        (i, *j), value = bad
+        axis = "xy"[j[0]] if j else "coordinate"
+        if not np.isfinite(value):
+            raise BoundaryError(f"{where}: {what} {i} is not finite ({axis} = {value}); fix the data")
+        raise BoundaryError(f"{where}: {what} {i}: {axis} {coordinate_message(value, limit)}")
+
+
+def parse_knot(k):
+    """A knot given as a number or a string: a decimal (``"0.25"``, ``"1e-3"``)
+    or an exact fraction of whole numbers (``"1/3"``, at most
+    :data:`~pagenum.io.limits.MAX_INT_DIGITS` digits each); a
+    :class:`ValueError` naming it where it is not a finite number."""
+    try:
+        if isinstance(k, str) and "/" in k:
+            num, den = (part.strip() for part in k.split("/", 1))
+            if max(len(num), len(den)) > MAX_INT_DIGITS:
+                raise ValueError
+            x = float(Fraction(int(num), int(den)))
+        else:  # float() rounds a decimal exactly as Fraction would, and never expands 1e-999999999
+            x = float(k.strip()) if isinstance(k, str) else float(k)
+    except (ValueError, ZeroDivisionError, OverflowError, TypeError):
+        raise ValueError(f"{excerpt(k, 30)} is not a finite number or fraction") from None
+    if not np.isfinite(x):
+        raise ValueError(f"{excerpt(k, 30)} is not a finite number")
+    return x
+
+
+def _knot(i, k, where):
+    try:
+        return parse_knot(k)
+    except ValueError as exc:
+        raise BoundaryError(f"{where}: knot {i}: {exc}") from None
 
 
 @dataclass(frozen=True, eq=False)
@@ -32,14 +75,18 @@ class Segment:
     @classmethod
     def make(cls, degree, knots, ctrl, where="segment"):
         """Check and normalise the parameter domain to [0, 1]."""
-        P = np.asarray(ctrl, dtype=float)
+        try:
+            P = np.asarray(ctrl, dtype=float)
+        except (ValueError, TypeError, OverflowError):
+            raise BoundaryError(f"{where}: control points must be an (m, 2) array of numbers") from None
         if P.ndim != 2 or P.shape[1] != 2:
             raise BoundaryError(f"{where}: control points must be an (m, 2) array, got shape {P.shape}")
-        if not np.all(np.isfinite(P)):
-            bad = int(np.argwhere(~np.isfinite(P))[0, 0])
-            raise BoundaryError(f"{where}: control point {bad} is not finite ({P[bad].tolist()}); fix the data")
+        if len(P) > MAX_CONTROL_POINTS:
+            raise BoundaryError(f"{where}: {len(P)} control points; at most {MAX_CONTROL_POINTS} per segment are "
+                                "accepted (split the segment or fit it with fewer)")
+        check_points(P, where)
         d = int(degree)
-        t = np.array([float(Fraction(k)) if isinstance(k, str) else float(k) for k in knots])
+        t = np.array([_knot(i, k, where) for i, k in enumerate(knots)])
         if d < 1 or len(t) != len(P) + d + 1:
             raise BoundaryError(f"{where}: degree {d} with {len(P)} control points needs {len(P) + d + 1} "
                                 f"knots, got {len(t)}")
@@ -48,6 +95,9 @@ class Segment:
         if np.any(t[:d + 1] != t[0]) or np.any(t[-d - 1:] != t[-1]):
             raise BoundaryError(f"{where}: the knot vector must be clamped (end knots repeated {d + 1} times)")
         inner, mult = np.unique(t[d + 1:-d - 1], return_counts=True)
+        if np.any((inner <= t[0]) | (inner >= t[-1])):
+            raise BoundaryError(f"{where}: an end knot is repeated more than d+1 = {d + 1} times (a basis function "
+                                "would vanish); give each end knot exactly d+1 times")
         if np.any(mult > d):
             raise BoundaryError(f"{where}: knot {inner[mult > d][0]} has multiplicity > degree {d} "
                                 "(the curve would be discontinuous); split it into two segments")
