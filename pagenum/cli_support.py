@@ -126,13 +126,18 @@ class OneLineParser(argparse.ArgumentParser):
 
 def bounded_int(low=None, high=None, what="a whole number"):
     """An argparse type: a whole number in ``[low, high]``."""
+    from .io.limits import MAX_INT_DIGITS, excerpt
+
     def parse(text):
-        try:
-            value = int(text)
-        except ValueError:
-            raise argparse.ArgumentTypeError(f"{text!r} is not {what}") from None
+        span = (f"at most {MAX_INT_DIGITS} digits" if low is None and high is None else f">= {low}"
+                if high is None else f"<= {high}" if low is None else f"in {low}..{high}")
+        digits = text.strip().lstrip("+-")
+        if not digits.isdigit() or not digits.isascii():
+            raise argparse.ArgumentTypeError(f"{excerpt(text)} is not {what}")
+        if len(digits) > MAX_INT_DIGITS:
+            raise argparse.ArgumentTypeError(f"{excerpt(text)} is out of range: need {span}")
+        value = int(text)
         if (low is not None and value < low) or (high is not None and value > high):
-            span = f">= {low}" if high is None else (f"<= {high}" if low is None else f"in {low}..{high}")
             raise argparse.ArgumentTypeError(f"{value} is out of range: need {span}")
         return value
     parse.__name__ = "int"
