@@ -18,6 +18,7 @@ import sys
 from pagenum.cli_support import TABLE_FORCE, add_workers, bounded_int, command_parser, run_cli
 from pagenum.errors import PagError
 
+from .cli_inputs import add_input_options, check_input_options, corners_of
 from .cli_search import add_search_options, anytime, check_search_options, scale_out
 from .cli_space import add_space_options, given_space, problem_of
 from .errors import ParamoptError, UsageError
@@ -68,19 +69,29 @@ def _geometry_inputs(spec):
     return [spec] if os.path.exists(spec) else []
 
 
-def describe_space(problem, given=None):
-    """Lines saying which spline space the patches use and how the segments got there."""
+def describe_space(problem, default=None):
+    """Lines saying which spline space the patches use, what it costs against
+    the ``default`` space, and how the segments got there (errors in the unit)."""
+    from .geometry.units import length_text
+
     space, choice = problem.space, problem.space_choice
+    unit = problem.boundary.meta.get("units")
     lines = [f"spline space: degree {space.degree}, {space.n + 1} control points per side, knots "
              f"{[round(x, 6) for x in space.knots]} ({choice.how if choice else 'given'})"]
+    if default is not None and default.n != space.n:
+        n, m = space.n + 1, default.n + 1
+        lines.append(f"  cost: {n * n} control points per patch against {m * m} in the default space "
+                     f"({(n / m) ** 2:.2g}x the unknowns; the solve's time grows faster)")
     rep = problem.space_report
     if rep is not None and any(e["method"] != "unchanged" for e in rep.entries):
         worst = max(rep.entries, key=lambda e: e["max_error"])
         methods = sorted({e["method"] for e in rep.entries})
-        lines.append(f"  segments brought into it by {', '.join(methods)}; largest error {worst['max_error']:.3g} "
-                     f"(segment {worst['segment']})")
+        rel = worst["max_error"] / problem.boundary.size
+        lines.append(f"  segments brought into it by {', '.join(methods)}; largest error "
+                     f"{length_text(worst['max_error'], unit, 3)} ({rel:.2g} of the diagonal, segment "
+                     f"{worst['segment']})")
     lines += [f"  {note}" for note in problem.boundary.meta.get("notes", [])]
-    if problem.boundary.meta.get("orientation"):
+    if problem.boundary.meta.get("orientation") and not any("reversed" in n for n in lines):
         lines.append(f"  orientation: {problem.boundary.meta['orientation']}")
     return lines
 
@@ -91,6 +102,7 @@ def cmd_solve(args):
     given = parse_weights(args.weights) if args.weights else {}
     inputs = _geometry_inputs(args.geometry)
     check_search_options(args)
+    check_input_options(args)
     given_space(args)  # the space options, as 'check' does
     check_folder(args.output, args.force, inputs)  # before any work
     with scale_out(args) as options:
@@ -105,6 +117,9 @@ def solved(args, given, inputs, options):
     from .export.plot import save_layout_png
     from .export.result import write_result_json
     from .export.vtk import write_vtu
+    from .geometry.corners import describe
+    from pagenum.model.corners import CornerPattern
+
     from .layout_search.search import search
     from .solver.problem import Problem
 
@@ -113,10 +128,14 @@ def solved(args, given, inputs, options):
         problem = Problem.of(problem, problem.settings.but(
             weights=merged_weights(problem.settings.weights, given)))
     B, s = problem.boundary, problem.settings
+    chosen = corners_of(args, B)
+    args.corners = CornerPattern(chosen[0])
     if not args.quiet:
         print(f"{B.name or args.geometry}: b = {B.b}; weights of (6): {s.weights}; linear start (5): "
               f"{s.start_weights}; {s.scheme}", flush=True)
-        print("\n".join(describe_space(problem)), flush=True)
+        print("\n".join(describe_space(problem, args.default_space)), flush=True)
+        print(f"non-convex corners: {', '.join(str(k + 1) for k, f in enumerate(chosen[0]) if f) or 'none'}; "
+              + describe(B, chosen=chosen).splitlines()[-1], flush=True)
     if args.anytime is not None or args.local_search is not None:
         result = anytime(args, problem)
     else:
@@ -124,7 +143,8 @@ def solved(args, given, inputs, options):
                         prune=args.prune, progress=not args.quiet, **options)
     shown = result.best or result.best_uncertified
     with output_folder(args.output, args.force, inputs, command="paramopt solve") as tmp:
-        write_result_json(tmp / "result.json", result, times=not args.no_times, given=args.geometry)
+        write_result_json(tmp / "result.json", result, times=not args.no_times, given=args.geometry,
+                          corner_sources=chosen[1])
         if shown is not None:
             mp = shown.solution.multipatch
             write_multipatch_xml(tmp / "multipatch.xml", mp)
@@ -152,14 +172,20 @@ def solved(args, given, inputs, options):
 
 
 def cmd_check(args):
+    from .export.boundary_report import check_json, summary_line
+    from .export.result import input_description, space_json
     from .geometry.corners import describe
 
+    check_input_options(args)
     problem = problem_of(args)
     B, s = problem.boundary, problem.settings
-    print(f"{args.geometry}: {B.name or '(no name)'}, b = {B.b} segments, counter-clockwise, area {B.area:.6g}"
-          + (f" {B.meta['units']}^2" if B.meta.get("units") else ""))
-    print("\n".join(describe_space(problem)))
-    print(describe(B))
+    chosen = corners_of(args, B)
+    if args.json:
+        print(json.dumps(check_json(problem, *chosen, input_description(args.geometry), space_json(problem)), indent=1))
+        return
+    print(f"{args.geometry}: {B.name or '(no name)'}, {summary_line(problem)}")
+    print("\n".join(describe_space(problem, args.default_space)))
+    print(describe(B, chosen=chosen))
     print(f"p_max: {B.p_max if B.p_max is not None else '(none: give --p-max to solve)'}; weights of (6): "
           f"{s.weights}; linear start (5): {s.start_weights}")
 
@@ -171,6 +197,13 @@ def cmd_examples(args):
 
     rows = []
     for name in examples.names():  # the shipped files are checked by the tests; read only what is listed
+        if name in examples.DRAWINGS:  # an SVG or CSV drawing: its b is that of the boundary read
+            from .geometry.resolve import load_boundary
+
+            info = examples.meta(name)
+            rows.append({"name": name, "b": load_boundary(name).b, "p_max": info.get("p_max"),
+                         "description": info.get("description", "")})
+            continue
         data = loads(examples.path(name).read_text(encoding="utf-8"), name, ParamoptError)
         rows.append({"name": name, "b": len(data["segments"]), "p_max": data.get("p_max"),
                      "description": data.get("paper_name") or data.get("description") or ""})
@@ -256,8 +289,6 @@ def build_parser():
                         "skewness, area, or l, u, o, s, a): the names given replace the geometry's values, the "
                         "others keep them (the paper's weights where the geometry names none); the weights used "
                         "are printed")
-    c.add_argument("--corners", choices=["geometry", "groups"], default="geometry",
-                   help="non-convex corners from the geometry (default) or the authors' corner_groups")
     add_workers(c, "worker processes (default 1); the result is the same for every number")
     add_search_options(c)
     c.add_argument("--steps", type=bounded_int(0), default=None,
@@ -268,10 +299,15 @@ def build_parser():
     c.add_argument("--force", action="store_true",
                    help="replace an output folder that paramopt wrote, as a whole (never a folder of other files)")
     add_space_options(c)
+    add_input_options(c)
     c.set_defaults(func=cmd_solve)
     c = sub.add_parser("check", help="read and check a geometry, and describe it (no solve)")
     c.add_argument("geometry", help=GEOMETRY_HELP)
     add_space_options(c)
+    add_input_options(c)
+    c.add_argument("--json", action="store_true", help="print the boundary as read as JSON (units, area, bbox, "
+                   "segments with their origin and fit error, corners with angle and class, the spline space; "
+                   "schema paramopt/schemas/check.schema.json)")
     c.set_defaults(func=cmd_check)
     c = sub.add_parser("show", help="summary of a solve folder")
     c.add_argument("dir", help="a folder written by 'paramopt solve'")

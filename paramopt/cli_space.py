@@ -100,17 +100,21 @@ def add_space_options(c):
                    help="the patches' clamped knot vector on [0, 1], comma-separated (with --degree, default 2); "
                         "closed under reversal if not symmetric")
     c.add_argument("--join-smooth", action="store_true",
-                   help="SVG input: pieces of the path that meet with a common tangent become one segment")
+                   help="SVG input: pieces of the path that meet with a common tangent become one segment. Costly: "
+                        "each joint's knot (of full multiplicity) enters every patch in both directions (e.g. 17 "
+                        "control points per side instead of 7, several times the solve time); 'check' prints the "
+                        "space with and without. Not needed: a tangent joint is a non-convex corner (§2.1)")
 
 
 def problem_of(args, **settings):
     """The :class:`Problem` of the command's geometry and space options."""
+    from .cli_inputs import load
     from .errors import SpaceError
-    from .geometry.resolve import load_boundary
     from .solver.problem import Problem
 
     space = given_space(args)
-    B = load_boundary(args.geometry, join_smooth=args.join_smooth)
+    B = load(args)
+    args.default_space = B.default_space()  # what the space would be without --degree/--ctrl/--knots
     degree = None if space is not None else args.degree
     try:
         return Problem.of(B, space=space, degree=degree, n_ctrl=args.ctrl, **settings)

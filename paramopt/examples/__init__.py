@@ -1,20 +1,45 @@
 """The example domains, shipped with the package (package data).
 
 The paper's ten examples (§4.1, §4.2; the numbers of ``shared/geometries``,
-checked against it in the tests) and further domains; each is one JSON file
-in the geometry schema (``paramopt/schemas/geometry.schema.json``).
+checked against it in the tests) and further domains, each one JSON file in
+the geometry schema (``paramopt/schemas/geometry.schema.json``); and
+:data:`DRAWINGS`, inputs as users make them, each with what its file format
+cannot say (``p_max``, a description):
+
+* ``fillet_bracket_mm``: an Inkscape-style SVG in mm (``width="..mm"`` and a
+  ``viewBox`` in mm, a ``transform`` on its layer) of an L-shaped bracket with
+  a convex and a concave fillet: eight segments, four tangent joints;
+* ``cam_points``: a CSV of points per segment (``segment,x,y``), a cam-like
+  domain whose curved sides meet at tangent joints.
+
 ``paramopt examples`` lists them and ``paramopt solve NAME`` solves one.
 """
 from __future__ import annotations
 
 from importlib import resources
 
+DRAWINGS = {
+    "fillet_bracket_mm": {"file": "fillet_bracket_mm.svg", "p_max": 5,
+                          "description": "L-shaped bracket in mm (Inkscape SVG), a convex and a concave fillet"},
+    "cam_points": {"file": "cam_points.csv", "p_max": 4,
+                   "description": "cam from points per segment (CSV), tangent joints"},
+}
+
 
 def names():
     """The example names, sorted."""
-    return sorted(p.name[:-5] for p in resources.files(__name__).iterdir() if p.name.endswith(".json"))
+    found = [p.name[:-5] for p in resources.files(__name__).iterdir() if p.name.endswith(".json")]
+    return sorted(found + list(DRAWINGS))
 
 
 def path(name):
     """A path to the example file ``name`` (a :class:`importlib.resources` traversable)."""
-    return resources.files(__name__).joinpath(f"{name}.json")
+    file = DRAWINGS[name]["file"] if name in DRAWINGS else f"{name}.json"
+    return resources.files(__name__).joinpath(file)
+
+
+def meta(name):
+    """What the file of a drawing cannot say (``p_max``, ``description``, ``name``); {} for a JSON example."""
+    if name not in DRAWINGS:
+        return {}
+    return {"name": name, **{k: v for k, v in DRAWINGS[name].items() if k != "file"}}

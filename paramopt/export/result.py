@@ -9,8 +9,12 @@ every written file against it).  The file states
   segments in the patches' space (equal for the same segments in any file
   format; a different construction of the same curves may differ in rounding);
 * ``boundary``: name, b, ``units`` (the input's length unit: every length is
-  in it, areas in its square), area, bounding box, non-convex corners,
-  orientation and the notes of the reader (approximations);
+  in it, areas in its square) and ``units_from``, area, bounding box and its
+  diagonal, non-convex corners, orientation and ``file_order`` (how the
+  solved numbers relate to the file's order when it was reversed), every
+  segment with its origin in the file and its fit (error in the unit and
+  relative to the diagonal), every corner with its angle and class
+  (:mod:`paramopt.export.boundary_report`), and the notes of the reader;
 * ``spline_space``: degree, control points per side, knots, how the space was
   chosen, and how each segment was brought into it (method, error);
 * ``objective``: what (6) is, its weights, how its terms scale with the
@@ -112,20 +116,15 @@ def _chosen(c, area, times):
     return out
 
 
-def _boundary_json(result):
-    problem = result.problem
-    B = problem.boundary
-    lo, hi = B.bbox
-    return {
-        "name": B.name, "b": B.b, "units": B.meta.get("units"),
-        "area": B.area, "bbox": [lo.tolist(), hi.tolist()],
-        "nonconvex_corners": [k + 1 for k, nc in enumerate(result.pattern.flags) if nc],
-        "orientation": B.meta.get("orientation", "counter-clockwise as given"),
-        "notes": list(B.meta.get("notes", [])),
-    }
+def _boundary_json(result, corner_sources=None):
+    from .boundary_report import boundary_json
+
+    flags = result.pattern.flags
+    sources = corner_sources or ["given to the search"] * len(flags)
+    return boundary_json(result.problem, flags, sources)
 
 
-def _space_json(problem):
+def space_json(problem):
     choice = problem.space_choice
     space = problem.space
     out = choice.as_dict() if choice is not None else {
@@ -148,9 +147,10 @@ def _pruning_json(result, times):
                      "by more than the tie tolerance, so every unsolved PAG has a larger (6)"}
 
 
-def result_json(result, times=True, given=None) -> dict:
+def result_json(result, times=True, given=None, corner_sources=None) -> dict:
     """The JSON object of a :class:`~paramopt.layout_search.search.SearchResult`;
-    ``given``: the geometry as the user named it (for ``input``)."""
+    ``given``: the geometry as the user named it (for ``input``); ``corner_sources``:
+    per corner where its class came from (``paramopt solve --corners``)."""
     problem = result.problem
     B = problem.boundary
     A = B.area
@@ -160,8 +160,8 @@ def result_json(result, times=True, given=None) -> dict:
         "tool": {"name": DISTRIBUTION, "version": installed_version()},
         "input": {**input_description(given), "boundary_sha256": boundary_digest(B)},
         "geometry": B.name,
-        "boundary": _boundary_json(result),
-        "spline_space": _space_json(problem),
+        "boundary": _boundary_json(result, corner_sources),
+        "spline_space": space_json(problem),
         "objective": {
             "definition": "(6): the sum over the terms of weight times term, integrated over all patches, "
                           "in the input's units",
@@ -203,9 +203,9 @@ def read_result(folder):
     return upgrade(read_json(path, None, ResultError), path)
 
 
-def write_result_json(path, result, times=True, given=None):
+def write_result_json(path, result, times=True, given=None, corner_sources=None):
     """Write ``result.json`` atomically; returns the JSON object."""
-    obj = result_json(result, times, given)
+    obj = result_json(result, times, given, corner_sources)
     with atomic_output(path) as fh:
         json.dump(obj, fh, indent=1)
         fh.write("\n")

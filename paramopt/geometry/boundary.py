@@ -26,14 +26,18 @@ from pagenum.io.files import atomic_output
 from pagenum.io.markers import XML_COMMENT
 
 from ..errors import BoundaryError
-from .fitting import fit_points, line_segment
+from .fits import FitChoice
+from .fitting import line_segment, projected
 from .intersections import check_intersections
 from .limits import DERIVED_LIMIT, MAX_CONTROL_POINTS, extent_problem
+from .points import read_points
+from .provenance import REVERSED, Reading, gismo_infos, notes
 from .readers import check_segment_count, csv_boundary_data, read_geometry_json, read_gismo_curves, segments_from_json
 from .segments import KNOT_TOL, SAMPLES_PER_SPAN, Segment, SpaceReport, check_points, knot_multiplicities
 from .spaces import default_space
 from .spline import SplineSpace
-from .svg import read_svg_segments
+from .svg import read_svg
+from .units import NOT_GIVEN
 
 REL_TOL = 1e-9  # closure / degeneracy tolerance, relative to the bounding-box diagonal
 
@@ -48,14 +52,20 @@ class Boundary:
         for k, s in enumerate(segs):  # a Segment built directly (or fitted, elevated) skipped Segment.make's
             check_points(s.ctrl, f"segment {k + 1}", limit=DERIVED_LIMIT)
         self.meta = dict(meta or {})
+        if self.meta.get("segments") is not None and len(self.meta["segments"]) != len(segs):
+            self.meta.pop("segments")  # another loop than the reader's: its infos do not apply
         if reverse:
             segs = [s.reversed() for s in segs[::-1]]
             if self.meta.get("corner_groups"):
                 self.meta["corner_groups"] = list(self.meta["corner_groups"])[::-1]
+            if self.meta.get("segments") is not None:
+                self.meta["segments"] = list(self.meta["segments"])[::-1]
         self.segments = segs
         self.rel_tol, self.samples_per_span = rel_tol, samples_per_span
         if validate:
             self.validate()
+        if self.meta.get("segments") is not None:
+            self.meta["notes"] = notes(self)  # provenance: the solved numbers, errors in the unit
 
     # ----------------------------------------------------------- constructors
     @classmethod
@@ -94,6 +104,11 @@ class Boundary:
         orientation, scale_to_square; the other fields go to ``meta``."""
         data, where = read_geometry_json(path_or_dict)
         meta = {k: v for k, v in data.items() if k not in ("segments", "degree", "knots")}
+        meta.setdefault("units", NOT_GIVEN)
+        meta["units_from"] = "the file's units field" if "units" in data else "the file has no units field"
+        meta["segments"] = [{"kind": "B-spline", "fit": None, "origin": {"file_segment": k, "where":
+                             f"$.segments[{k - 1}]", "line": None}} for k in range(1, len(data["segments"]) + 1)]
+        meta["reader_notes"] = []
         if where != "geometry":
             meta["source"] = where
         if str(data.get("orientation", "ccw")).lower() in ("cw", "clockwise"):
@@ -115,9 +130,10 @@ class Boundary:
         by a B-spline within ``rel_tol_nurbs`` times the bounding-box diagonal
         (:func:`~paramopt.geometry.readers.read_gismo_curves`; the errors are
         in ``meta["notes"]``)."""
-        segs, notes, approx = read_gismo_curves(path, rel_tol_nurbs)
+        segs, reader_notes, approx = read_gismo_curves(path, rel_tol_nurbs)
+        reading = Reading(segs, gismo_infos(path, segs, approx), notes=reader_notes)
         try:
-            return cls(segs, meta={"source": str(path), "notes": notes, "approximations": approx}, **kw)
+            return cls(segs, meta={"source": str(path), "approximations": approx, **reading.meta()}, **kw)
         except BoundaryError as exc:
             raise BoundaryError(_located(str(path), exc)) from None
 
@@ -140,64 +156,62 @@ class Boundary:
         return cls._counter_clockwise(segs, kw)
 
     @classmethod
-    def from_points(cls, points_per_segment, degree=3, n_ctrl=6, **kw):
-        """A least-squares fit of each segment's points (chord length, end
-        points kept; :func:`~paramopt.geometry.fitting.fit_points`); segment
-        ``k`` ends at the first point of segment ``k + 1`` (appended where it
-        is not repeated).  ``meta["fit"]`` holds the largest error per segment;
-        a clockwise loop is reversed."""
-        lists = [np.asarray(P, dtype=float) for P in points_per_segment]
-        b, segs, fit = len(lists), [], []
-        if b < 2:
-            raise BoundaryError(f"{b} point lists: give the points of at least 2 segments")
-        check_segment_count(b, "the point lists")
-        for k, P in enumerate(lists):
-            if P.ndim != 2 or P.shape[1:] != (2,) or len(P) == 0:
-                raise BoundaryError(f"segment {k + 1}: points must be a non-empty (m, 2) array, got shape {P.shape}")
-            check_points(P, f"segment {k + 1}", "point")
-        allp = np.vstack(lists)
-        if extent_problem(allp):
-            raise BoundaryError(extent_problem(allp))
-        eps = REL_TOL * float(np.linalg.norm(np.ptp(allp, axis=0)))
-        for k, P in enumerate(lists):
-            nxt = lists[(k + 1) % b]
-            if np.linalg.norm(P[-1] - nxt[0]) > eps:
-                P = np.vstack([P, nxt[:1]])
-            seg, err = fit_points(P, degree, n_ctrl, where=f"segment {k + 1}")
-            segs.append(seg)
-            fit.append({"segment": k + 1, "points": len(P), "max_error": err})
-        kw.setdefault("meta", {})["fit"] = fit
-        return cls._counter_clockwise(segs, kw)
+    def from_points(cls, points_per_segment, degree=3, n_ctrl=6, fit: FitChoice | None = None, origins=None, **kw):
+        """A least-squares fit of each segment's points
+        (:func:`~paramopt.geometry.points.read_points`: chord length, end
+        points kept) of ``degree`` with ``n_ctrl`` control points, or as
+        ``fit`` chooses per segment, with the end tangents it keeps; segment
+        ``k`` ends at the first point of segment ``k + 1``.  A clockwise loop
+        is reversed before the fit; ``meta["fit"]`` holds the largest error per segment."""
+        reading = read_points(points_per_segment, fit or FitChoice(degree=degree, n_ctrl=n_ctrl), origins)
+        fitted = [{"segment": k, "points": int(i["kind"].split()[0]), "max_error": i["fit"]["max_error"]}
+                  for k, i in enumerate(reading.info, 1)]
+        meta = {**kw.pop("meta", {}), "fit": fitted, **reading.meta()}
+        return cls._counter_clockwise(reading.segments, {**kw, "meta": meta})
 
     @classmethod
-    def from_svg(cls, path, join_smooth=False, **kw):
+    def from_svg(cls, path, join_smooth=False, fit: FitChoice | None = None, **kw):
         """One closed path of an SVG file (:mod:`paramopt.geometry.svg`: every
-        piece one segment, arcs approximated, y flipped, clockwise reversed)."""
-        segs, notes, approx = read_svg_segments(path, join_smooth=join_smooth)
-        kw.setdefault("meta", {}).update(source=str(path), notes=notes, approximations=approx)
+        piece one segment, arcs approximated with exact end tangents, the
+        drawing's user units, y flipped, clockwise reversed)."""
+        reading = read_svg(path, join_smooth=join_smooth, fit=fit)
+        approx = [{"segment": k, "what": i["kind"], "control_points": i["fit"]["control_points"],
+                   "max_error": i["fit"]["max_error"]} for k, i in enumerate(reading.info, 1) if i["fit"]]
+        kw.setdefault("meta", {}).update(source=str(path), approximations=approx, **reading.meta())
         try:
-            return cls._counter_clockwise(segs, kw)
+            return cls._counter_clockwise(reading.segments, kw)
         except BoundaryError as exc:
             raise BoundaryError(_located(str(path), exc)) from None
 
     @classmethod
-    def from_csv(cls, path, **kw):
+    def from_csv(cls, path, fit: FitChoice | None = None, **kw):
         """A CSV file: rows ``x,y`` are the corners of a polygon (straight
         segments of degree 1, so the patches' space is chosen later, by
         default degree 2 with 5 control points); rows ``segment,x,y`` are
-        points of each segment, fitted by :meth:`from_points`."""
-        kind, data = csv_boundary_data(path)
-        meta = {"source": str(path)}
+        points of each segment, fitted by :meth:`from_points` (``fit``)."""
+        kind, data, lines = csv_boundary_data(path)
+        meta = {"source": str(path), "units_from": "a CSV file has no unit"}
         try:
             if kind == "polygon":
                 if len(data) > 3 and _repeated_first(data):
-                    data = data[:-1]
+                    data, lines = data[:-1], lines[:-1]
                 if len(data) < 3:
                     raise BoundaryError(f"{len(data)} corner rows: a polygon needs at least 3 corners")
-                segs = [Segment(1, np.array([0.0, 0, 1, 1]), data[[k, (k + 1) % len(data)]])
-                        for k in range(len(data))]
+                if fit is not None and (fit.per_segment or fit.estimate or fit.given):
+                    raise BoundaryError("--fit and --tangents apply to fitted segments (segment,x,y points); "
+                                        "the sides of an x,y polygon are exact")
+                b = len(data)
+                segs = [Segment(1, np.array([0.0, 0, 1, 1]), data[[k, (k + 1) % b]]) for k in range(b)]
+                infos = [{"kind": "polygon side", "fit": None, "origin": {
+                    "file_segment": k + 1, "where": f"rows of lines {lines[k]} and {lines[(k + 1) % b]}",
+                    "line": lines[k]}} for k in range(b)]
+                meta.update(Reading(segs, infos).meta(), units_from="a CSV file has no unit")
                 return cls._counter_clockwise(segs, {"meta": meta, **kw})
-            return cls.from_points(data, meta=meta, **kw)
+            origins = [{"file_segment": k, "label": label, "where": f"segment {label!r}, lines {first}-{last}",
+                        "line": first} for k, (label, first, last) in enumerate(lines, 1)]
+            B = cls.from_points(data, fit=fit, origins=origins, meta=meta, **kw)
+            B.meta["units_from"] = "a CSV file has no unit"
+            return B
         except BoundaryError as exc:
             raise BoundaryError(_located(str(path), exc)) from None
 
@@ -205,7 +219,7 @@ class Boundary:
     def _counter_clockwise(cls, segs, kw):
         """The boundary of ``segs``, reversed (and noted in ``meta``) if it runs clockwise."""
         if len(segs) >= 2 and Boundary(segs, validate=False).area < 0:
-            kw = {**kw, "reverse": True, "meta": {**kw.get("meta", {}), "orientation": "reversed (given clockwise)"}}
+            kw = {**kw, "reverse": True, "meta": {**kw.get("meta", {}), "orientation": REVERSED}}
         return cls(segs, **kw)
 
     def to_gismo_xml(self, path):
@@ -348,7 +362,7 @@ class Boundary:
                         new = new.insert_knot(x)
                 new, method = Segment(new.degree, space.t.copy(), new.ctrl), "knot insertion"
             else:
-                new = s.projected(space)
+                new = projected(s, space)  # exact where the space contains it, else end tangents kept
                 method = "degree elevation" if s.lies_in(space) else "least squares"
             report.entries.append({"segment": k + 1, "method": method, "max_error": s.max_deviation(new),
                                    "from": (s.degree, len(s.ctrl))})

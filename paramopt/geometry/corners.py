@@ -10,12 +10,29 @@ start tangent of segment ``k + 1`` (directions of travel), the turning angle is
 ``theta = atan2(a x c, a . c)`` in (-pi, pi] and, the loop running
 counter-clockwise, the interior angle is ``pi - theta``.  §2.1: a corner is
 convex if the interior angle is smaller than pi, non-convex otherwise, G1
-joints included.  Numerically a corner is non-convex when
+joints included (a fillet's two tangent joints, concave or convex, are
+non-convex).  Numerically a corner is non-convex when
 ``theta <= ANGLE_TOL`` (interior angle >= pi - ANGLE_TOL, ``ANGLE_TOL = 1e-5``
 rad), so a G1 joint given to rounding counts as non-convex.  Tangent directions come from the end control
 points (a clamped B-spline's end tangent is parallel to the first non-zero
-control point difference, also where the derivative vanishes).  A cusp
+control point difference, also where the derivative vanishes,
+:func:`~paramopt.geometry.fitting.end_direction`).  A cusp
 (theta = +-pi) is reported as interior angle 0.
+
+Why 1e-5 rad is enough: every approximation of the readers keeps the end
+tangent directions by construction (SVG arcs, NURBS curves, points with
+``--tangents``, least squares into the patches' space;
+:mod:`paramopt.geometry.fitting`), so they are exact up to the rounding of one
+addition (measured below 1e-12 rad), and data given to 6 digits leave G1
+joints a few 1e-6 rad off.  What the tolerance cannot judge: a points fit
+with free end tangents (the default, as earlier versions) turns a tangent by
+up to a few degrees (its ``tangent_deviation_deg`` is reported).  Hence
+every corner within :data:`NEAR_STRAIGHT_DEG` of 180 degrees is listed by
+``paramopt check`` with its angle, and :func:`corner_choice` lets the user
+set any corner: ``--corners`` takes ``geometry``, ``groups``, a pattern of
+``N``/``C`` letters (as ``pagenum --pattern``: letter k is corner k) or a list
+of overrides on top of the geometry (or of ``groups``): ``3=N,5=C`` or
+``groups,3=nonconvex``.
 
 From the authors' ``corner_groups`` (see ``shared/geometries/README.md``):
 groups of consecutive segments starting at segment 1; inside a group the
@@ -29,13 +46,18 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import BoundaryError, SettingsError
+from pagenum.io.limits import excerpt
+
+from ..errors import BoundaryError, SettingsError, UsageError
 from .boundary import Boundary
+from .fitting import end_direction
 
 # radians: |turning angle| up to this is a G1 joint (non-convex).  Data given
 # to ~6 digits leave G1 joints a few 1e-6 rad off (flow passage corner 8:
 # 2.7e-6 rad); every true corner of the example geometries is >= 45 deg.
 ANGLE_TOL = 1e-5
+NEAR_STRAIGHT_DEG = 5.0  # corners this close to 180 degrees are listed by 'paramopt check'
+CLASSES = {"n": True, "nonconvex": True, "non-convex": True, "c": False, "convex": False}
 
 
 @dataclass(frozen=True)
@@ -54,13 +76,10 @@ class Corner:
 
 def _direction(ctrl, at_end, tol):
     """Unit tangent (direction of travel) at the start or end of a segment."""
-    P = ctrl[::-1] if at_end else ctrl
-    for Q in P[1:]:
-        v = Q - P[0]
-        if np.linalg.norm(v) > tol:
-            v = v / np.linalg.norm(v)
-            return -v if at_end else v
-    raise BoundaryError("degenerate segment: all control points coincide")
+    v = end_direction(ctrl, at_end, tol)
+    if v is None:
+        raise BoundaryError("degenerate segment: all control points coincide")
+    return v
 
 
 def classify_corners(boundary: Boundary, tol=ANGLE_TOL):
@@ -75,6 +94,36 @@ def classify_corners(boundary: Boundary, tol=ANGLE_TOL):
         interior = (math.pi - theta) % (2 * math.pi)
         out.append(Corner(k + 1, interior, theta <= tol, abs(theta) <= tol))
     return out
+
+
+def corner_choice(boundary: Boundary, spec="geometry", tol=ANGLE_TOL):
+    """``(flags, sources)`` of ``--corners spec`` (see the module docstring):
+    per corner whether it is non-convex and where that came from
+    (``"geometry"``, ``"groups"``, ``"pattern"``, ``"given"``)."""
+    b = boundary.b
+    text = str(spec).strip()
+    letters = text.replace(" ", "").upper()
+    if letters and set(letters) <= {"N", "C"} and text.lower() not in CLASSES:
+        if len(letters) != b:
+            raise UsageError(f"--corners {excerpt(text, 40)}: a pattern of {len(letters)} letters for b = {b} "
+                             "corners; write one N (non-convex) or C (convex) per corner, corner 1 first")
+        return tuple(ch == "N" for ch in letters), ["pattern"] * b
+    items = [t.strip() for t in text.split(",") if t.strip()]
+    base = "geometry"
+    if items and items[0].lower() in ("geometry", "groups"):
+        base = items.pop(0).lower()
+    flags = list(corner_flags(boundary, base, tol))
+    sources = [base] * b
+    for item in items:
+        key, eq, value = item.partition("=")
+        k = int(key) if key.strip().isdigit() and len(key.strip()) < 6 else 0
+        cls = CLASSES.get(value.strip().lower())
+        if not eq or cls is None or not 1 <= k <= b:
+            raise UsageError(f"--corners {excerpt(item, 40)}: write geometry, groups, a pattern of N/C letters, or "
+                             f"K=nonconvex / K=convex (or K=N / K=C) for corners K in 1..{b}, e.g. "
+                             "--corners 3=nonconvex,5=C")
+        flags[k - 1], sources[k - 1] = cls, "given"
+    return tuple(flags), sources
 
 
 def nonconvex_from_geometry(boundary: Boundary, tol=ANGLE_TOL):
@@ -112,12 +161,33 @@ def disagreements(boundary: Boundary, tol=ANGLE_TOL):
     return [(c, g) for c, g in zip(classify_corners(boundary, tol), groups) if c.nonconvex != g]
 
 
-def describe(boundary: Boundary, tol=ANGLE_TOL):
-    """One line a corner: angle, geometry class and group class."""
-    groups = corner_flags(boundary, "groups") if boundary.corner_groups else [None] * boundary.b
-    lines = []
+def kind(corner: Corner):
+    """``"convex"``, ``"non-convex"`` or ``"non-convex (G1)"`` from the geometry."""
+    return ("non-convex (G1)" if corner.g1 else "non-convex") if corner.nonconvex else "convex"
+
+
+def near_straight(corner: Corner):
+    """Is the interior angle within :data:`NEAR_STRAIGHT_DEG` of 180 degrees?"""
+    return abs(corner.degrees - 180.0) <= NEAR_STRAIGHT_DEG
+
+
+def describe(boundary: Boundary, tol=ANGLE_TOL, chosen=None):
+    """One line a corner: angle, geometry class, group class, and the class
+    used where ``chosen`` (:func:`corner_choice`) sets it otherwise; then the
+    corners near 180 degrees and the rule."""
+    b = boundary.b
+    groups = corner_flags(boundary, "groups") if boundary.corner_groups else [None] * b
+    lines, near = [], []
     for c, g in zip(classify_corners(boundary, tol), groups):
-        kind = ("G1" if c.g1 else "non-convex") if c.nonconvex else "convex"
         note = "" if g is None else f", groups: {'non-convex' if g else 'convex'}" + ("" if g == c.nonconvex else " (!)")
-        lines.append(f"corner {c.k} ({c.k}/{c.k % boundary.b + 1}): {c.degrees:8.3f} deg, {kind}{note}")
+        if chosen is not None and chosen[1][c.k - 1] not in ("geometry",):
+            used = "non-convex" if chosen[0][c.k - 1] else "convex"
+            note += f"; used: {used} ({chosen[1][c.k - 1]})"
+        lines.append(f"corner {c.k} ({c.k}/{c.k % b + 1}): {c.degrees:8.3f} deg, {kind(c)}{note}")
+        if near_straight(c):
+            near.append(f"{c.k} ({c.degrees:.4f} deg, {kind(c)})")
+    lines.append(f"corners: non-convex where the interior angle is >= 180 deg - {tol:g} rad (§2.1; the readers keep "
+                 "tangents exact to rounding); within {:g} deg of 180: {}".format(
+                     NEAR_STRAIGHT_DEG, ", ".join(near) or "none")
+                 + ("; set any corner with --corners K=convex|nonconvex" if near else ""))
     return "\n".join(lines)

@@ -139,7 +139,7 @@ def segments_from_json(data, where):
     return out
 
 
-def _curve_elements(root, path):
+def curve_elements(root, path):
     """The ``<Geometry>`` curves in loop order: the children of ``<xml>``, or
     of the one ``<CurveLoop>`` of a ``<PlanarDomain>`` (a second loop is a hole)."""
     domains = root.findall("PlanarDomain")
@@ -187,7 +187,7 @@ def read_gismo_curves(path, rel_tol=1e-4):
     root = parse_xml(path, BoundaryError)
     check_document(root, XML_SCHEMA, str(path), BoundaryError)
     raw = []
-    curves = _curve_elements(root, path)
+    curves = curve_elements(root, path)
     check_segment_count(len(curves), str(path))
     for k, g in enumerate(curves):
         ident = g.get("id")
@@ -276,12 +276,13 @@ def read_csv_rows(path):
 
 
 def csv_boundary_data(path):
-    """``("polygon", corners)`` or ``("points", [points of each segment])`` of
-    a CSV file (:func:`read_csv_rows`); segments by their label in the first
-    column, in the order of first appearance, each label in one run of rows."""
+    """``("polygon", corners, lines)`` or ``("points", [points of each segment],
+    [(label, first line, last line)])`` of a CSV file (:func:`read_csv_rows`);
+    segments by their label in the first column, in the order of first
+    appearance, each label in one run of rows."""
     rows, width = read_csv_rows(path)
     if width == 2:
-        return "polygon", np.array([r for _, r in rows], dtype=float)
+        return "polygon", np.array([r for _, r in rows], dtype=float), [n for n, _ in rows]
     groups, seen = [], set()
     for n, (label, x, y) in rows:
         if not groups or groups[-1][0] != label:
@@ -289,6 +290,8 @@ def csv_boundary_data(path):
                 raise BoundaryError(f"{path}: line {n}: segment {label!r} appears again after other segments; "
                                     "give each segment's points in one run of rows, in loop order")
             seen.add(label)
-            groups.append((label, []))
+            groups.append((label, [], [n]))
         groups[-1][1].append((x, y))
-    return "points", [np.array(g, dtype=float) for _, g in groups]
+        groups[-1][2].append(n)
+    lines = [(label, ns[0], ns[-1]) for label, _, ns in groups]
+    return "points", [np.array(g, dtype=float) for _, g, _ in groups], lines

@@ -1,27 +1,41 @@
-"""A boundary from an SVG file: one closed path, read with :mod:`svgelements`.
+"""A boundary from an SVG file: one closed path, read with :mod:`svgelements`, in the drawing's own units.
 
 The file must hold exactly one shape with a single closed subpath (a
 ``<path>``, ``<polygon>``, ``<rect>``, ``<circle>``, ...; a second subpath
-would be a hole, which the PAG method does not cover, §2.1).  Transforms are
-applied (:mod:`svgelements` reifies them); coordinates are the SVG's user
-units with ``y`` flipped (SVG's ``y`` points down), so the domain looks as
-drawn.  Every piece of the path is one boundary segment, exactly:
+would be a hole, which the PAG method does not cover, §2.1).
+
+**Coordinates** are the path's *user units* after the transforms inside the
+drawing (``transform`` attributes of the shape and its groups, nested
+``<svg>`` viewports), but not the outermost viewport's mapping of the
+``viewBox`` to ``width``/``height``: an Inkscape drawing ``width="100mm"
+viewBox="0 0 100 80"`` is read in its numbers, 100 x 80.  ``y`` is flipped
+(SVG's ``y`` points down), so the domain looks as drawn.  The unit
+(:func:`~paramopt.geometry.units.svg_units`): "mm" where the viewport maps
+one user unit to one mm, likewise cm, in, pt, pc, px; else "SVG user units".
+
+Every piece of the path is one boundary segment:
 
 * a line: degree 1; a quadratic Bézier: degree 2; a cubic Bézier: degree 3
-  (the Bézier control points are the B-spline's);
-* an elliptical arc: a cubic B-spline approximating it
-  (:func:`~paramopt.geometry.fitting.approximate`, error reported);
+  (the Bézier control points are the B-spline's), exactly;
+* an elliptical arc (also the four arcs of a ``<circle>`` or ``<ellipse>``):
+  a cubic B-spline with the arc's exact end points and exact end tangent
+  *directions* (by construction, :mod:`paramopt.geometry.fitting`), its knot
+  spans halved until it is within :data:`APPROX_REL_TOL` of the diagonal (or
+  in the user's space, :mod:`paramopt.geometry.fits`); the error is reported.
+  Polynomial, not rational: an exact rational arc would make every patch a
+  NURBS with the arc's weights, and an SVG arc is a drawing within a display
+  tolerance anyway, which a cubic matches to 10⁻⁵ of the diagonal with a few
+  knots;
 * the closing ``Z`` line where the path does not end at its start.
 
-With ``join_smooth=True`` consecutive pieces that meet with a common tangent
-(a G1 joint, |turning angle| <= :data:`JOIN_ANGLE`) become one segment: the
-pieces, degree-elevated to the largest degree, concatenated with knots of
-full multiplicity at the joints (exact).  A clockwise path is reversed (and
-``meta["orientation"]`` says so).
+A clockwise path is reversed before the arcs are fitted, so the segment
+numbers are the solved ones (:mod:`paramopt.geometry.provenance` keeps each
+segment's piece of the file).  ``join_smooth`` concatenates pieces that meet
+at G1 joints (:mod:`paramopt.geometry.joins`).
 
-Before :mod:`svgelements` sees the file, :func:`pagenum.io.xmldoc.screen_xml`
-refuses a ``<!DOCTYPE`` (an SVG needs none), deep nesting and badly formed
-XML, and every ``transform`` attribute is checked against the SVG grammar
+The file is read through :func:`pagenum.io.xmldoc.parse_xml` first (no
+``<!DOCTYPE``, bounded depth, well-formed; the elements' lines), and every
+``transform`` attribute is checked against the SVG grammar
 (:func:`transform_problem`), so that a bad ``matrix(...)`` is named by its
 element, line and attribute; coordinates must be finite and within
 :data:`~paramopt.geometry.limits.COORDINATE_LIMIT`.
@@ -36,16 +50,22 @@ import xml.etree.ElementTree as ET
 import numpy as np
 
 from pagenum.io.limits import clip, excerpt
-from pagenum.io.xmldoc import screen_xml
+from pagenum.io.xmldoc import parse_xml
 
 from ..errors import BoundaryError
+from .fits import FitChoice
 from .fitting import approximate
+from .joins import join_reading
 from .limits import MIN_EXTENT, coordinate_message, coordinate_problem
-from .segments import Segment, knot_multiplicities
+from .provenance import Reading
+from .segments import Segment
 from .spline import SplineSpace
+from .units import svg_units
 
-APPROX_REL_TOL = 1e-4  # arcs: largest error, relative to the bounding-box diagonal of the path
-JOIN_ANGLE = math.radians(0.5)  # join_smooth: pieces meeting within this turning angle are joined
+APPROX_REL_TOL = 1e-5  # arcs: largest error, relative to the bounding-box diagonal of the path
+SHAPE_TAGS = ("path", "rect", "circle", "ellipse", "line", "polyline", "polygon")
+COMMANDS = {"close": ("Z", "closing line"), "line": ("L", "line"), "quadratic": ("Q", "quadratic Bézier"),
+            "cubic": ("C", "cubic Bézier"), "arc": ("A", "elliptical arc")}
 TRANSFORM_ARITY = {"matrix": (6,), "translate": (1, 2), "scale": (1, 2), "rotate": (1, 3), "skewx": (1,),
                    "skewy": (1,)}
 """How many numbers each SVG transform takes (SVG 1.1, 7.6)."""
@@ -74,7 +94,7 @@ def transform_problem(text):
 
 
 def _check_element(tag, attrs):
-    """:func:`~pagenum.io.xmldoc.screen_xml`'s check: the ``transform`` attributes."""
+    """What is wrong with an element's ``transform`` attributes, or None."""
     for name in ("transform", "gradientTransform", "patternTransform"):
         value = attrs.get(name)
         if value is not None:
@@ -84,17 +104,46 @@ def _check_element(tag, attrs):
     return None
 
 
+def _local(tag):
+    return tag.rpartition(":")[2].rpartition("}")[2]
+
+
+def _tree(path):
+    """The element tree (lines), every ``transform`` checked (see the module docstring)."""
+    root = parse_xml(path, BoundaryError)
+    stack = [root]
+    while stack:
+        node = stack.pop()
+        why = _check_element(node.tag, node.attrib)
+        if why:
+            raise BoundaryError(f"{path}: line {node.line}: <{node.tag}> {why}")
+        stack.extend(node.children[::-1])
+    return root
+
+
 def _xy(point):
     return (float(point.x), -float(point.y))
 
 
-def _shapes(path):
-    """The shapes of the SVG file with at least one drawable piece."""
+def _inner_transform(e, prefix, root_transform):
+    """The matrix of ``e``'s transforms inside the drawing: its full transform
+    without the outermost viewport's (svgelements writes the viewport first)."""
     import svgelements as se
 
-    screen_xml(path, BoundaryError, _check_element)  # no DTD, bounded depth, the transforms
+    full = e.values.get("transform") or ""
+    if full.startswith(prefix):
+        inner = full[len(prefix):].strip()
+        inner = f"{root_transform} {inner}" if root_transform else inner
+        return se.Matrix(inner) if inner else se.Matrix()
+    return se.Matrix(full) * ~se.Matrix(prefix)  # Matrix("A B") = Matrix(B) * Matrix(A)
+
+
+def _parse(path):
+    """``(svg document, [(element, path in user units)], root attributes)``."""
+    import svgelements as se
+
     try:
-        doc = se.SVG.parse(str(path), reify=True)
+        doc = se.SVG.parse(str(path), reify=False)
     except ET.ParseError as exc:
         line, col = getattr(exc, "position", (0, 0))
         raise BoundaryError(f"{path}: line {line}, column {col}: not well-formed SVG/XML") from None
@@ -104,23 +153,50 @@ def _shapes(path):
         raise BoundaryError(f"{path}: not a readable SVG file ({type(exc).__name__}: {clip(exc, 80)})") from None
     if not isinstance(doc, se.SVG):
         raise BoundaryError(f"{path}: no <svg> element in the SVG namespace (xmlns=\"http://www.w3.org/2000/svg\")")
+    attrs = doc.values.get(se.SVG_STRUCT_ATTRIB) or {}
+    root_transform = (attrs.get("transform") or "").strip()
+    viewport = doc.viewbox_transform or ""
+    prefix = " ".join(t for t in (root_transform, viewport) if t)
     out = []
     try:
         for e in doc.elements():
             if isinstance(e, se.Shape) and not isinstance(e, se.Group):
+                e.transform = _inner_transform(e, prefix, root_transform)
                 p = e if isinstance(e, se.Path) else se.Path(e)
+                p.reify()
                 pieces = [s for s in p if not isinstance(s, se.Move) and s.start is not None]
                 if pieces:
                     out.append((e, p))
     except Exception as exc:  # svgelements raises plain errors on values it cannot use
         raise BoundaryError(f"{path}: not a usable SVG drawing ({type(exc).__name__}: {clip(exc, 80)})") from None
-    return out
+    return doc, out, attrs
+
+
+def _arc_function(arc):
+    """``(f, (t0, t1))``: the arc as ``s -> (len(s), 2)`` on [0, 1] (y flipped)
+    and its exact end tangent directions, from the ellipse through the end
+    points: at ``p = c + R (rx cos t, ry sin t)`` the tangent is
+    ``R (-rx sin t, ry cos t)``, with ``(cos t, sin t)`` read off ``R^T (p - c)``."""
+    c = np.array([float(arc.center.x), float(arc.center.y)])
+    rx, ry, rot = float(arc.rx), float(arc.ry), float(arc.get_rotation())
+    R = np.array([[math.cos(rot), -math.sin(rot)], [math.sin(rot), math.cos(rot)]])
+    sign = 1.0 if float(arc.sweep) > 0 else -1.0
+
+    def tangent(point):
+        u = R.T @ (np.array([float(point.x), float(point.y)]) - c)
+        v = sign * (R @ np.array([-u[1] * rx / ry, u[0] * ry / rx]))
+        return np.array([v[0], -v[1]]) / np.hypot(*v)
+
+    def f(x):
+        return np.array([(q[0], -q[1]) for q in arc.npoint(np.asarray(x, dtype=float))], dtype=float)
+
+    return f, (tangent(arc.start), tangent(arc.end))
 
 
 def _piece(s, where):
-    """``(kind, points, arc)`` of one path piece: its control points (y
-    flipped; for an arc, samples of it), checked to exist, be finite and lie
-    in range (an arc's end points and radii before it is evaluated)."""
+    """``(kind, points, curve)`` of one path piece: its control points (y
+    flipped), checked to exist, be finite and lie in range; for an arc,
+    samples of it as points and ``(f, tangents)`` as ``curve``."""
     import svgelements as se
 
     kinds = [(se.Close, "close", ("start", "end")), (se.Line, "line", ("start", "end")),
@@ -141,17 +217,23 @@ def _piece(s, where):
         if bad is not None:
             raise BoundaryError(f"{where}: {'an' if kind == 'arc' else 'a'} {kind} piece: {what} "
                                 f"{coordinate_message(bad[1])}")
-    if kind == "arc":
-        try:
-            with np.errstate(all="ignore"):
-                samples = [(q[0], -q[1]) for q in s.npoint(np.linspace(0, 1, 9))]
-            pts = np.vstack([pts[:1], np.array(samples, dtype=float).reshape(-1, 2), pts[1:]])
-        except Exception as exc:  # svgelements: an arc it cannot evaluate
-            raise BoundaryError(f"{where}: an arc piece that cannot be evaluated ({type(exc).__name__}: "
-                                f"{clip(exc, 60)})") from None
-        if coordinate_problem(pts) is not None:
-            raise BoundaryError(f"{where}: an arc piece whose points are out of range (radii {radii}); check the arc")
-    return kind, pts, s if kind == "arc" else None
+    if kind != "arc":
+        return kind, pts, None
+    if min(radii) <= 0 or float(s.sweep) == 0:
+        return "line", pts, None  # SVG: an arc with a zero radius is a straight line
+    try:
+        with np.errstate(all="ignore"):
+            f, tangents = _arc_function(s)
+            samples = f(np.linspace(0, 1, 9))
+        if not (np.all(np.isfinite(samples)) and all(np.all(np.isfinite(t)) for t in tangents)):
+            raise ValueError("not finite")
+    except Exception as exc:  # svgelements: an arc it cannot evaluate
+        raise BoundaryError(f"{where}: an arc piece that cannot be evaluated ({type(exc).__name__}: "
+                            f"{clip(exc, 60)})") from None
+    pts = np.vstack([pts[:1], samples, pts[1:]])
+    if coordinate_problem(pts) is not None:
+        raise BoundaryError(f"{where}: an arc piece whose points are out of range (radii {radii}); check the arc")
+    return kind, pts, (f, tangents)
 
 
 def _describe(e):
@@ -160,15 +242,44 @@ def _describe(e):
     return f"<{kind}{' id=' + repr(ident) if ident else ''}>"
 
 
-def read_svg_segments(path, join_smooth=False, rel_tol=APPROX_REL_TOL):
-    """``(segments, notes, approximations)``: the boundary segments of the one
-    closed path of the SVG file ``path``, notes on what was approximated or
-    joined, and per approximated segment ``{"segment", "what",
-    "control_points", "max_error"}``."""
+def _line_of(tree, e):
+    """The line of ``e``'s start tag: the element of its tag with its id, or the only one of its tag."""
+    tag, ident = type(e).__name__.lower(), e.values.get("id")
+    same = []
+    stack = [tree]
+    while stack:
+        node = stack.pop()
+        if _local(node.tag).lower() == tag:
+            same.append(node)
+        stack.extend(node.children)
+    if ident is not None:
+        same = [n for n in same if n.get("id") == ident]
+    return same[0].line if len(same) == 1 else None
+
+
+def _reversed_piece(kind, pts, curve):
+    if curve is None:
+        return kind, pts[::-1].copy(), None
+    f, (t0, t1) = curve
+    return kind, pts[::-1].copy(), ((lambda x, f=f: f(1.0 - np.asarray(x, dtype=float))), (-t1, -t0))
+
+
+def _signed_area(polygon):
+    x, y = polygon[:, 0], polygon[:, 1]
+    return 0.5 * float(np.sum(x * np.roll(y, -1) - np.roll(x, -1) * y))
+
+
+def read_svg(path, join_smooth=False, rel_tol=APPROX_REL_TOL, fit: FitChoice | None = None) -> Reading:
+    """The :class:`~paramopt.geometry.provenance.Reading` of the one closed path
+    of the SVG file ``path`` (see the module docstring): segments in the
+    solved (counter-clockwise) order with each one's piece of the file, fit
+    and error, and the drawing's unit."""
     import svgelements as se
 
     path = pathlib.Path(path)
-    shapes = _shapes(path)
+    fit = fit or FitChoice()
+    tree = _tree(path)
+    _, shapes, attrs = _parse(path)
     if len(shapes) != 1:
         found = ", ".join(_describe(e) for e, _ in shapes[:5]) or "none"
         raise BoundaryError(f"{path}: {len(shapes)} shapes with a path ({found}); the domain must be exactly one "
@@ -192,88 +303,51 @@ def read_svg_segments(path, join_smooth=False, rel_tol=APPROX_REL_TOL):
     if not closed:
         raise BoundaryError(f"{where}: the path is open (it starts at {first.tolist()} and ends at {last.tolist()}); "
                             "close it with Z or end it at its start")
-    segs, notes, approx = [], [], []
-    for kind, pts, arc in pieces:
+    line = _line_of(tree, elem)
+    kept = [(n, piece) for n, piece in enumerate(pieces, 1)
+            if piece[0] not in ("line", "close") or np.hypot(*(piece[1][-1] - piece[1][0])) > 1e-9 * diam]
+    origins = [{"file_segment": k, "where": f"{_describe(elem)}, piece {n} ({COMMANDS[piece[0]][0]})", "line": line}
+               for k, (n, piece) in enumerate(kept, 1)]
+    kept = [piece for _, piece in kept]
+    turned = len(kept) >= 2 and _signed_area(np.vstack([pts[:-1] for _, pts, _ in kept])) < 0
+    if turned:  # clockwise: reversed before the fits, so that every number is the solved one
+        kept = [_reversed_piece(*piece) for piece in kept[::-1]]
+        origins = origins[::-1]
+    b = len(kept)
+    arcs = {k for k, (kind, _, _) in enumerate(kept, 1) if kind == "arc"}
+    if fit.per_segment and join_smooth:
+        raise BoundaryError(f"{where}: --fit numbers the segments before joining; leave out --join-smooth or --fit")
+    fit.check_keys(str(path), set(range(1, b + 1)), fitted=arcs)
+    segs, infos = [], []
+    for k, ((kind, pts, curve), origin) in enumerate(zip(kept, origins), 1):
+        info = {"kind": COMMANDS[kind][1], "origin": origin, "fit": None}
         if kind in ("line", "close"):
-            if np.hypot(*(pts[1] - pts[0])) > 1e-9 * diam:
-                segs.append(Segment(1, np.array([0.0, 0, 1, 1]), pts))
+            segs.append(Segment(1, np.array([0.0, 0, 1, 1]), pts))
         elif kind == "arc":
-            k = len(segs) + 1
-            f = lambda x, arc=arc: np.array([(q[0], -q[1]) for q in arc.npoint(x)], dtype=float)  # noqa: E731
-            seg, err = approximate(f, 3, [], rel_tol * diam, f"{where}: arc (segment {k})", "arc")
+            f, tangents = curve
+            d, n = fit.choice(k)
+            d = 3 if d is None else d
+            space = None if n is None else SplineSpace.uniform(d, n)
+            seg, err = approximate(f, d, [], rel_tol * diam, f"{where}: arc (segment {k})", "arc", tangents, space)
             segs.append(seg)
-            notes.append(f"segment {k}: an elliptical arc, approximated by a cubic B-spline with "
-                         f"{len(seg.ctrl)} control points, max error {err:.3g}")
-            approx.append({"segment": k, "what": "elliptical arc", "control_points": len(seg.ctrl), "max_error": err})
+            how = ("least squares in the space chosen" if space is not None else
+                   f"least squares, knot spans halved to {rel_tol:g} of the diagonal")
+            info["fit"] = {"method": how, "degree": d, "control_points": len(seg.ctrl), "tangents": "exact",
+                           "max_error": err}
         else:  # a Bezier piece: its control points are the B-spline's
             d = len(pts) - 1
             segs.append(Segment(d, np.array([0.0] * (d + 1) + [1.0] * (d + 1)), pts))
+        infos.append(info)
+    units, mm_per_unit, units_from = svg_units(attrs.get("width"), attrs.get("height"), attrs.get("viewBox"))
+    reading = Reading(segs, infos, units, units_from, mm_per_unit, reversed=turned)
     if join_smooth:
-        segs, joined = join_smooth_pieces(segs)
-        if joined:
-            notes.append(f"join_smooth: {joined} G1 joints inside segments (segment numbers above are before joining)")
-    return segs, notes, approx
+        join_reading(reading, _describe(elem))
+    return reading
 
 
-def _turning(u, v):
-    return abs(math.atan2(u[0] * v[1] - u[1] * v[0], u[0] * v[0] + u[1] * v[1]))
-
-
-def _end_tangent(seg, at_end):
-    P = seg.ctrl[::-1] if at_end else seg.ctrl
-    for Q in P[1:]:
-        if np.linalg.norm(Q - P[0]) > 0:
-            d = (P[0] - Q) if at_end else (Q - P[0])
-            return d / np.linalg.norm(d)
-    return np.zeros(2)
-
-
-def join_smooth_pieces(segs):
-    """``(segments, joints)``: runs of consecutive segments meeting at G1
-    joints concatenated into one segment each (see the module docstring)."""
-    b = len(segs)
-    smooth = [_turning(_end_tangent(segs[k], True), _end_tangent(segs[(k + 1) % b], False)) <= JOIN_ANGLE
-              for k in range(b)]
-    if all(smooth):  # a smooth closed curve: keep one joint as a corner
-        smooth[-1] = False
-    start = next(k for k in range(b) if not smooth[k - 1])  # a run starts after a corner
-    runs, run = [], []
-    for i in range(b):
-        k = (start + i) % b
-        run.append(segs[k])
-        if not smooth[k]:
-            runs.append(run)
-            run = []
-    return [concatenate(r) for r in runs], sum(len(r) - 1 for r in runs)
-
-
-def _elevated(seg, D):
-    """``seg`` degree-elevated to ``D`` (exact: every interior knot's
-    multiplicity raised by the elevation)."""
-    if seg.degree == D:
-        return seg
-    inner = [x for x, m in knot_multiplicities(seg.knots, seg.degree).items() for _ in range(m + D - seg.degree)]
-    return seg.projected(SplineSpace(D, tuple([0.0] * (D + 1) + inner + [1.0] * (D + 1))))
-
-
-def concatenate(pieces):
-    """One segment from consecutive pieces: degree-elevated to the largest
-    degree (exact), knots of full multiplicity at the joints, the parameter
-    intervals proportional to the pieces' chord lengths."""
-    if len(pieces) == 1:
-        return pieces[0]
-    D = max(s.degree for s in pieces)
-    elevated = [_elevated(s, D) for s in pieces]
-    length = np.array([np.linalg.norm(s.ctrl[-1] - s.ctrl[0]) for s in elevated])
-    length = np.where(length > 0, length, length.max() or 1.0)
-    cuts = np.r_[0.0, np.cumsum(length) / length.sum()]
-    cuts[-1] = 1.0
-    knots = [0.0] * (D + 1)
-    for i, s in enumerate(elevated):
-        a, b = cuts[i], cuts[i + 1]
-        knots += [a + (b - a) * float(x) for x in s.knots[D + 1:-D - 1]]
-        if i + 1 < len(elevated):
-            knots += [float(b)] * D
-    knots += [1.0] * (D + 1)
-    ctrl = np.vstack([elevated[0].ctrl] + [s.ctrl[1:] for s in elevated[1:]])
-    return Segment(D, np.array(knots), ctrl)
+def read_svg_segments(path, join_smooth=False, rel_tol=APPROX_REL_TOL):
+    """``(segments, notes, approximations)`` as earlier versions returned them (:func:`read_svg`)."""
+    r = read_svg(path, join_smooth, rel_tol)
+    approx = [{"segment": k, "what": i["kind"], "control_points": i["fit"]["control_points"],
+               "max_error": i["fit"]["max_error"]} for k, i in enumerate(r.info, 1) if i["fit"]]
+    return r.segments, r.notes, approx
