@@ -121,4 +121,5 @@ def problem_of(args, **settings):
     except SpaceError as exc:  # the space the segments need (or --ctrl with their degree) is out of range
         if args.ctrl is not None:
             raise SpaceError(f"--ctrl {args.ctrl}: {exc}") from None
-        raise SpaceError(f"{B.meta.get('source') or args.geometry}: {exc}; give --degree and --ctrl") from None
+        hint = " (or leave out --join-smooth: it put its joints' knots into the space)" if args.join_smooth else ""
+        raise SpaceError(f"{B.meta.get('source') or args.geometry}: {exc}; give --degree and --ctrl{hint}") from None

@@ -29,7 +29,8 @@ def _segments(problem):
         if row["fit"]:
             row["fit"] = {k: v for k, v in row["fit"].items() if k not in INTERNAL}
         e = entries.get(row["segment"])
-        row["space"] = None if e is None else {"method": e["method"], "max_error": e["max_error"]}
+        row["space"] = ({"method": "unchanged", "max_error": 0.0} if rep is None else  # already in the space
+                        None if e is None else {"method": e["method"], "max_error": e["max_error"]})
         rows.append({k: v for k, v in row.items() if k not in ("degree", "control_points")})
     return rows
 
@@ -75,7 +76,7 @@ def summary_line(problem):
     """``b = .., area .. mm², bbox .., diagonal ..`` with the unit."""
     B = problem.boundary
     unit = B.meta.get("units", NOT_GIVEN)
-    lo, hi = B.bbox
+    lo, hi = (v + 0.0 for v in B.bbox)  # no -0
     box = f"[{lo[0]:.6g}, {hi[0]:.6g}] x [{lo[1]:.6g}, {hi[1]:.6g}]"
     return (f"b = {B.b} segments, counter-clockwise, area {area_text(B.area, unit)}, bounding box {box} "
             f"{length_text(0, unit).split(' ', 1)[1]}, diagonal {length_text(B.size, unit, 6)}; units: {unit} "

@@ -128,7 +128,7 @@ def point_tangents(lists, choice: FitChoice):
     """``[(t_start, t_end) per segment]`` for the point lists (solved order,
     each ending at the next one's first point): None where the tangent is
     free, else a unit direction of travel (see the module docstring), and
-    per segment how they were chosen (``"free"``, ``"estimated"``, ``"given"``)."""
+    per segment how they were chosen (``"free"``, ``"estimated"``, ``"given"``, ``"estimated and given"``)."""
     b = len(lists)
     out = [[None, None] for _ in range(b)]
     how = [set() for _ in range(b)]
@@ -147,5 +147,5 @@ def point_tangents(lists, choice: FitChoice):
         out[corner - 1][1], out[corner % b][0] = t, t
         how[corner - 1].add("given")
         how[corner % b].add("given")
-    labels = ["free" if not h else ("given" if h == {"given"} else "estimated") for h in how]
+    labels = ["free" if not h else " and ".join(sorted(h)) for h in how]  # estimated, given, estimated and given
     return [tuple(t) for t in out], labels

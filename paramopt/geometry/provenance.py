@@ -82,7 +82,8 @@ def notes(boundary):
             continue
         err = fit["max_error"]
         tangents = {"exact": ", end tangents exact", "estimated": ", end tangents estimated from the points",
-                    "given": ", end tangents as given", "free": ", end tangents free"}.get(fit.get("tangents"), "")
+                    "given": ", end tangents as given", "estimated and given": ", end tangents estimated and as given",
+                    "free": ", end tangents free"}.get(fit.get("tangents"), "")
         if fit.get("tangents") == "free" and fit.get("tangent_deviation_deg") is not None:
             tangents += f" (turned up to {fit['tangent_deviation_deg']:.2g} deg from the points'; --tangents estimate)"
         out.append(f"segment {k}{_origin_text(info.get('origin'))}: {info['kind']} as a B-spline of degree "

@@ -75,8 +75,8 @@ def svg_units(width, height, viewbox):
         if box is not None and (len(box) != 4 or not all(math.isfinite(v) for v in box) or min(box[2:]) <= 0):
             box = None
     if box is None:
-        if viewbox is None and (w or h):
-            return "px", LENGTH_UNITS["px"], ("no viewBox: one user unit is one CSS px (1/96 in) by the SVG rules "
+        if w or h:
+            return "px", LENGTH_UNITS["px"], ("no usable viewBox: one user unit is one CSS px (1/96 in) by the SVG rules "
                                               f"(width {width!s:.20}, height {height!s:.20})")
         return USER_UNITS, None, ("no viewBox and no width/height in physical units: the drawing states no "
                                   "physical size")
