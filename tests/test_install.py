@@ -31,3 +31,7 @@ def test_non_editable_install_solves_an_example_from_an_empty_folder(tmp_path):
     assert res["input"]["format"] == "example" and res["best"]["regularity"]["certified_regular"]
     assert sorted(p.name for p in (work / "out").iterdir()) == [".pagtoolkit", "layout.png", "multipatch.vtu",
                                                                "multipatch.xml", "result.json"]
+    for drawing in ("fillet_bracket_mm", "cam_points"):  # the SVG and CSV examples are package data too
+        out = subprocess.run([sys.executable, "-m", "paramopt", "check", drawing], cwd=work, env=env,
+                             capture_output=True, text=True)
+        assert out.returncode == 0 and "control points" in out.stdout, out.stderr

@@ -13,7 +13,9 @@ of each, written by the commits it names):
   ``paramopt plot`` also checks it against ``multipatch.xml``);
 * **2**: as 3 without ``pruning`` and the candidates' ``lower_bound``; read with
   both ``null`` (no pruning) and then checked against the current schema;
-* **3**: the current version (``schemas/result.schema.json``).
+* **3**: the current version (``schemas/result.schema.json``); files written since
+  issue 17 add optional ``boundary`` fields (``units_from``, ``diagonal``,
+  ``file_order``, ``segments``, ``corners``), which files without them need not have.
 
 The dict returned has the current shape and says where it came from:
 ``upgraded_from`` is the file's version (absent for a current file).  A file of
