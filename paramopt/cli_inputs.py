@@ -1,4 +1,5 @@
-"""The input options of ``paramopt solve`` and ``check``: ``--units``, ``--scale``, ``--fit``, ``--tangents``, ``--corners``.
+"""The input options of ``paramopt solve`` and ``check``: ``--units``, ``--scale``, ``--fit``, ``--tangents``,
+``--corners``.
 
 They say how the file is read (the unit, :mod:`paramopt.geometry.units`; the
 fits of points and arcs, :mod:`paramopt.geometry.fits`) and which corners are
@@ -39,11 +40,11 @@ def add_input_options(c):
     c.add_argument("--corners", default="geometry", metavar="SPEC", help=CORNERS_HELP)
 
 
-def fit_choice(args):
-    """The :class:`~paramopt.geometry.fits.FitChoice` of the options."""
+def fit_choice(args, per_segment=True):
+    """The :class:`~paramopt.geometry.fits.FitChoice` of the options (without ``--fit``: ``per_segment=False``)."""
     from .geometry.fits import FitChoice, parse_fit, parse_tangents
 
-    per = parse_fit(args.fit) if args.fit else ()
+    per = parse_fit(args.fit) if args.fit and per_segment else ()
     estimate, given = parse_tangents(args.tangents) if args.tangents else (False, ())
     knots = getattr(args, "knots", None)
     return FitChoice(degree=args.degree, n_ctrl=None if knots else args.ctrl, per_segment=per, estimate=estimate,
@@ -58,12 +59,12 @@ def check_input_options(args):
         raise UsageError("--corners is empty: give geometry, groups, a pattern of N/C letters or K=nonconvex")
 
 
-def load(args):
+def load(args, per_segment=True):
     """The boundary the options describe (:func:`~paramopt.geometry.resolve.load_boundary`)."""
     from .geometry.resolve import load_boundary
 
     return load_boundary(args.geometry, join_smooth=args.join_smooth, units=args.units, scale=args.scale,
-                         fit=fit_choice(args))
+                         fit=fit_choice(args, per_segment))
 
 
 def corners_of(args, boundary):

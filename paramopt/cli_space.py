@@ -114,7 +114,9 @@ def problem_of(args, **settings):
 
     space = given_space(args)
     B = load(args)
-    args.default_space = B.default_space()  # what the space would be without --degree/--ctrl/--knots
+    args.default_space = B.default_space()  # what the space would be without --degree/--ctrl/--knots (/--fit)
+    if getattr(args, "fit", None):
+        args.default_space = load(args, per_segment=False).default_space()
     degree = None if space is not None else args.degree
     try:
         return Problem.of(B, space=space, degree=degree, n_ctrl=args.ctrl, **settings)

@@ -84,8 +84,9 @@ def notes(boundary):
         tangents = {"exact": ", end tangents exact", "estimated": ", end tangents estimated from the points",
                     "given": ", end tangents as given", "estimated and given": ", end tangents estimated and as given",
                     "free": ", end tangents free"}.get(fit.get("tangents"), "")
-        if fit.get("tangents") == "free" and fit.get("tangent_deviation_deg") is not None:
-            tangents += f" (turned up to {fit['tangent_deviation_deg']:.2g} deg from the points'; --tangents estimate)"
+        turned = fit.get("tangent_deviation_deg") or 0.0
+        if fit.get("tangents") == "free" and turned >= 1e-3:  # below: rounding, or points on a line
+            tangents += f" (turned up to {turned:.2g} deg from the points'; --tangents estimate keeps them)"
         out.append(f"segment {k}{_origin_text(info.get('origin'))}: {info['kind']} as a B-spline of degree "
                    f"{fit['degree']} with {fit['control_points']} control points ({fit['method']}){tangents}, max "
                    f"error {length_text(err, unit, 3)} ({err / diag:.2g} of the diagonal)")
@@ -137,9 +138,8 @@ def gismo_infos(path, segments, approximations):
         fit = None if a is None or not a.get("max_error") else {
             "method": "approximated by the reader", "degree": int(seg.degree), "control_points": len(seg.ctrl),
             "tangents": "exact", "max_error": float(a["max_error"]), "noted_by_reader": True}
-        ident = g.get("id")
+        ident = "" if g.get("id") is None else f" id={g.get('id')[:20]!r}"
         out.append({"kind": f"{g.get('type')} curve", "fit": fit, "origin": {
-            "file_segment": k, "where": f"<Geometry type={g.get('type')!r}{'' if ident is None else f' id={ident[:20]!r}'}>",
-            "line": g.line}})
+            "file_segment": k, "where": f"<Geometry type={g.get('type')!r}{ident}>", "line": g.line}})
     return out
 

@@ -315,6 +315,9 @@ def read_svg(path, join_smooth=False, rel_tol=APPROX_REL_TOL, fit: FitChoice | N
         origins = origins[::-1]
     b = len(kept)
     arcs = {k for k, (kind, _, _) in enumerate(kept, 1) if kind == "arc"}
+    if fit.estimate or fit.given:
+        raise BoundaryError(f"{path}: --tangents applies to CSV points; an SVG's arcs keep their exact tangents and "
+                            "its lines and Béziers are exact")
     if fit.per_segment and join_smooth:
         raise BoundaryError(f"{where}: --fit numbers the segments before joining; leave out --join-smooth or --fit")
     fit.check_keys(str(path), set(range(1, b + 1)), fitted=arcs)

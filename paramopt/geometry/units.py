@@ -76,8 +76,8 @@ def svg_units(width, height, viewbox):
             box = None
     if box is None:
         if w or h:
-            return "px", LENGTH_UNITS["px"], ("no usable viewBox: one user unit is one CSS px (1/96 in) by the SVG rules "
-                                              f"(width {width!s:.20}, height {height!s:.20})")
+            return "px", LENGTH_UNITS["px"], ("no usable viewBox: one user unit is one CSS px (1/96 in) by the SVG "
+                                              f"rules (width {width!s:.20}, height {height!s:.20})")
         return USER_UNITS, None, ("no viewBox and no width/height in physical units: the drawing states no "
                                   "physical size")
     scales = [(v[0] * LENGTH_UNITS[v[1]] / extent, v) for v, extent in ((w, box[2]), (h, box[3])) if v]

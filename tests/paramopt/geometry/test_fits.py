@@ -142,5 +142,7 @@ def test_options_that_enlarge_the_space_say_what_they_cost(tmp_path):
             "patch in both directions: the default space has 10 control points per side instead of 4") in out
     code, out, err = run_main(main, ["check", str(path), "--ctrl", "8"])
     assert code == 0 and "cost: 64 control points per patch against 16 in the default space (4x the unknowns" in out
+    code, out, err = run_main(main, ["check", str(rounded_square(tmp_path)), "--fit", "2=8"])
+    assert code == 0 and "control points per patch against 36 in the default space" in out, err  # 6 per side
     code, _, err = run_main(main, ["check", "fillet_bracket_mm", "--join-smooth"])
     assert code == 2 and "leave out --join-smooth" in err

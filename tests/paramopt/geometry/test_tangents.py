@@ -121,7 +121,8 @@ def cam_csv(tmp_path):
              [(x, 2.0) for x in np.linspace(3, 0, 7)[:-1]], [(0.0, y) for y in np.linspace(2, 1, 7)[:-1]],
              [(0.0, y) for y in np.linspace(1, 0, 7)[:-1]]]
     path = tmp_path / "cam.csv"
-    path.write_text("segment,x,y\n" + "".join(f"s{k},{float(x)!r},{float(y)!r}\n" for k, P in enumerate(lists) for x, y in P))
+    rows = [f"s{k},{float(x)!r},{float(y)!r}" for k, P in enumerate(lists) for x, y in P]
+    path.write_text("segment,x,y\n" + "\n".join(rows) + "\n")
     return path
 
 
@@ -140,7 +141,8 @@ def test_tangents_estimate_makes_smooth_joints_exactly_g1_and_given_ones_too(tmp
     d = end_direction(given.segments[1].ctrl, True)
     assert abs(d[0]) < 1e-14 and d[1] > 0  # the direction given: straight up (90 degrees) at the tip
     code, out, err = run_main(main, ["check", str(path), "--ctrl", "5", "--tangents", "estimate,2=90"])
-    assert code == 0 and "end tangents estimated and as given" in out and "end tangents estimated from the points" in out, err
+    assert code == 0, err
+    assert "end tangents estimated and as given" in out and "end tangents estimated from the points" in out
 
 
 def test_corner_choice_patterns_and_overrides(tmp_path):
@@ -163,6 +165,8 @@ def test_check_lists_the_corners_near_180_and_the_override_is_used(tmp_path):
     assert "corner 3 (3/4):  180.000 deg, non-convex (G1); used: convex (given)" in out
     near = next(line for line in out.splitlines() if line.startswith("corners: "))
     assert "1e-05 rad" in near and all(f"{k} (180.0000 deg" in near for k in (3, 4, 6, 7))
+    code, _, err = run_main(main, ["check", str(path), "--tangents", "estimate"])
+    assert code == 2 and "--tangents applies to CSV points" in err
     code, out, err = run_main(main, ["check", str(path), "--corners", "3=convex", "--json"])
     b = json.loads(out)["boundary"]
     assert b["nonconvex_corners"] == [4, 6, 7] and b["corners"][2]["source"] == "given"
