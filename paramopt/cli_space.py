@@ -100,21 +100,28 @@ def add_space_options(c):
                    help="the patches' clamped knot vector on [0, 1], comma-separated (with --degree, default 2); "
                         "closed under reversal if not symmetric")
     c.add_argument("--join-smooth", action="store_true",
-                   help="SVG input: pieces of the path that meet with a common tangent become one segment")
+                   help="SVG input: pieces of the path that meet with a common tangent become one segment. Costly: "
+                        "each joint's knot (of full multiplicity) enters every patch in both directions (e.g. 17 "
+                        "control points per side instead of 7, several times the solve time); 'check' prints the "
+                        "space with and without. Not needed: a tangent joint is a non-convex corner (§2.1)")
 
 
 def problem_of(args, **settings):
     """The :class:`Problem` of the command's geometry and space options."""
+    from .cli_inputs import load
     from .errors import SpaceError
-    from .geometry.resolve import load_boundary
     from .solver.problem import Problem
 
     space = given_space(args)
-    B = load_boundary(args.geometry, join_smooth=args.join_smooth)
+    B = load(args)
+    args.default_space = B.default_space()  # what the space would be without --degree/--ctrl/--knots (/--fit)
+    if getattr(args, "fit", None):
+        args.default_space = load(args, per_segment=False).default_space()
     degree = None if space is not None else args.degree
     try:
         return Problem.of(B, space=space, degree=degree, n_ctrl=args.ctrl, **settings)
     except SpaceError as exc:  # the space the segments need (or --ctrl with their degree) is out of range
         if args.ctrl is not None:
             raise SpaceError(f"--ctrl {args.ctrl}: {exc}") from None
-        raise SpaceError(f"{B.meta.get('source') or args.geometry}: {exc}; give --degree and --ctrl") from None
+        hint = " (or leave out --join-smooth: it put its joints' knots into the space)" if args.join_smooth else ""
+        raise SpaceError(f"{B.meta.get('source') or args.geometry}: {exc}; give --degree and --ctrl{hint}") from None
