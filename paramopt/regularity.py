@@ -31,6 +31,13 @@ proves det <= 0 only if its upper bound is <= 0.  Corners the bound cannot
 decide (typically det = 0 exactly) are re-evaluated in exact rational
 arithmetic (floats are exact rationals), so a degenerate corner is certified
 singular.  ``exact=True`` runs everything in :class:`fractions.Fraction`.
+
+NURBS patches (``weights``, issue 17): det J = numerator / W^3 with W > 0, and
+the numerator is a polynomial spline of bidegree (3d-1, 3d-1); its Bernstein
+coefficients, with the same error analysis, come from
+:mod:`paramopt.rational_certificate` (``proofs/rational_certificate.md``), and
+everything above applies to them; the reported lower bound is that of det J
+(the numerator's divided by max(w)^3, or min(w)^3 where it is negative).
 """
 from __future__ import annotations
 
@@ -43,6 +50,7 @@ from math import comb
 import numpy as np
 
 from .geometry.jacobian import sample_jacobian
+from .rational_certificate import bezier_value, check_positive, det_lower_bound, numerator_at, numerator_coefficients
 
 U = 2.0 ** -53
 ABS = 2.0 ** -960
@@ -200,18 +208,16 @@ def _split(X, axis):
             np.moveaxis(np.stack(right[::-1], -1), -1, axis))
 
 
-def _bern(m, s):
-    return [comb(m, k) * s ** k * (1 - s) ** (m - k) for k in range(m + 1)]
-
-
 def _as_nets(nets):
     nets = np.asarray(nets)
     return nets[None] if nets.ndim == 3 else nets
 
 
-def sampled_regular(nets, space, grid=100):
+def sampled_regular(nets, space, grid=100, weights=None):
     """The paper's test: det J > 0 at ``grid x grid`` uniform points of every patch."""
-    samples = sample_jacobian(space, _as_nets(nets), np.linspace(0.0, 1.0, grid), positions=False, scaled=False)
+    w = None if weights is None else np.asarray(weights)
+    samples = sample_jacobian(space, _as_nets(nets), np.linspace(0.0, 1.0, grid), positions=False, scaled=False,
+                              weights=w[None] if w is not None and w.ndim == 2 else w)
     return bool(np.all(samples.det > 0))
 
 
@@ -242,8 +248,9 @@ class Certificate:
 
 
 def certify(nets, space, max_depth=8, exact=False, sample_grid=101,
-            max_cells=200_000, max_exact=32):
-    """Certify det J > 0 on all patches ``nets`` (p, n+1, n+1, 2) or one patch.
+            max_cells=200_000, max_exact=32, weights=None):
+    """Certify det J > 0 on all patches ``nets`` (p, n+1, n+1, 2) or one patch
+    (``weights`` (p, n+1, n+1): NURBS patches, see the module docstring).
 
     "certified-regular": every Bezier cell has all coefficient lower bounds
     > 0, so det J >= min_det_lower_bound > 0 on each closed patch.
@@ -252,8 +259,14 @@ def certify(nets, space, max_depth=8, exact=False, sample_grid=101,
     ``max_cells``).  Cells are halved in u and v by de Casteljau."""
     nets = _as_nets(nets)
     p, d, ex = len(nets), space.degree, _extraction(space)
-    m, br = 2 * d, ex.breaks
-    c, M, eta = _coefficients(nets, space, exact)
+    br = ex.breaks
+    if weights is None:
+        c, M, eta = _coefficients(nets, space, exact)
+    else:
+        weights = check_positive(weights)
+        weights = weights[None] if weights.ndim == 2 else weights
+        c, M, eta = numerator_coefficients(nets, weights, ex, exact)
+    m = c.shape[-1]
     ne = c.shape[1]
     c = c.reshape(-1, m, m)
     M = None if M is None else M.reshape(-1, m, m)
@@ -276,6 +289,8 @@ def certify(nets, space, max_depth=8, exact=False, sample_grid=101,
         if len(ks) == 0:
             return
         mins = np.array([_down(x) for x in lo[ks].reshape(len(ks), -1).min(axis=1)])
+        if weights is not None:  # a bound of the numerator -> one of det J
+            mins = np.array([det_lower_bound(x, weights[q]) for x, q in zip(mins, pid[ks])])
         np.minimum.at(plow, pid[ks], mins)
         j = int(np.argmin(mins))
         if mins[j] < best[0]:
@@ -284,6 +299,10 @@ def certify(nets, space, max_depth=8, exact=False, sample_grid=101,
             best[:] = [mins[j], (int(pid[ks[j]]), float(u), float(v))]
 
     def exact_det(k, level, s, t):
+        if weights is not None:  # the sign of det J is the numerator's; the value num / W^3
+            u, v, su, sv = point(k, level, s, t)
+            num, W = numerator_at(nets[pid[k]], weights[pid[k]], ex, int(e[k]), int(f[k]), su, sv)
+            return u, v, num / W ** 3
         key = (int(pid[k]), int(e[k]), int(f[k]))
         if key not in exact_nets:
             C = _q(nets[key[0]])
@@ -291,8 +310,7 @@ def certify(nets, space, max_depth=8, exact=False, sample_grid=101,
                                _gnets(C[None], ex.E[key[1]:key[1] + 1], ex.D[key[2]:key[2] + 1])[0, 0, 0])
         a, b = exact_nets[key]
         u, v, su, sv = point(k, level, s, t)
-        gu = np.tensordot(np.tensordot(_bern(d - 1, su), a, 1), _bern(d, sv), axes=([0], [0]))
-        gv = np.tensordot(np.tensordot(_bern(d, su), b, 1), _bern(d - 1, sv), axes=([0], [0]))
+        gu, gv = bezier_value(a, su, sv), bezier_value(b, su, sv)
         return u, v, gu[0] * gv[1] - gu[1] * gv[0]
 
     level = 0
@@ -311,8 +329,9 @@ def certify(nets, space, max_depth=8, exact=False, sample_grid=101,
             for a, b in corners:
                 s, t = Fraction(int(a > 0)), Fraction(int(b > 0))
                 if hi[k, a, b] <= 0:
-                    u, v, _, _ = point(k, level, s, t)
-                    status[q], wit = SINGULAR, (q, float(u), float(v), float(c[k, a, b]))
+                    u, v, val = point(k, level, s, t)[:2] + (c[k, a, b],) if weights is None else \
+                        exact_det(k, level, s, t)
+                    status[q], wit = SINGULAR, (q, float(u), float(v), float(val))
                 elif lo[k, a, b] <= 0 and len(done_exact) < max_exact:
                     key = (q, e[k], f[k]) + point(k, level, s, t)[:2]
                     if key in done_exact:
@@ -358,7 +377,7 @@ def certify(nets, space, max_depth=8, exact=False, sample_grid=101,
     overall = (SINGULAR if SINGULAR in status else REGULAR if all(s == REGULAR for s in status)
                else UNDECIDED)
     samples = sample_jacobian(space, nets, np.union1d(np.linspace(0.0, 1.0, sample_grid), space.breaks),
-                              positions=False)
+                              positions=False, weights=weights)
     det, sj, x = samples.det, samples.scaled, samples.t
     i = np.unravel_index(np.argmin(det), det.shape)
     min_det, min_det_at = float(det[i]), (int(i[0]), float(x[i[1]]), float(x[i[2]]))
@@ -371,5 +390,5 @@ def certify(nets, space, max_depth=8, exact=False, sample_grid=101,
         min_scaled_jacobian_at=(int(j[0]), float(x[j[1]]), float(x[j[2]])),
         depth=max(pdepth), patch_status=tuple(status), patch_depth=tuple(pdepth),
         patch_lower_bound=tuple(float(v) for v in plow), witness=witness,
-        sampled_regular=sampled_regular(nets, space), exact=exact, cells=cells,
+        sampled_regular=sampled_regular(nets, space, weights=weights), exact=exact, cells=cells,
         exact_evaluations=len(done_exact))

@@ -11,7 +11,10 @@ the authors' code and G+Smo use counter-clockwise, the domain on the left).
 §3.1 needs all segments in one spline space (the patches' space in both
 directions): :meth:`Boundary.to_common_space` brings them there, exactly by
 knot insertion (Boehm) and degree elevation where the target space contains
-a segment's space, else by least squares with the end points kept.
+a segment's space, else by least squares with the end points kept.  NURBS
+segments (G+Smo ``Nurbs`` curves) are kept exact: their weights travel with
+them (in standard form, end weights 1) and every operation acts on their
+homogeneous form (:mod:`paramopt.geometry.rational`).
 
 Messages number segments 1..b like the paper; corner ``k`` lies between
 segments ``k`` and ``k + 1`` (corner ``b`` between ``b`` and ``1``).
@@ -36,6 +39,7 @@ from .spline import SplineSpace
 from .svg import read_svg_segments
 
 REL_TOL = 1e-9  # closure / degeneracy tolerance, relative to the bounding-box diagonal
+RATIONAL_AREA_POINTS = 24  # Gauss points per knot span for the area of a NURBS segment
 
 
 class Boundary:
@@ -108,13 +112,14 @@ class Boundary:
             raise BoundaryError(_located(where, exc)) from None
 
     @classmethod
-    def from_gismo_xml(cls, path, rel_tol_nurbs=1e-4, **kw):
+    def from_gismo_xml(cls, path, rel_tol_nurbs=None, **kw):
         """G+Smo XML: ``<Geometry type="BSpline">`` and ``type="Nurbs"`` curves
         in document order, directly under ``<xml>`` or in the one
-        ``<CurveLoop>`` of a ``<PlanarDomain>``; a NURBS curve is approximated
-        by a B-spline within ``rel_tol_nurbs`` times the bounding-box diagonal
-        (:func:`~paramopt.geometry.readers.read_gismo_curves`; the errors are
-        in ``meta["notes"]``)."""
+        ``<CurveLoop>`` of a ``<PlanarDomain>``; a NURBS curve is kept exact
+        (a rational segment), or with ``rel_tol_nurbs`` a number approximated
+        by a B-spline within that times the bounding-box diagonal
+        (:func:`~paramopt.geometry.readers.read_gismo_curves`; ``meta["notes"]``
+        says which)."""
         segs, notes, approx = read_gismo_curves(path, rel_tol_nurbs)
         try:
             return cls(segs, meta={"source": str(path), "notes": notes, "approximations": approx}, **kw)
@@ -209,13 +214,18 @@ class Boundary:
         return cls(segs, **kw)
 
     def to_gismo_xml(self, path):
-        """Write the segments as G+Smo ``<Geometry type="BSpline">`` curves (atomically)."""
+        """Write the segments as G+Smo ``<Geometry type="BSpline">`` curves, a
+        NURBS segment as ``type="Nurbs"`` with its weights (atomically)."""
         root = ET.Element("xml")
         root.append(ET.Comment(XML_COMMENT[4:-3]))  # the marker (pagenum.io.markers)
         for k, s in enumerate(self.segments):
-            g = ET.SubElement(root, "Geometry", type="BSpline", id=str(k))
-            kv = ET.SubElement(ET.SubElement(g, "Basis", type="BSplineBasis"), "KnotVector", degree=str(s.degree))
+            g = ET.SubElement(root, "Geometry", type="Nurbs" if s.rational else "BSpline", id=str(k))
+            basis = ET.SubElement(g, "Basis", type="NurbsBasis" if s.rational else "BSplineBasis")
+            inner = ET.SubElement(basis, "Basis", type="BSplineBasis") if s.rational else basis
+            kv = ET.SubElement(inner, "KnotVector", degree=str(s.degree))
             kv.text = " ".join(repr(float(x)) for x in s.knots)
+            if s.rational:
+                ET.SubElement(basis, "weights").text = " ".join(repr(float(x)) for x in s.weights)
             ET.SubElement(g, "coefs", geoDim="2").text = "\n" + "\n".join(
                 f"{x!r} {y!r}" for x, y in s.ctrl.tolist()) + "\n"
         with atomic_output(path, "wb") as fh:
@@ -239,13 +249,28 @@ class Boundary:
         lo, hi = self.bbox
         return float(np.hypot(*(hi - lo)))  # no underflow for tiny domains
 
+    rational = property(lambda self: any(s.rational for s in self.segments))
+    """Is some segment a NURBS curve (the patches are then NURBS with fixed weights)?"""
+
+    @property
+    def weights(self):
+        """The b segments' weights in the common space (ones for a B-spline
+        segment), or None if no segment is rational."""
+        if not self.rational:
+            return None
+        self.space
+        return [np.ones(len(s.ctrl)) if s.weights is None else s.weights.copy() for s in self.segments]
+
     @property
     def area(self):
-        """Signed enclosed area (> 0 counter-clockwise), exact: Green's
-        theorem with Gauss quadrature per knot span."""
+        """Signed enclosed area (> 0 counter-clockwise): Green's theorem with
+        Gauss quadrature per knot span, exact for B-spline segments; a NURBS
+        segment's integrand is rational, integrated with
+        :data:`RATIONAL_AREA_POINTS` points per span (error below 1e-15
+        relative for a circle)."""
         total = 0.0
         for s in self.segments:
-            xg, wg = np.polynomial.legendre.leggauss(s.degree + 1)
+            xg, wg = np.polynomial.legendre.leggauss(s.degree + 1 if not s.rational else RATIONAL_AREA_POINTS)
             for a, b in zip(s.breaks[:-1], s.breaks[1:]):
                 x = (a + b) / 2 + (b - a) / 2 * xg
                 c, dc = s(x), s(x, 1)
@@ -335,9 +360,10 @@ class Boundary:
         space = space or self.default_space()
         report, out = SpaceReport(space), []
         for k, s in enumerate(self.segments):
+            w = None if s.weights is None else s.weights.copy()
             if s.degree == space.degree and len(s.knots) == len(space.t) and \
                     np.allclose(s.knots, space.t, rtol=0, atol=KNOT_TOL):
-                new, method = Segment(s.degree, space.t.copy(), s.ctrl.copy()), "unchanged"
+                new, method = Segment(s.degree, space.t.copy(), s.ctrl.copy(), w), "unchanged"
             elif s.lies_in(space) and s.degree == space.degree:
                 new, have = s, knot_multiplicities(s.knots, s.degree)
                 for x in space.t[space.degree + 1:-space.degree - 1]:
@@ -346,7 +372,7 @@ class Boundary:
                         have[y] -= 1
                     else:
                         new = new.insert_knot(x)
-                new, method = Segment(new.degree, space.t.copy(), new.ctrl), "knot insertion"
+                new, method = Segment(new.degree, space.t.copy(), new.ctrl, new.weights), "knot insertion"
             else:
                 new = s.projected(space)
                 method = "degree elevation" if s.lies_in(space) else "least squares"

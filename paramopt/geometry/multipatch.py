@@ -1,4 +1,4 @@
-"""A multi-patch B-spline parameterization that answers its own queries (§2.1, §3.1).
+"""A multi-patch B-spline (or NURBS) parameterization that answers its own queries (§2.1, §3.1).
 
 :class:`MultiPatch` holds the control nets of the patches in one spline space
 (both directions), the interfaces and the boundary sides; it evaluates the
@@ -11,7 +11,8 @@ Patch ``j`` is PAG vertex ``b+1+j``; its net is ``nets[j][i, k, xy]``, ``i``
 along ``u``.  Interfaces are ``(patch_a, side_a, patch_b, side_b, same)``
 with sides S, E, N, W = 0..3 and ``same`` True where the two sides' own
 parameters run the same way; boundary sides ``(patch, side, k)`` for segment
-``k = 0..b-1``.
+``k = 0..b-1``.  ``weights`` ``(p, n+1, n+1)``: NURBS patches with these
+fixed weights (a rational boundary, issue 17), None for B-spline patches.
 """
 from __future__ import annotations
 
@@ -20,17 +21,22 @@ from dataclasses import dataclass
 import numpy as np
 
 from .jacobian import JacobianSamples, sample_jacobian
+from .rational import patch_derivative
 from .spline import SplineSpace
 
 
 @dataclass
 class MultiPatch:
-    """Control nets of ``p`` patches in ``space``, with their interfaces and boundary sides."""
+    """Control nets of ``p`` patches in ``space``, with their interfaces and boundary sides
+    (and their weights, for NURBS patches)."""
 
     space: SplineSpace
     nets: np.ndarray
     interfaces: list
     boundary_sides: list
+    weights: np.ndarray | None = None
+
+    rational = property(lambda self: self.weights is not None)
 
     @property
     def n_patches(self) -> int:
@@ -39,6 +45,8 @@ class MultiPatch:
     def evaluate(self, j, u, v, du=0, dv=0):
         """``g_j`` (or ``∂^{du+dv} g_j / ∂u^du ∂v^dv``) on the grid ``u x v``:
         an array ``(len(u), len(v), 2)``."""
+        if self.weights is not None:
+            return patch_derivative(self.space, self.nets[j], self.weights[j], u, v, du, dv)
         return self.space.evaluate_patch(self.nets[j], u, v, du, dv)
 
     def sample(self, samples: int = 21, knots: bool = False) -> JacobianSamples:
@@ -47,10 +55,10 @@ class MultiPatch:
         t = np.linspace(0.0, 1.0, int(samples))
         if knots:
             t = np.union1d(t, self.space.breaks)
-        return sample_jacobian(self.space, self.nets, t)
+        return sample_jacobian(self.space, self.nets, t, weights=self.weights)
 
     def certify(self, **options):
         """The regularity certificate (:func:`paramopt.regularity.certify`)."""
         from ..regularity import certify
 
-        return certify(self.nets, self.space, **options)
+        return certify(self.nets, self.space, weights=self.weights, **options)

@@ -175,13 +175,15 @@ def _spline_parts(g, where):
     return kv, weights
 
 
-def read_gismo_curves(path, rel_tol=1e-4):
+def read_gismo_curves(path, rel_tol=None):
     """``(segments, notes, approximations)`` of a G+Smo XML file of ``BSpline`` and ``Nurbs``
-    curves (:class:`Segment`), a NURBS curve approximated by a B-spline within
-    ``rel_tol`` times the diagonal of the control points' bounding box
-    (:func:`~paramopt.geometry.fitting.rational_to_bspline`; ``notes`` say
-    how closely; ``approximations`` per NURBS curve ``{"segment", "what",
-    "control_points", "max_error"}``)."""
+    curves (:class:`Segment`).  A NURBS curve is kept exactly (a rational
+    segment in standard form, end weights 1; ``notes`` say where the end weights
+    were brought to 1); with ``rel_tol`` a number it is approximated by a
+    B-spline instead, within ``rel_tol`` times the diagonal of the control
+    points' bounding box (:func:`~paramopt.geometry.fitting.rational_to_bspline`;
+    ``approximations`` per NURBS curve ``{"segment", "what", "control_points",
+    "max_error"}``)."""
     from .fitting import rational_to_bspline
 
     root = parse_xml(path, BoundaryError)
@@ -209,11 +211,16 @@ def read_gismo_curves(path, rel_tol=1e-4):
             raise BoundaryError(f"{where}: <KnotVector degree=...> has {len(degree)} digits; no degree is that large")
         raw.append((where, int(degree), kv.text.split(), vals.reshape(-1, 2), weights))
     allp = np.vstack([r[3] for r in raw])
-    tol = rel_tol * float(np.linalg.norm(np.ptp(allp, axis=0)))
+    tol = None if rel_tol is None else rel_tol * float(np.linalg.norm(np.ptp(allp, axis=0)))
     segs, notes, approx = [], [], []
     for k, (where, d, knots, P, w) in enumerate(raw):
         if w is None:
             segs.append(Segment.make(d, knots, P, where))
+            continue
+        if tol is None:
+            seg = Segment.make(d, knots, P, where, weights=w)
+            segs.append(seg)
+            notes.append(_nurbs_note(k, seg, w))
             continue
         seg, err = rational_to_bspline(d, [parse_knot(x) for x in knots], P, w, tol, where)
         segs.append(seg)
@@ -222,6 +229,17 @@ def read_gismo_curves(path, rel_tol=1e-4):
                      f"{len(seg.ctrl)} control points, max error {err:.3g}" if err > 0 else
                      f"segment {k + 1}: a NURBS curve with equal weights, read exactly as a B-spline")
     return segs, notes, approx
+
+
+def _nurbs_note(k, seg, w):
+    """The note on NURBS curve ``k`` (0-based) read exactly as ``seg`` from the weights ``w``."""
+    if not seg.rational:
+        return f"segment {k + 1}: a NURBS curve with equal weights, read exactly as a B-spline"
+    how = "" if (w[0], w[-1]) == (1.0, 1.0) else (
+        f"; end weights {w[0]:.6g}, {w[-1]:.6g} brought to 1 by scaling" + (
+            "" if w[0] == w[-1] else " and the reparameterisation u = s / (s + c (1 - s)) (the same curve)"))
+    return f"segment {k + 1}: a NURBS curve, kept exact (rational, degree {seg.degree}, {len(seg.ctrl)} " \
+           f"control points{how})"
 
 
 def read_csv_rows(path):

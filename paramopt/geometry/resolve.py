@@ -50,8 +50,8 @@ def load_boundary(spec, join_smooth=False) -> Boundary:
     names = example_names()
     if str(spec) in names:
         with resources.as_file(examples.path(str(spec))) as file:
-            boundary = Boundary.from_json(file)
-        boundary.meta["source"] = f"example {spec}"
+            boundary = READERS[file.suffix](file)
+        boundary.meta.update(examples.meta(str(spec)), source=f"example {spec}")
         return boundary
     shown = ", ".join(names) if len(", ".join(names)) <= 60 else ", ".join(names[:4]) + ", ..."
     raise BoundaryError(f"no geometry file {excerpt(str(spec), 60)}: give a file ({', '.join(READERS)}) or an "

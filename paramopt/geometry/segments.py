@@ -1,9 +1,13 @@
-"""One boundary segment, a B-spline curve, and bringing segments into one spline space (§3.1).
+"""One boundary segment, a B-spline or NURBS curve, and bringing segments into one spline space (§3.1).
 
-A :class:`Segment` is a clamped B-spline curve on [0, 1]; knot insertion
-(Boehm) and projection onto a larger space are exact where the target space
-contains the segment's space, else a least-squares fit with the end points
-kept (:class:`SpaceReport` records the method and the error per segment).
+A :class:`Segment` is a clamped B-spline curve on [0, 1], or a NURBS curve
+with fixed positive ``weights`` in standard form (end weights 1,
+:func:`~paramopt.geometry.rational.standard_form`); knot insertion (Boehm)
+and projection onto a larger space are exact where the target space contains
+the segment's space, else a least-squares fit with the end points kept
+(:class:`SpaceReport` records the method and the error per segment).  For a
+NURBS curve they act on its homogeneous form ``(w P, w)``
+(:mod:`paramopt.geometry.rational`), so they are exact on the same terms.
 Used by :class:`paramopt.geometry.boundary.Boundary`.
 """
 from __future__ import annotations
@@ -18,6 +22,7 @@ from pagenum.io.limits import MAX_INT_DIGITS, excerpt
 
 from ..errors import BoundaryError
 from .limits import COORDINATE_LIMIT, MAX_CONTROL_POINTS, coordinate_message, coordinate_problem
+from .rational import check_weights, curve_derivative, equal_weights, standard_form
 from .spline import SplineSpace
 
 SAMPLES_PER_SPAN = 32  # polyline points per knot span for the intersection test
@@ -66,15 +71,20 @@ def _knot(i, k, where):
 
 @dataclass(frozen=True, eq=False)
 class Segment:
-    """One B-spline curve: ``degree``, clamped ``knots`` on [0, 1], ``ctrl`` (m, 2)."""
+    """One B-spline curve: ``degree``, clamped ``knots`` on [0, 1], ``ctrl`` (m, 2);
+    a NURBS curve if ``weights`` (m,) is given (positive, end weights 1), else None."""
 
     degree: int
     knots: np.ndarray
     ctrl: np.ndarray
+    weights: np.ndarray | None = None
+
+    rational = property(lambda self: self.weights is not None)
 
     @classmethod
-    def make(cls, degree, knots, ctrl, where="segment"):
-        """Check and normalise the parameter domain to [0, 1]."""
+    def make(cls, degree, knots, ctrl, where="segment", weights=None):
+        """Check and normalise the parameter domain to [0, 1]; ``weights``: a
+        NURBS curve, brought to standard form (equal weights: a B-spline)."""
         try:
             P = np.asarray(ctrl, dtype=float)
         except (ValueError, TypeError, OverflowError):
@@ -103,10 +113,33 @@ class Segment:
                                 "(the curve would be discontinuous); split it into two segments")
         t = (t - t[0]) / (t[-1] - t[0])
         t[:d + 1], t[-d - 1:] = 0.0, 1.0
-        return cls(d, t, P)
+        if weights is None:
+            return cls(d, t, P)
+        w = check_weights(weights, len(P), where)
+        if equal_weights(w):
+            return cls(d, t, P)
+        t, w = standard_form(d, t, w)
+        return cls(d, t, P, w)
 
     def __call__(self, s, nu=0):
+        if self.weights is not None:
+            return curve_derivative(self.degree, self.knots, self.ctrl, self.weights, s, nu)
         return BSpline(self.knots, self.ctrl, self.degree)(np.asarray(s, dtype=float), nu)
+
+    def homogeneous(self):
+        """``(w P, w)`` as an array (m, 3) (a B-spline: weights 1)."""
+        w = np.ones(len(self.ctrl)) if self.weights is None else self.weights
+        return np.column_stack([self.ctrl * w[:, None], w])
+
+    @classmethod
+    def from_homogeneous(cls, degree, knots, H, where="segment"):
+        """The segment of the homogeneous control points ``H`` (m, 3); a
+        :class:`BoundaryError` where a weight is not positive."""
+        w = H[:, 2]
+        if not np.all(w > 0):
+            raise BoundaryError(f"{where}: a weight of the fitted NURBS curve is not positive ({float(w.min()):.3g}); "
+                                "choose a spline space that contains the curve (more knots, or its own degree)")
+        return cls(degree, knots, H[:, :2] / w[:, None], w.copy())
 
     breaks = property(lambda self: np.unique(self.knots))
 
@@ -116,19 +149,24 @@ class Segment:
         return self(x)
 
     def reversed(self):
-        return Segment(self.degree, (1.0 - self.knots)[::-1].copy(), self.ctrl[::-1].copy())
+        w = None if self.weights is None else self.weights[::-1].copy()
+        return Segment(self.degree, (1.0 - self.knots)[::-1].copy(), self.ctrl[::-1].copy(), w)
 
     def insert_knot(self, x):
-        """Boehm's algorithm: the same curve with the knot ``x`` inserted once."""
-        t, P, d = self.knots, self.ctrl, self.degree
+        """Boehm's algorithm: the same curve with the knot ``x`` inserted once
+        (a NURBS curve: on its homogeneous form, exact)."""
+        t, d = self.knots, self.degree
+        P = self.ctrl if self.weights is None else self.homogeneous()
         k = int(np.searchsorted(t, x, side="right")) - 1  # t[k] <= x < t[k+1]
-        Q = np.empty((len(P) + 1, 2))
+        Q = np.empty((len(P) + 1, P.shape[1]))
         Q[:k - d + 1] = P[:k - d + 1]
         for i in range(k - d + 1, k + 1):
             a = (x - t[i]) / (t[i + d] - t[i])
             Q[i] = (1 - a) * P[i - 1] + a * P[i]
         Q[k + 1:] = P[k:]
-        return Segment(d, np.insert(t, k + 1, x), Q)
+        if self.weights is None:
+            return Segment(d, np.insert(t, k + 1, x), Q)
+        return Segment(d, np.insert(t, k + 1, x), Q[:, :2] / Q[:, 2:], Q[:, 2].copy())
 
     def space(self):
         return SplineSpace(self.degree, tuple(self.knots.tolist()))
@@ -143,16 +181,22 @@ class Segment:
 
     def projected(self, space) -> "Segment":
         """Least-squares fit of this segment in ``space`` with both end points
-        kept (exact up to rounding when ``space`` contains the segment's space)."""
+        kept (exact up to rounding when ``space`` contains the segment's space);
+        a NURBS curve is fitted in homogeneous coordinates (the weights too)."""
         br = np.union1d(self.breaks, space.breaks)
         xg, _ = np.polynomial.legendre.leggauss(2 * space.degree + 2)
         x = np.concatenate([(a + b) / 2 + (b - a) / 2 * xg for a, b in zip(br[:-1], br[1:])])
-        B, Y = space.basis(x), self(x)
-        C = np.empty((space.n + 1, 2))
-        C[0], C[-1] = self.ctrl[0], self.ctrl[-1]
+        if self.weights is None:
+            B, Y, ends = space.basis(x), self(x), self.ctrl
+        else:
+            B, Y, ends = space.basis(x), BSpline(self.knots, self.homogeneous(), self.degree)(x), self.homogeneous()
+        C = np.empty((space.n + 1, Y.shape[1]))
+        C[0], C[-1] = ends[0], ends[-1]
         rhs = Y - np.outer(B[:, 0], C[0]) - np.outer(B[:, -1], C[-1])
         C[1:-1] = np.linalg.lstsq(B[:, 1:-1], rhs, rcond=None)[0]
-        return Segment(space.degree, space.t.copy(), C)
+        if self.weights is None:
+            return Segment(space.degree, space.t.copy(), C)
+        return Segment.from_homogeneous(space.degree, space.t.copy(), C)
 
     def max_deviation(self, other, per_span=64) -> float:
         """Largest distance between this curve and ``other`` at equal parameters (sampled)."""

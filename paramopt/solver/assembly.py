@@ -12,6 +12,9 @@ any group (alone, with others, in any order): every batched product and
 factorisation works patch by patch (:func:`eliminated`,
 :meth:`~paramopt.solver.kernel.PatchKernel.system`), so the exact pruning of
 the search may solve the PAGs in other groups than the exhaustive search.
+For a rational boundary the kernel is a
+:class:`~paramopt.solver.rational_kernel.MixedKernel` and every patch has its
+own (by its weights); a B-spline boundary runs the one shared kernel as before.
 """
 from __future__ import annotations
 
@@ -109,17 +112,34 @@ class Group:
         self.I = np.array(ij + [kernel.N2 + k for k in ij], dtype=int)   # interior, (xy, i, j)
         self.B = np.setdiff1d(np.arange(2 * kernel.N2), self.I)
         self.kernel, self.asms = kernel, [Assembly(S, self.I) for S in structures]
+        self.patch_kernels = None if not hasattr(kernel, "of") else [kernel.of(S.patch_weights) for S in structures]
 
     def start(self, j):
         """Linear start (5): ``(A^T H A) x = -A^T H c`` from the patch blocks."""
-        a, Hs = self.asms[j], self.kernel.H_start
-        K, Hc = a.matrix(np.broadcast_to(Hs, (a.p,) + Hs.shape)), a.vector(coordinate_major(a.c.reshape(a.p, -1)) @ Hs)
+        a = self.asms[j]
+        loc = coordinate_major(a.c.reshape(a.p, -1))
+        if self.patch_kernels is None:
+            Hs = self.kernel.H_start
+            K, Hc = a.matrix(np.broadcast_to(Hs, (a.p,) + Hs.shape)), a.vector(loc @ Hs)
+        else:
+            Hs = self.kernel.start_blocks(self.patch_kernels[j])
+            K, Hc = a.matrix(Hs), a.vector(np.matmul(loc[:, None, :], Hs)[:, 0])
         return linsolve(K, -Hc) if a.nv else np.zeros(0)
+
+    def terms(self, j, nets):
+        """The five unweighted functionals of candidate ``j`` with the control nets ``nets``."""
+        if self.patch_kernels is None:
+            return self.kernel.terms(nets)
+        return self.kernel.terms(nets, self.patch_kernels[j])
 
     def evaluate(self, idx, xs, jac=True):
         """(6) of candidates ``idx`` at ``xs`` and, if ``jac``, their (patch blocks H, assembled g)."""
         asms = [self.asms[j] for j in idx]
-        out = self.kernel.system(np.concatenate([a.nets(x) for a, x in zip(asms, xs)]), jac)
+        nets = np.concatenate([a.nets(x) for a, x in zip(asms, xs)])
+        if self.patch_kernels is None:
+            out = self.kernel.system(nets, jac)
+        else:
+            out = self.kernel.system(nets, [k for j in idx for k in self.patch_kernels[j]], jac)
         Fp = out[0] if jac else out
         cut = np.cumsum([0] + [a.p for a in asms])
         F = np.add.reduceat(Fp, cut[:-1]).tolist()

@@ -29,6 +29,8 @@ from functools import lru_cache
 import numpy as np
 
 NONLINEAR = ("orthogonality", "skewness", "area")
+DERIVATIVES = ((1, 0), (0, 1), (2, 0), (1, 1), (0, 2))
+"""The partial derivatives (order in u, order in v) of the rows of ``PatchKernel.K``."""
 
 
 def coordinate_major(a):
@@ -44,8 +46,18 @@ class PatchKernel:
     def __init__(self, space, weights, start_weights):
         x, w = space.gauss_points()
         B = [space.basis(x, nu) for nu in range(3)]
+        self.setup(space, x, w, np.vstack([np.kron(B[du], B[dv]) for du, dv in DERIVATIVES]), weights, start_weights)
+        # sum factorization of J^T J: d g_s / dC[ij] at (a1, a2) is U_s[a1, i] V_s[a2, j]
+        UV = {0: (B[1], B[0]), 1: (B[0], B[1])}                               # s = u, v
+        pair = lambda X, Y: (X[:, :, None] * Y[:, None, :]).reshape(len(X), -1)  # noqa: E731
+        self.CV = np.stack([pair(UV[s][1], UV[t][1]) for s in (0, 1) for t in (0, 1)])         # (st, a2, jl)
+        self.CU = np.concatenate([pair(UV[s][0], UV[t][0]) for s in (0, 1) for t in (0, 1)]).T  # (ik, st a1)
+
+    def setup(self, space, x, w, K, weights, start_weights):
+        """Everything that follows from the tensor rule ``x``, ``w`` (per direction) and the
+        basis derivatives ``K`` ((1, 0), (0, 1), (2, 0), (1, 1), (0, 2) stacked, ``(5 m², N²)``)."""
         self.N2, self.m2 = (space.n + 1) ** 2, x.size ** 2
-        self.K = np.vstack([np.kron(B[du], B[dv]) for du, dv in ((1, 0), (0, 1), (2, 0), (1, 1), (0, 2))])
+        self.K = K
         self.sw = np.sqrt(np.outer(w, w)).ravel()
         self.W = W = self.sw ** 2
         Ku, Kv, Kuu, Kuv, Kvv = np.split(self.K, 5)
@@ -55,11 +67,6 @@ class PatchKernel:
         self.weights, self.H_lin, self.H_start = weights, blk(weights), blk(start_weights)
         self.lam = {n: math.sqrt(w) * self.sw for n, w in weights.items() if n in NONLINEAR}
         self.Phi = np.stack([Ku, Kv], axis=1).reshape(-1, self.N2)          # (m^2 s, N^2)
-        # sum factorization of J^T J: d g_s / dC[ij] at (a1, a2) is U_s[a1, i] V_s[a2, j]
-        UV = {0: (B[1], B[0]), 1: (B[0], B[1])}                               # s = u, v
-        pair = lambda X, Y: (X[:, :, None] * Y[:, None, :]).reshape(len(X), -1)  # noqa: E731
-        self.CV = np.stack([pair(UV[s][1], UV[t][1]) for s in (0, 1) for t in (0, 1)])         # (st, a2, jl)
-        self.CU = np.concatenate([pair(UV[s][0], UV[t][0]) for s in (0, 1) for t in (0, 1)]).T  # (ik, st a1)
         self.N, self.m = space.n + 1, x.size
 
     def derivatives(self, nets):

@@ -67,5 +67,10 @@ class Problem:
         return self.boundary.control_points
 
     @property
+    def weights(self):
+        """The b segments' weights in the common space, or None for a B-spline boundary."""
+        return self.boundary.weights
+
+    @property
     def b(self) -> int:
         return self.boundary.b

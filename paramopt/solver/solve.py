@@ -18,6 +18,7 @@ from .assembly import Group
 from .blas import single_threaded
 from .kernel import patch_kernel
 from .problem import Problem
+from .rational_kernel import MixedKernel
 from .schemes import damped, undamped
 from .settings import Status
 from .solution import Solution
@@ -32,16 +33,19 @@ def solve_group(problem: Problem, pags, screen_only: bool = False):
     t0 = time.perf_counter()
     s, space, segments = problem.settings, problem.space, problem.segments
     kernel = patch_kernel(space, s.weights, s.start_weights)
-    structures = [ControlStructure(pag, segments, space) for pag in pags]
+    weights = problem.weights  # None, or a rational boundary: NURBS patches with fixed weights (issue 17)
+    if weights is not None:
+        kernel = MixedKernel(kernel, space, s.weights, s.start_weights)
+    structures = [ControlStructure(pag, segments, space, weights=weights) for pag in pags]
     group = Group(kernel, structures)
     xs = [group.start(j) for j in range(len(pags))]
 
     def result(j, x, start_objective, status, iterations, history, seconds, certified=True):
         S, a = structures[j], group.asms[j]
         nets = a.nets(x)
-        terms = kernel.terms(nets)
-        cert = certify(nets, space, max_depth=s.max_depth) if certified else None
-        mp = MultiPatch(space, nets, list(S.interfaces), list(S.boundary_sides))
+        terms = group.terms(j, nets)
+        cert = certify(nets, space, max_depth=s.max_depth, weights=S.patch_weights) if certified else None
+        mp = MultiPatch(space, nets, list(S.interfaces), list(S.boundary_sides), S.patch_weights)
         objective = s.weights.combine(terms)
         return Solution(pags[j], mp, terms, objective, objective if start_objective is None else start_objective,
                         s, cert, status, iterations, history, seconds)
@@ -49,7 +53,7 @@ def solve_group(problem: Problem, pags, screen_only: bool = False):
     if screen_only:
         dt = (time.perf_counter() - t0) / max(1, len(pags))
         return [result(j, x, None, Status.SCREENED_OUT, 0, [], dt, certified=False) for j, x in enumerate(xs)]
-    starts = [s.weights.combine(kernel.terms(a.nets(x))) for x, a in zip(xs, group.asms)]
+    starts = [s.weights.combine(group.terms(j, a.nets(x))) for j, (x, a) in enumerate(zip(xs, group.asms))]
     runs = undamped(group, xs, s) if s.steps is not None else damped(group, xs, s)
     share = (time.perf_counter() - t0) / max(1, len(pags))
     out = []

@@ -19,6 +19,13 @@ at the same layout vertex) and multi-edges (two patches sharing two sides)
 need no special case.  A component holding fixed points with different
 positions (e.g. segments that do not meet at a domain corner) is an error.
 
+Rational boundaries (issue 17): with ``weights`` (one array per segment) the
+patches are NURBS with fixed weights, one weight per global point: a fixed
+point carries its segment's weight, every other point weight 1 (the identity
+(4) then glues the homogeneous control points, so the patches still meet
+exactly).  A point shared by two segments (a domain corner) has weight 1 on
+both, since the segments are in standard form; this is checked.
+
 The reversal ``side_s[i] = side_m[n-i]`` is a geometric match only if the
 knot vector is symmetric (``t = 1 - reversed(t)``); this is checked.  Any
 knot vectors of the segments (non-symmetric, non-uniform, different per
@@ -60,6 +67,8 @@ class ControlStructure:
     tol : float
         Relative tolerance (times the boundary's bounding box size) for
         fixed points that are identified with each other.
+    weights : None or sequence of b arrays ``(n+1,)``
+        The segments' weights (rational boundary), None for B-splines.
 
     Attributes (patches ``j = 0..p-1`` are PAG vertices ``b+1+j``)
     ----------
@@ -78,9 +87,11 @@ class ControlStructure:
         True where the two sides' own parameters (u or v increasing) run the
         same way along the interface (G+Smo's orientation flag).
     boundary_sides : list of ``(patch, side, k)`` for segments ``k = 0..b-1``.
+    point_weights, patch_weights : ``(n_points,)`` and ``(p, n+1, n+1)``
+        weights of the global points and of the patch nets (None without ``weights``).
     """
 
-    def __init__(self, pag, segments, space, tol=1e-9):
+    def __init__(self, pag, segments, space, tol=1e-9, weights=None):
         self.pag, self.space = pag, space
         n = self.n = space.n
         b, p = pag.b, pag.p
@@ -110,6 +121,23 @@ class ControlStructure:
         self._build_topology()
         self._number(tol)
         self._build_linear_map()
+        self.point_weights = self.patch_weights = None
+        if weights is not None:
+            self._weigh(weights)
+
+    def _weigh(self, weights):
+        """The weights of the global points from the segments' (see the module docstring)."""
+        n = self.n
+        ws = [np.asarray(w, dtype=float) for w in weights]
+        if len(ws) != self.b or any(w.shape != (n + 1,) for w in ws):
+            raise StructureError(f"give {self.b} weight arrays of {n + 1} weights, one per segment")
+        if any(w[0] != 1 or w[-1] != 1 or not np.all(w > 0) for w in ws):
+            raise StructureError("the segments' weights must be positive with end weights 1 (standard form, "
+                                 "paramopt.geometry.rational.standard_form)")
+        pw = np.ones(self.n_points)
+        for j, s, k in self.boundary_sides:
+            pw[self.side_ids(j, s)] = ws[k]
+        self.point_weights, self.patch_weights = pw, pw[self.index]
 
     # ------------------------------------------------------------ topology
     def _build_topology(self):
