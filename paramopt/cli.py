@@ -80,6 +80,10 @@ def describe_space(problem, given=None):
         lines.append(f"  segments brought into it by {', '.join(methods)}; largest error {worst['max_error']:.3g} "
                      f"(segment {worst['segment']})")
     lines += [f"  {note}" for note in problem.boundary.meta.get("notes", [])]
+    if problem.boundary.rational:
+        from .solver.rational_kernel import describe_rational
+
+        lines.append(f"  {describe_rational(problem)}")
     if problem.boundary.meta.get("orientation"):
         lines.append(f"  orientation: {problem.boundary.meta['orientation']}")
     return lines
@@ -171,8 +175,9 @@ def cmd_examples(args):
 
     rows = []
     for name in examples.names():  # the shipped files are checked by the tests; read only what is listed
-        data = loads(examples.path(name).read_text(encoding="utf-8"), name, ParamoptError)
-        rows.append({"name": name, "b": len(data["segments"]), "p_max": data.get("p_max"),
+        data = examples.DESCRIPTIONS.get(name) or loads(examples.path(name).read_text(encoding="utf-8"), name,
+                                                        ParamoptError)
+        rows.append({"name": name, "b": data.get("b") or len(data["segments"]), "p_max": data.get("p_max"),
                      "description": data.get("paper_name") or data.get("description") or ""})
     if args.json:
         print(json.dumps(rows, indent=1))

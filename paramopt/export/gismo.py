@@ -11,6 +11,13 @@ Layout of the file (the one G+Smo's own ``gsFileData.save`` writes for a
 * ``<MultiPatch parDim="2" id="p">`` with ``<patches type="id_range">0
   p-1</patches>``, ``<interfaces>`` and the boundary.
 
+NURBS patches (a rational boundary, issue 17) are ``<Geometry
+type="TensorNurbs2">`` with a ``<Basis type="TensorNurbsBasis2">`` holding the
+``TensorBSplineBasis2`` above and ``<weights>`` (one per control point, in the
+order of ``<coefs>``, which hold the Cartesian control points), as G+Smo's
+``gsFileData`` writes a ``gsTensorNurbs<2>``; pygismo and splinepy read them
+back (``tests/paramopt/export/test_interop.py``).
+
 Sides are G+Smo ``boxSide`` numbers: 1 west (u = 0), 2 east (u = 1), 3 south
 (v = 0), 4 north (v = 1); ``direction`` is the fixed parameter (0 for
 west/east, 1 for south/north), ``parameter`` its value (0 or 1).
@@ -96,9 +103,13 @@ def _numbers(values):
     return " ".join(repr(float(x)) for x in values)
 
 
-def _geometry(parent, gid, space, C):
-    g = ET.SubElement(parent, "Geometry", type="TensorBSpline2", id=str(gid))
-    basis = ET.SubElement(g, "Basis", type="TensorBSplineBasis2")
+def _geometry(parent, gid, space, C, w=None):
+    g = ET.SubElement(parent, "Geometry", type="TensorBSpline2" if w is None else "TensorNurbs2", id=str(gid))
+    outer = g if w is None else ET.SubElement(g, "Basis", type="TensorNurbsBasis2")
+    basis = ET.SubElement(outer, "Basis", type="TensorBSplineBasis2")
+    if w is not None:
+        ET.SubElement(outer, "weights").text = "\n" + "\n".join(
+            repr(x) for x in net_to_coefs(np.asarray(w, dtype=float)[..., None])[:, 0].tolist()) + "\n"
     for index in (0, 1):
         b = ET.SubElement(basis, "Basis", type="BSplineBasis", index=str(index))
         ET.SubElement(b, "KnotVector", degree=str(space.degree)).text = _numbers(space.knots)
@@ -114,11 +125,12 @@ def multipatch_element(multipatch, mp_id=None):
         raise ValueError(f"nets have shape {nets.shape}; the space needs ({p}, {n1}, {n1}, 2)")
     if not np.all(np.isfinite(nets)):
         raise ValueError("the control nets have non-finite entries")
+    weights = getattr(multipatch, "weights", None)
     root = ET.Element("xml")
-    root.append(ET.Comment(f" paramopt multipatch: {p} patches (PAG vertices b+1..b+p), "
-                           f"degree {multipatch.space.degree}, {n1}x{n1} control points each "))
+    root.append(ET.Comment(f" paramopt multipatch: {p} {'NURBS ' if weights is not None else ''}patches (PAG "
+                           f"vertices b+1..b+p), degree {multipatch.space.degree}, {n1}x{n1} control points each "))
     for j in range(p):
-        _geometry(root, j, multipatch.space, nets[j])
+        _geometry(root, j, multipatch.space, nets[j], None if weights is None else weights[j])
     mp = ET.SubElement(root, "MultiPatch", parDim="2", id=str(p if mp_id is None else mp_id))
     ET.SubElement(mp, "patches", type="id_range").text = f"0 {p - 1}"
     if multipatch.interfaces:
@@ -152,11 +164,22 @@ def _ints(text, where, path):
 
 
 def _read_geometry(g, path):
+    """``(space, net, weights or None)`` of one ``<Geometry>`` patch."""
     gid = g.get("id")
     where = f"{path}: {g.where()} id={gid}"
-    if g.get("type") != "TensorBSpline2":
-        raise GismoXMLError(f"{where}: type {g.get('type')!r}; only 'TensorBSpline2' patches are supported")
-    outer = g.find("Basis")
+    if g.get("type") not in ("TensorBSpline2", "TensorNurbs2"):
+        raise GismoXMLError(f"{where}: type {g.get('type')!r}; only 'TensorBSpline2' and 'TensorNurbs2' patches are "
+                            "supported")
+    outer, wnode = g.find("Basis"), None
+    if g.get("type") == "TensorNurbs2":
+        wnode = None if outer is None else outer.find("weights")
+        if outer is None or outer.get("type") != "TensorNurbsBasis2" or wnode is None:
+            raise GismoXMLError(f"{where}: a TensorNurbs2 needs <Basis type=\"TensorNurbsBasis2\"> holding a "
+                                "TensorBSplineBasis2 and <weights>")
+        outer = outer.find("Basis")
+        if outer is None or outer.get("type") != "TensorBSplineBasis2":
+            raise GismoXMLError(f"{where}: <Basis type=\"TensorNurbsBasis2\"> needs a <Basis "
+                                "type=\"TensorBSplineBasis2\">")
     bases = {b.get("index"): b for b in (outer.findall("Basis") if outer is not None else [])}
     kvs = []
     for index in ("0", "1"):
@@ -186,7 +209,15 @@ def _read_geometry(g, path):
     n1 = space.n + 1
     if vals.size != 2 * n1 * n1:
         raise GismoXMLError(f"{where}: {vals.size // 2} control points, the basis has {n1 * n1}")
-    return space, coefs_to_net(vals.reshape(-1, 2), n1)
+    if wnode is None:
+        return space, coefs_to_net(vals.reshape(-1, 2), n1), None
+    try:
+        w = np.array((wnode.text or "").split(), dtype=float)
+    except ValueError:
+        raise GismoXMLError(f"{where}, {wnode.where()}: expected numbers") from None
+    if w.size != n1 * n1 or not np.all(np.isfinite(w)) or not np.all(w > 0):
+        raise GismoXMLError(f"{where}, {wnode.where()}: need {n1 * n1} finite positive weights, got {w.size}")
+    return space, coefs_to_net(vals.reshape(-1, 2), n1), coefs_to_net(w[:, None], n1)[..., 0]
 
 
 def read_multipatch_xml(path):
@@ -196,7 +227,9 @@ def read_multipatch_xml(path):
     in u and v).  Interfaces come back as ``(patch_a, side_a, patch_b,
     side_b, same)`` with ``(patch_a, side_a) < (patch_b, side_b)``, ``same``
     from the orientation along the interface; boundary sides as ``(patch,
-    side, k)`` with ``k`` the row number over all ``<boundary>`` elements."""
+    side, k)`` with ``k`` the row number over all ``<boundary>`` elements.
+    ``TensorNurbs2`` patches give a rational MultiPatch (``weights``; a
+    ``TensorBSpline2`` beside them has weights 1)."""
     root = parse_xml(path, GismoXMLError)
     geoms = {g.get("id"): g for g in root.findall("Geometry")}
     mp = root.find("MultiPatch")
@@ -213,15 +246,17 @@ def read_multipatch_xml(path):
             raise GismoXMLError(f"{path}: <patches type=\"id_range\"> needs two ids, got {ids}")
         ids = list(range(ids[0], ids[1] + 1))
     index = {gid: j for j, gid in enumerate(ids)}
-    space, nets = None, []
+    space, nets, weights, rational = None, [], [], False
     for gid in ids:
         if str(gid) not in geoms:
             raise GismoXMLError(f"{path}: patch id {gid} has no <Geometry>")
-        s, C = _read_geometry(geoms[str(gid)], path)
+        s, C, w = _read_geometry(geoms[str(gid)], path)
         if space is not None and s != space:
             raise GismoXMLError(f"{path}: Geometry id={gid} has another spline space than the first patch")
         space = s
         nets.append(C)
+        weights.append(np.ones(C.shape[:2]) if w is None else w)
+        rational |= w is not None
     interfaces = []
     node = mp.find("interfaces")
     vals = _ints(node.text if node is not None else "", "interfaces", path)
@@ -250,4 +285,4 @@ def read_multipatch_xml(path):
                 raise GismoXMLError(f"{path}: boundary row {j} {s}: unknown patch or side")
             boundary.append((index[j], FROM_GISMO[s], k))
             k += 1
-    return MultiPatch(space, np.array(nets), sorted(interfaces), boundary)
+    return MultiPatch(space, np.array(nets), sorted(interfaces), boundary, np.array(weights) if rational else None)

@@ -209,7 +209,8 @@ def _frame(ax):
 
 def _title(mp, certificate, title):
     parts = [title] if title else []
-    parts.append(f"{mp.n_patches} patches, degree {mp.space.degree}, {mp.space.n + 1}^2 control points each")
+    parts.append(f"{mp.n_patches} {'NURBS ' if getattr(mp, 'rational', False) else ''}patches, degree "
+                 f"{mp.space.degree}, {mp.space.n + 1}^2 control points each")
     if certificate is not None:
         parts.append(f"{certificate.status}: det J >= {certificate.min_det_lower_bound:.4g}, "
                      f"min det J {certificate.min_det:.4g}, min scaled Jacobian "

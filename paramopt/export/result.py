@@ -12,7 +12,10 @@ every written file against it).  The file states
   in it, areas in its square), area, bounding box, non-convex corners,
   orientation and the notes of the reader (approximations);
 * ``spline_space``: degree, control points per side, knots, how the space was
-  chosen, and how each segment was brought into it (method, error);
+  chosen, and how each segment was brought into it (method, error); for a
+  boundary with NURBS segments also ``rational`` (which segments, the weights
+  of the patches, the quadrature, whether the boundary is exact; optional, so
+  the files of earlier versions are still version 3);
 * ``objective``: what (6) is, its weights, how its terms scale with the
   domain (Q_l, Q_u ~ length^2, Q_o, Q_a ~ length^4, Q_s scale-free) and the
   normalisation used for ``terms_normalised`` (the terms divided by
@@ -134,7 +137,21 @@ def _space_json(problem):
     rep = problem.space_report
     out["segments"] = [] if rep is None else [
         {"segment": e["segment"], "method": e["method"], "max_error": e["max_error"]} for e in rep.entries]
+    if problem.boundary.rational:
+        out["rational"] = rational_json(problem)
     return out
+
+
+def rational_json(problem) -> dict:
+    """``spline_space.rational`` of a boundary with NURBS segments (issue 17)."""
+    from ..solver.rational_kernel import rational_points
+
+    rep, space = problem.space_report, problem.space
+    return {"segments": [k + 1 for k, s in enumerate(problem.boundary.segments) if s.rational],
+            "weights": "fixed: a boundary side carries its segment's weights (standard form, end weights 1), every "
+                       "other control point weight 1",
+            "quadrature": {"nurbs_patches": rational_points(space), "bspline_patches": 2 * space.degree},
+            "exact": rep is None or rep.exact}
 
 
 def _pruning_json(result, times):

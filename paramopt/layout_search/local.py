@@ -67,8 +67,11 @@ def zero_bound(problem, p):
     return 0.0
 
 
-def default_bounds():
-    """``(layout_free_bound, lower_bound, source)`` of :mod:`paramopt.solver.bounds`, or the zero bound."""
+def default_bounds(problem=None):
+    """``(layout_free_bound, lower_bound, source)`` of :mod:`paramopt.solver.bounds`, or the zero bound
+    (also for a boundary with NURBS segments, for which those bounds are not proven)."""
+    if problem is not None and problem.boundary.rational:
+        return zero_bound, None, "zero ((6) >= 0; the proven bounds need B-spline patches, the boundary is NURBS)"
     try:
         from ..solver import bounds
     except ImportError:
@@ -198,7 +201,7 @@ def local_search(boundary, settings=None, *, p_max=None, corners="geometry", max
     p_min = fewest_patches(pattern.flags)[0]
     if p_min > p_max:
         raise no_valid_pag(b, p_max, pattern)
-    free, per_pag, source = default_bounds() if bound is None else (bound, pag_bound, "given")
+    free, per_pag, source = default_bounds(problem) if bound is None else (bound, pag_bound, "given")
     if pag_bound is not None:
         per_pag = pag_bound
     if order == "bound" and per_pag is None:

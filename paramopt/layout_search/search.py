@@ -36,6 +36,7 @@ from .candidates import (Candidate, attach_authors_ids, best_of, check_generate,
                          generated, no_valid_pag)
 from .dispatch import dispatch
 from .cluster import executor_for
+from ..solver.bounds import check_polynomial
 from .pruned import pruned_search
 
 
@@ -127,6 +128,8 @@ def search(boundary, settings=None, *, p_max=None, corners="geometry", catalog=N
         raise SearchError(f"screen = {screen!r}: the number of candidates kept is a whole number >= 1")
     if prune and screen is not None:
         raise SearchError("prune and screen exclude each other: pruning is exact, screening a heuristic")
+    if prune:
+        check_polynomial(problem)  # no proven bound for NURBS patches
     if catalog is None:
         check_generate(p_max)
     pattern = corner_pattern(B, corners)

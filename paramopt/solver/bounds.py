@@ -21,12 +21,19 @@ domain's area, Σ_patches ∫ det = A by Green), towards μ_q = D_q(x*),
 ν_q = P_q(x*) at the minimiser x*, keeping the best value found.
 
 :func:`layout_free_bound` is λ_a A²/p: every PAG with p patches is above it.
+
+Rational (NURBS) boundaries are refused (:func:`check_polynomial`): the
+identity Σ_q W_q D_q = A behind λ_a A²/p holds because the Gauss rule is exact
+for the polynomial det J; a NURBS patch's det J is rational, its quadrature
+(:mod:`paramopt.solver.rational_kernel`) is not exact, and no bound is proven
+for it here (``proofs/rational_certificate.md`` §4).
 """
 from __future__ import annotations
 
 import numpy as np
 from scipy.linalg import lapack
 
+from ..errors import SearchError
 from .assembly import Assembly
 from .kernel import coordinate_major, patch_kernel
 from .structure import ControlStructure
@@ -143,6 +150,7 @@ def dual_values(kernel, batch, lam_a, lam_o, mu, nu):
 def shor_bounds(problem, pags, iterations=ITERATIONS, above=None, A=None) -> np.ndarray:
     """The bound of the module docstring for PAGs of one p, after ``iterations`` ascent steps
     (a PAG stops early once its bound exceeds ``above``); NaN where no positive definite point was found."""
+    check_polynomial(problem)
     w = problem.settings.weights
     k = patch_kernel(problem.space, w, w)
     ij = [i * k.N + j for i in range(1, k.N - 1) for j in range(1, k.N - 1)]
@@ -174,6 +182,16 @@ def shor_bounds(problem, pags, iterations=ITERATIONS, above=None, A=None) -> np.
     return best
 
 
+def check_polynomial(problem):
+    """A :class:`~paramopt.errors.SearchError` for a boundary with NURBS segments (module docstring)."""
+    rational = [k + 1 for k, s in enumerate(problem.boundary.segments) if s.rational]
+    if rational:
+        raise SearchError(
+            f"--prune (proven lower bounds, proofs/lower_bounds.md) needs B-spline patches: segments "
+            f"{', '.join(map(str, rational))} are NURBS, whose patches' integrals of (6) are not exact under the "
+            "Gauss rule the bounds rest on; solve without --prune (every valid PAG, the same best layout)")
+
+
 def area(problem) -> float:
     """The domain's area A = Σ over the patches of ∫ det, for every map with the boundary (Green)."""
     return float(problem.boundary.area)
@@ -184,6 +202,7 @@ def lower_bounds(problem, pags, iterations=ITERATIONS, above=None) -> np.ndarray
     (module docstring), never below :func:`layout_free_bound`.  ``iterations``: ascent steps
     (0: q_min + λ_a A²/p, one solve); ``above``: a PAG stops ascending once its bound exceeds it
     (what the pruned search needs: it is then out)."""
+    check_polynomial(problem)
     pags = list(pags)
     w = problem.settings.weights
     A = area(problem)
@@ -208,5 +227,6 @@ def lower_bound(problem, pag) -> float:
 def layout_free_bound(problem, p, A=None) -> float:
     """λ_a A² / p (with the guard): below (6) of every parameterization with p patches (``A``: the
     area, if known)."""
+    check_polynomial(problem)
     A = area(problem) if A is None else A
     return problem.settings.weights.area * A ** 2 / p * (1 - GUARD)

@@ -131,3 +131,16 @@ class MixedKernel:
     def start_blocks(self, kernels):
         """The patch blocks ``(p, 2N², 2N²)`` of the linear start (5)."""
         return np.stack([k.H_start for k in kernels])
+
+
+def describe_rational(problem) -> str:
+    """One line on the NURBS patches of a rational problem: weights, quadrature, exactness, pruning."""
+    segs = [k + 1 for k, s in enumerate(problem.boundary.segments) if s.rational]
+    rep, space = problem.space_report, problem.space
+    lossy = [] if rep is None else [e for e in rep.entries if e["method"] == "least squares"]
+    exact = ("the boundary is exact in this space" if not lossy else
+             f"the boundary is NOT exact in this space: least squares on segment(s) "
+             f"{', '.join(str(e['segment']) for e in lossy)}, largest error {max(e['max_error'] for e in lossy):.3g}")
+    return (f"patches: NURBS with fixed weights (segment(s) {', '.join(map(str, segs))} rational: their weights on "
+            f"the boundary sides, 1 elsewhere); {exact}; {rational_points(space)} Gauss points per knot span on "
+            f"NURBS patches (not exact), {2 * space.degree} on B-spline patches (exact); no --prune")
