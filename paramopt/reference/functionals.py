@@ -21,6 +21,16 @@ Residuals are ordered ``(patch, a, b, component)`` (``a`` a u-point, ``b`` a
 v-point); Jacobians are sparse with columns in ``nets.ravel()`` order
 ``(patch, i, j, xy)``, so ``J @ A`` chains them to the free variables of a
 control structure ``nets.ravel() = A x + c``.
+
+NURBS patches (``weights`` ``(p, N, N)``, issue 17), independently of the
+solver's :mod:`paramopt.solver.rational_kernel`: the rational basis
+``R_ij = w_ij N_i N_j / W`` and its derivatives are written out by the quotient
+rule term by term (:meth:`Functionals._rational_local`: ``R_u = (w N_i' N_j -
+W_u R) / W``, ``R_uu = (w N_i'' N_j - 2 W_u R_u - W_uu R) / W``, ``R_uv = (w N_i'
+N_j' - W_u R_v - W_v R_u - W_uv R) / W``, ...) on the ``(d+1)^2`` basis
+functions that do not vanish at a point, per patch, and the derivatives of
+``g`` are sums over them.  No rule is exact then; give ``quad`` (the tests use
+the solver's).
 """
 from __future__ import annotations
 
@@ -48,9 +58,10 @@ class Objective(NamedTuple):
 
 class Functionals:
     """Residuals and Jacobians of Q_l, Q_u, Q_o, Q_s, Q_a for ``n_patches``
-    patches in ``space``; ``quad`` = Gauss points per knot span (default 2d)."""
+    patches in ``space``; ``quad`` = Gauss points per knot span (default 2d);
+    ``weights`` ``(n_patches, N, N)``: NURBS patches (module docstring)."""
 
-    def __init__(self, space, n_patches, quad=None):
+    def __init__(self, space, n_patches, quad=None, weights=None):
         self.space = space
         self.n_patches = p = int(n_patches)
         d, N = space.degree, space.n + 1
@@ -73,6 +84,24 @@ class Functionals:
         self._col = (((K * N + first[A_] + L1) * N + first[B_] + L2) * 2 + C)
         self._row_point = (K * m + A_) * m + B_
         self._patterns, self._linear_cache = {}, {}
+        self.rational = None if weights is None else self._rational_local(np.asarray(weights, dtype=float), loc)
+
+    def _rational_local(self, w, loc):
+        """``{(du, dv): R}``, ``R[k, a, b, l1, l2]`` the derivative of the rational basis function
+        ``(first[a] + l1, first[b] + l2)`` of patch ``k`` at the Gauss point ``(a, b)``."""
+        N0, N1, N2 = self.local
+        wl = w[:, loc[:, None, :, None], loc[None, :, None, :]]                       # (p, a, b, l1, l2)
+        t = lambda X, Y: X[:, None, :, None] * Y[None, :, None, :]                   # noqa: E731
+        W = {dd: (wl * t(X, Y)).sum(axis=(3, 4))[..., None, None]
+             for dd, (X, Y) in {(0, 0): (N0, N0), (1, 0): (N1, N0), (0, 1): (N0, N1), (2, 0): (N2, N0),
+                                (1, 1): (N1, N1), (0, 2): (N0, N2)}.items()}
+        R = wl * t(N0, N0) / W[0, 0]
+        Ru = (wl * t(N1, N0) - W[1, 0] * R) / W[0, 0]
+        Rv = (wl * t(N0, N1) - W[0, 1] * R) / W[0, 0]
+        Ruu = (wl * t(N2, N0) - 2 * W[1, 0] * Ru - W[2, 0] * R) / W[0, 0]
+        Ruv = (wl * t(N1, N1) - W[1, 0] * Rv - W[0, 1] * Ru - W[1, 1] * R) / W[0, 0]
+        Rvv = (wl * t(N0, N2) - 2 * W[0, 1] * Rv - W[0, 2] * R) / W[0, 0]
+        return {(0, 0): R, (1, 0): Ru, (0, 1): Rv, (2, 0): Ruu, (1, 1): Ruv, (0, 2): Rvv}
 
     # ---- evaluation -------------------------------------------------------
     def _nets(self, nets):
@@ -81,6 +110,12 @@ class Functionals:
 
     def derivative(self, nets, du, dv):
         """``∂^{du+dv} g / ∂u^du ∂v^dv`` at all Gauss points: (p, m, m, 2)."""
+        if self.rational is not None:
+            C = self._nets(nets)
+            d1, first = self.space.degree + 1, self.first
+            loc = first[:, None] + np.arange(d1)
+            Cl = C[:, loc[:, None, :, None], loc[None, :, None, :]]                   # (p, a, b, l1, l2, xy)
+            return np.einsum("kabxy,kabxyc->kabc", self.rational[du, dv], Cl, optimize=True)
         return np.einsum("ai,bj,kijc->kabc", self.B[du], self.B[dv], self._nets(nets), optimize=True)
 
     def _pattern(self, q):
@@ -149,6 +184,9 @@ class Functionals:
         q = r.shape[-1]
         data = 0.0
         for (du, dv), c in coef.items():
+            if self.rational is not None:
+                data = data + np.einsum("kabqc,kabxy->kabqxyc", c, self.rational[du, dv], optimize=True)
+                continue
             data = data + np.einsum("kabqc,ax,by->kabqxyc", c, self.local[du], self.local[dv], optimize=True)
         rows, cols = self._pattern(q)
         J = sp.csr_matrix((np.ravel(data), (rows, cols)), shape=(r.size, self.n_vars))

@@ -13,7 +13,9 @@ one-dimensional Gram matrices ``G^{ab}_{ik} = ∫_0^1 N_i^{(a)} N_k^{(b)}``:
 (first factor along ``u``/index ``i``).  With the control structure
 ``v = A x + c`` (conditions (3), (4) by identification of control points) the
 minimizer over the free coordinates ``x`` solves the symmetric positive
-definite system ``(A^T H A) x = -A^T H c``.
+definite system ``(A^T H A) x = -A^T H c``.  NURBS patches (``functionals``
+with weights): ``H = λ_l J_l^T J_l + λ_u J_u^T J_u`` from the linear residuals'
+Jacobians of :class:`~paramopt.reference.functionals.Functionals` instead.
 """
 from __future__ import annotations
 
@@ -52,18 +54,23 @@ def affine_map(structure):
     return sp.csr_matrix(structure.A), np.asarray(structure.c, dtype=float).ravel()
 
 
-def linear_start(space, structure, lam_l=1.0, lam_u=1.0, return_system=False):
+def linear_start(space, structure, lam_l=1.0, lam_u=1.0, return_system=False, functionals=None):
     """Free coordinates ``x`` minimizing eq. (5) subject to (3), (4).
 
     ``structure`` needs ``A`` and ``c`` only.  With ``return_system`` also
-    returns ``(K, rhs)`` of the normal equations ``K x = rhs``."""
+    returns ``(K, rhs)`` of the normal equations ``K x = rhs``; ``functionals``
+    (NURBS patches): the Gram matrix from their linear residuals (module docstring)."""
     if lam_l < 0 or lam_u < 0 or lam_l + lam_u == 0:
         raise SettingsError(f"need non-negative weights, not both zero (got {lam_l}, {lam_u})")
     A, c = affine_map(structure)
     block = 2 * (space.n + 1) ** 2
     if A.shape[0] % block:
         raise ValueError(f"A has {A.shape[0]} rows, not a multiple of {block} (2 (n+1)^2)")
-    H = gram_matrix(space, A.shape[0] // block, lam_l, lam_u)
+    if functionals is None:
+        H = gram_matrix(space, A.shape[0] // block, lam_l, lam_u)
+    else:
+        Jl, Ju = functionals.jacobian(None, "length"), functionals.jacobian(None, "uniformity")
+        H = (lam_l * (Jl.T @ Jl) + lam_u * (Ju.T @ Ju)).tocsr()
     HA = H @ A
     K = (A.T @ HA).tocsc()
     rhs = -(HA.T @ c)

@@ -15,10 +15,13 @@ shared B-spline kernel, so a B-spline problem computes exactly what it did.
 Quadrature.  The integrands are rational (``W`` in the denominator), so no
 Gauss rule is exact.  A rational patch uses :func:`rational_points` = ``2d +
 4`` Gauss–Legendre points per knot span and direction (the B-spline patches:
-``2d``, exact).  Measured on the quarter plate with a hole (the packaged
-``plate_with_hole``, ``bench/rational_quadrature.py``): the five terms of the
-solved best layout differ from a 20-point rule by at most 3e-13 relative
-(1e-7 with ``2d`` points, 5e-10 with ``2d + 2``).
+``2d``, exact for Q_l, Q_u, Q_o, Q_a).  Measured on the quarter plate with a
+hole (the packaged ``plate_with_hole``, its 20 certified-regular layouts with
+p <= 6, ``bench/rational_quadrature.py``): Q_l, Q_u, Q_o, Q_a differ from a
+24-point rule by at most 8e-14 relative (3e-5 with ``2d`` points, 2e-9 with
+``2d + 2``; 1e-15 with 5 control points per side), so the rule errs about as
+much as rounding; Q_s (not polynomial, exact on no patch) by 4e-5 on the best
+layout.
 
 :class:`MixedKernel` routes the patches of a rational problem to the shared
 kernel or to the rational kernel of their weights (one per weight pattern,
