@@ -201,11 +201,22 @@ def quarter_circle_xml(weights="1 0.7071067811865476 1", wrap=None, second_loop=
     return f'<?xml version="1.0"?>\n<xml>\n{body}\n</xml>\n'
 
 
-def test_gismo_nurbs_circle_approximated_within_the_reported_error(tmp_path):
+def test_gismo_nurbs_circle_kept_exact(tmp_path):
     path = tmp_path / "disk.xml"
     path.write_text(quarter_circle_xml())
     B = load_boundary(path)
-    assert B.b == 4 and len(B.meta["notes"]) == 4
+    assert B.b == 4 and B.rational and all("kept exact" in n for n in B.meta["notes"])
+    assert not B.meta["approximations"]
+    for seg in B.segments:
+        assert np.abs(np.linalg.norm(seg(np.linspace(0, 1, 500)), axis=1) - 1).max() <= 3e-16
+    assert B.area == pytest.approx(np.pi, rel=1e-15)
+
+
+def test_gismo_nurbs_circle_approximated_within_the_reported_error_on_request(tmp_path):
+    path = tmp_path / "disk.xml"
+    path.write_text(quarter_circle_xml())
+    B = Boundary.from_gismo_xml(path, rel_tol_nurbs=1e-4)
+    assert B.b == 4 and len(B.meta["notes"]) == 4 and not B.rational
     errs = [e["max_error"] for e in B.meta["approximations"]]
     for seg, err in zip(B.segments, errs):
         radial = np.abs(np.linalg.norm(seg(np.linspace(0, 1, 500)), axis=1) - 1).max()
