@@ -179,11 +179,16 @@ def _bounds(c, M, eta):
     return np.nextafter(c - r, -np.inf), np.nextafter(c + r, np.inf)
 
 
-def det_bernstein(C, space, exact=False, with_error=False):
+def det_bernstein(C, space, exact=False, with_error=False, weights=None):
     """Bernstein coefficients of det J of one patch, array ``(ne, ne, 2d, 2d)``
     indexed ``[e, f, K, L]`` (element ``e`` along u, ``f`` along v); Fractions if
-    ``exact``.  ``with_error`` also returns the rigorous error bound array."""
-    c, M, eta = _coefficients(np.asarray(C)[None], space, exact)
+    ``exact``.  ``with_error`` also returns the rigorous error bound array.
+    ``weights`` ``(n+1, n+1)``: a NURBS patch, the coefficients ``(ne, ne, 3d, 3d)``
+    of the numerator of det J (:mod:`paramopt.rational_certificate`)."""
+    if weights is None:
+        c, M, eta = _coefficients(np.asarray(C)[None], space, exact)
+    else:
+        c, M, eta = numerator_coefficients(np.asarray(C)[None], np.asarray(weights)[None], _extraction(space), exact)
     if not with_error:
         return c[0]
     err = np.zeros(c.shape[1:]) if M is None else (eta * (1 + 8 * U)) * M[0] + ABS
