@@ -212,3 +212,26 @@ def test_errors_leave_no_partial_files(synthetic, tmp_path, monkeypatch):
     with pytest.raises(RuntimeError):
         save_layout_png(target, s)
     assert target.read_bytes() == b"old" and os.listdir(tmp_path) == ["keep.png"]
+
+
+def test_nurbs_patches_round_trip_and_bad_weights(tmp_path):
+    """A NURBS multipatch (weights) is written as TensorNurbs2 and read back exactly; damaged weights are refused."""
+    space = SplineSpace.uniform(2, 3)
+    net = np.stack(np.meshgrid(np.linspace(0, 1, 3), np.linspace(0, 1, 3), indexing="ij"), axis=-1)
+    w = np.array([[1.0, 0.7, 1.0], [1.0, 1.3, 1.0], [1.0, 1.0, 1.0]])
+    mp = MultiPatch(space, net[None], [], [(0, s, s) for s in range(4)], w[None])
+    path = tmp_path / "nurbs.xml"
+    write_multipatch_xml(path, mp)
+    back = read_multipatch_xml(path)
+    assert back.rational and np.array_equal(back.weights, mp.weights) and np.array_equal(back.nets, mp.nets)
+    t = np.linspace(0, 1, 5)
+    assert np.allclose(back.evaluate(0, t, t), mp.evaluate(0, t, t), rtol=0, atol=0)
+    good = path.read_text()
+    weights = good[good.index("<weights>"):good.index("</weights>")]
+    for name, text in {"negative": good.replace(weights, weights.replace("0.7", "-0.7")),
+                       "count": good.replace(weights, weights.replace("0.7\n", "")),
+                       "no-weights": good.replace(weights + "</weights>", "")}.items():
+        bad = tmp_path / f"{name}.xml"
+        bad.write_text(text)
+        with pytest.raises(GismoXMLError, match="weights"):
+            read_multipatch_xml(bad)

@@ -186,3 +186,63 @@ def test_meshio_reads_the_vtu(case, tmp_path):
     if s.regular:
         assert m.point_data["det_J"].min() > 0
     assert os.path.getsize(path) > 0
+
+
+@pytest.fixture(scope="module")
+def plate(tmp_path_factory):
+    """(solution, path of its multipatch.xml): the NURBS plate with a hole, its best layout with p <= 4."""
+    from paramopt.layout_search.search import search
+
+    best = search("plate_with_hole", p_max=4, workers=1).best
+    path = tmp_path_factory.mktemp("plate") / "multipatch.xml"
+    write_multipatch_xml(path, best.solution)
+    return best.solution, path
+
+
+def _hole_params(mp, t):
+    """``[(patch, (2, len(t)) parameters)]`` of the sides on the hole (segments 5 and 6)."""
+    side_uv = {0: (t, 0 * t), 1: (1 + 0 * t, t), 2: (t, 1 + 0 * t), 3: (0 * t, t)}
+    return [(j, np.array(side_uv[side])) for j, side, k in mp.boundary_sides if k in (4, 5)]
+
+
+def test_pygismo_evaluates_the_exact_circle(plate):
+    gs = _import("pygismo")
+    s, path = plate
+    ours = s.multipatch
+    mp = _gismo_multipatch(gs, path)
+    assert mp.nPatches() == ours.n_patches
+    uv = _params(2)
+    for k in range(ours.n_patches):
+        got = np.asarray(mp.patch(k).eval(uv.T.copy())).T
+        assert np.allclose(got, _ours(ours, k, uv), rtol=0, atol=1e-13 * float(np.abs(ours.nets).max()))
+    for j, uvs in _hole_params(ours, np.linspace(0.0, 1.0, 201)):
+        pts = np.asarray(mp.patch(j).eval(uvs))
+        assert np.abs(np.hypot(*pts) - 1.0).max() <= 1e-12
+
+
+def test_splinepy_evaluates_the_exact_circle(plate):
+    splinepy = _import("splinepy")
+    s, path = plate
+    ours = s.multipatch
+    loaded = splinepy.io.gismo.load(str(path), load_options=False)
+    uv = _params(3)
+    for k, patch in enumerate(loaded.patches):
+        assert patch.is_rational
+        assert np.allclose(patch.evaluate(uv), _ours(ours, k, uv), rtol=0, atol=1e-13 * float(np.abs(ours.nets).max()))
+        assert np.allclose(np.asarray(patch.weights).ravel(), net_weights_rows(ours.weights[k]), rtol=0, atol=0)
+    for j, uvs in _hole_params(ours, np.linspace(0.0, 1.0, 201)):
+        pts = loaded.patches[j].evaluate(uvs.T)
+        assert np.abs(np.hypot(*pts.T) - 1.0).max() <= 1e-12
+
+
+def net_weights_rows(w):
+    """Weights ``(N, N)`` in the coefficient order of the file (u fastest)."""
+    return np.asarray(w).T.ravel()
+
+
+def test_our_reader_gets_the_nurbs_back_exactly(plate):
+    s, path = plate
+    back = read_multipatch_xml(path)
+    assert back.rational and np.array_equal(back.weights, s.multipatch.weights)
+    assert np.array_equal(back.nets, s.multipatch.nets)
+    assert back.certify().status == s.certificate.status
