@@ -32,12 +32,8 @@ decide (typically det = 0 exactly) are re-evaluated in exact rational
 arithmetic (floats are exact rationals), so a degenerate corner is certified
 singular.  ``exact=True`` runs everything in :class:`fractions.Fraction`.
 
-NURBS patches (``weights``, issue 17): det J = numerator / W^3 with W > 0, and
-the numerator is a polynomial spline of bidegree (3d-1, 3d-1); its Bernstein
-coefficients, with the same error analysis, come from
-:mod:`paramopt.rational_certificate` (``proofs/rational_certificate.md``), and
-everything above applies to them; the reported lower bound is that of det J
-(the numerator's divided by max(w)^3, or min(w)^3 where it is negative).
+NURBS patches (``weights``): det J = N / W^3, W > 0; everything above applies to the
+Bernstein coefficients of N (:mod:`paramopt.rational_certificate`, ``proofs/rational_certificate.md``).
 """
 from __future__ import annotations
 

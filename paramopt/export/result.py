@@ -74,9 +74,10 @@ def input_description(given) -> dict:
 
 
 def boundary_digest(boundary) -> str:
-    """sha256 of the segments (degree, knots, control points, shortest round-trip floats)."""
-    text = json.dumps([[s.degree, s.knots.tolist(), s.ctrl.tolist()] for s in boundary.segments],
-                      separators=(",", ":"))
+    """sha256 of the segments (degree, knots, control points and a NURBS segment's weights, shortest
+    round-trip floats)."""
+    text = json.dumps([[s.degree, s.knots.tolist(), s.ctrl.tolist()] + ([s.weights.tolist()] if s.rational else [])
+                       for s in boundary.segments], separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()
 
 
