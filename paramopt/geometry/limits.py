@@ -48,17 +48,18 @@ DEGREE_WHY = "the det J certificate needs 1.8 GB at degree 6, doubling per degre
 KERNEL_BYTES_PER_ENTRY = 56  # the arrays of PatchKernel: 7 float64 entries per (Gauss point, basis pair)
 
 
-def kernel_bytes(degree, n_ctrl, spans=None) -> float:
+def kernel_bytes(degree, n_ctrl, spans=None, per_span=None) -> float:
     """Estimated bytes of the patch kernel of a space (see the module docstring);
-    ``spans`` defaults to the uniform knots' ``n_ctrl - degree``."""
+    ``spans`` defaults to the uniform knots' ``n_ctrl - degree``, ``per_span``
+    (Gauss points per span) to the B-spline kernel's ``2 degree``."""
     s = n_ctrl - degree if spans is None else spans
-    return float(KERNEL_BYTES_PER_ENTRY) * (2 * degree * s) ** 2 * float(n_ctrl) ** 2
+    return float(KERNEL_BYTES_PER_ENTRY) * ((per_span or 2 * degree) * s) ** 2 * float(n_ctrl) ** 2
 
 
-def max_control_points(degree) -> int:
+def max_control_points(degree, per_span=None) -> int:
     """The most control points per side with uniform knots whose kernel fits :data:`KERNEL_BYTES`."""
     n = degree + 1
-    while n < MAX_CONTROL_POINTS and kernel_bytes(degree, n + 1) <= KERNEL_BYTES:
+    while n < MAX_CONTROL_POINTS and kernel_bytes(degree, n + 1, per_span=per_span) <= KERNEL_BYTES:
         n += 1
     return n
 
@@ -69,17 +70,19 @@ def gigabytes(n_bytes) -> str:
     return f"{g:.2g} GiB" if g < 1000 else f"{g:.1e} GiB"
 
 
-def check_patch_space(degree, n_ctrl, spans=None):
+def check_patch_space(degree, n_ctrl, spans=None, per_span=None):
     """Raise :class:`~paramopt.errors.SpaceError` unless the patches' space of
     ``degree`` and ``n_ctrl`` control points per side (``spans`` knot spans,
-    default uniform) is within :data:`MAX_DEGREE` and :data:`KERNEL_BYTES`."""
+    default uniform) is within :data:`MAX_DEGREE` and :data:`KERNEL_BYTES`
+    (``per_span``: the Gauss points per span of NURBS patches, which have more)."""
     if degree > MAX_DEGREE:
         raise SpaceError(f"degree {degree}: the patches' degree is at most {MAX_DEGREE} ({DEGREE_WHY})")
-    need = kernel_bytes(degree, n_ctrl, spans)
+    need = kernel_bytes(degree, n_ctrl, spans, per_span)
     if need > KERNEL_BYTES:
-        raise SpaceError(f"{n_ctrl} control points per side at degree {degree}: the patch kernel of (6) needs about "
-                         f"{gigabytes(need)} (limit {gigabytes(KERNEL_BYTES)}), at most {max_control_points(degree)} "
-                         f"fit at degree {degree}")
+        what = "patch kernel" if per_span is None else f"NURBS patch kernel ({per_span} Gauss points per span)"
+        raise SpaceError(f"{n_ctrl} control points per side at degree {degree}: the {what} of (6) needs about "
+                         f"{gigabytes(need)} (limit {gigabytes(KERNEL_BYTES)}), at most "
+                         f"{max_control_points(degree, per_span)} fit at degree {degree}")
 
 
 def coordinate_problem(P, limit=COORDINATE_LIMIT):

@@ -32,6 +32,14 @@ from scipy.interpolate import BSpline
 from ..errors import BoundaryError
 
 WEIGHT_RTOL = 1e-14  # weights equal to this relative tolerance: a polynomial B-spline
+EXTRA_POINTS = 4
+"""Gauss points per knot span on a NURBS patch beyond the ``2d`` of a B-spline patch
+(:mod:`paramopt.solver.rational_kernel` states and measures the rule)."""
+
+
+def rational_points(degree) -> int:
+    """Gauss–Legendre points per knot span and direction on a NURBS patch of ``degree``."""
+    return 2 * int(degree) + EXTRA_POINTS
 
 
 def check_weights(weights, m, where):

@@ -31,6 +31,7 @@ import numpy as np
 
 from ..errors import SpaceError
 from .limits import MAX_DEGREE, check_patch_space
+from .rational import rational_points
 from .segments import KNOT_TOL, knot_multiplicities
 from .spline import SplineSpace
 
@@ -105,7 +106,8 @@ def choose_space(segments, space=None, degree=None, n_ctrl=None) -> SpaceChoice:
         check_patch_space(degree, degree + 1)
     choice = _choose(segments, space, degree, n_ctrl)
     s = choice.space
-    check_patch_space(s.degree, s.n + 1, len(s.breaks) - 1)
+    rational = any(getattr(seg, "rational", False) for seg in segments)  # NURBS patches: a larger rule
+    check_patch_space(s.degree, s.n + 1, len(s.breaks) - 1, rational_points(s.degree) if rational else None)
     return choice
 
 

@@ -32,18 +32,18 @@ from __future__ import annotations
 
 import numpy as np
 
+from ..geometry import rational
+from ..geometry.limits import KERNEL_BYTES, kernel_bytes
 from ..geometry.rational import rational_basis
 from .kernel import DERIVATIVES, PatchKernel
 
-EXTRA_POINTS = 4
-"""Gauss points per knot span beyond the ``2d`` of the B-spline kernel (module docstring)."""
 _CACHE = {}
-_CACHE_SIZE = 64
 
 
 def rational_points(space) -> int:
-    """Gauss–Legendre points per knot span and direction on a rational patch."""
-    return 2 * space.degree + EXTRA_POINTS
+    """Gauss–Legendre points per knot span and direction on a NURBS patch of ``space``
+    (:func:`paramopt.geometry.rational.rational_points`: ``2d + 4``)."""
+    return rational.rational_points(space.degree)
 
 
 class RationalPatchKernel(PatchKernel):
@@ -76,11 +76,13 @@ class RationalPatchKernel(PatchKernel):
 
 
 def rational_kernel(space, weights, start_weights, net_weights) -> RationalPatchKernel:
-    """The :class:`RationalPatchKernel` of these weights, built once per process (a small cache)."""
+    """The :class:`RationalPatchKernel` of these weights, built once per process; the cache holds at
+    most :data:`~paramopt.geometry.limits.KERNEL_BYTES` of kernels (the oldest go first)."""
     w = np.ascontiguousarray(net_weights, dtype=float)
     key = (space, weights, start_weights, w.shape, w.tobytes())
     if key not in _CACHE:
-        if len(_CACHE) >= _CACHE_SIZE:
+        size = kernel_bytes(space.degree, space.n + 1, len(space.breaks) - 1, rational_points(space))
+        while _CACHE and size * (len(_CACHE) + 1) > KERNEL_BYTES:
             _CACHE.pop(next(iter(_CACHE)))
         _CACHE[key] = RationalPatchKernel(space, weights, start_weights, w)
     return _CACHE[key]

@@ -24,7 +24,11 @@ patches are NURBS with fixed weights, one weight per global point: a fixed
 point carries its segment's weight, every other point weight 1 (the identity
 (4) then glues the homogeneous control points, so the patches still meet
 exactly).  A point shared by two segments (a domain corner) has weight 1 on
-both, since the segments are in standard form; this is checked.
+both, since the segments are in standard form; this is checked.  Why 1 off
+the boundary: the weights must agree on every glued point, so an extension of
+the boundary weights into the interior would have to be made consistent over
+the whole layout; 1 is local and the same for every PAG, and it keeps every
+patch without a NURBS side a B-spline patch (the shared kernel, an exact rule).
 
 The reversal ``side_s[i] = side_m[n-i]`` is a geometric match only if the
 knot vector is symmetric (``t = 1 - reversed(t)``); this is checked.  Any

@@ -128,3 +128,17 @@ def test_bad_weights_are_one_line():
         Segment.make(2, [0, 0, 0, 1, 1, 1], [[1, 0], [1, 1], [0, 1]], weights=[1, 0, 1])
     with pytest.raises(BoundaryError, match="2 weights for 3 control points"):
         Segment.make(2, [0, 0, 0, 1, 1, 1], [[1, 0], [1, 1], [0, 1]], weights=[1, 1])
+
+
+def test_nurbs_patches_need_a_larger_kernel_and_say_so():
+    from paramopt.errors import SpaceError
+    from paramopt.geometry.limits import kernel_bytes, max_control_points
+    from paramopt.geometry.spaces import choose_space
+
+    B = load_boundary("plate_with_hole")
+    assert max_control_points(2, 8) < max_control_points(2) and kernel_bytes(2, 24, per_span=8) <= 1 << 30
+    with pytest.raises(SpaceError, match=r"NURBS patch kernel \(8 Gauss points per span\).*at most 24"):
+        choose_space(B.segments, n_ctrl=30)
+    assert choose_space(B.segments, n_ctrl=24).space.n + 1 == 24
+    polygon = [s for s in B.segments if not s.rational]
+    assert choose_space(polygon, n_ctrl=30).space.n + 1 == 30  # B-spline segments: the B-spline kernel's limit
