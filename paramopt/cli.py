@@ -204,7 +204,9 @@ def cmd_show(args):
     pruned = (f" ({res['solved']} solved, {res['pruning']['unsolved']} pruned by proven lower bounds)"
               if res.get("pruning") else "")
     space_text = (f"degree {space['degree']}, {space['control_points_per_side']} control points per side "
-                  f"({space['chosen']})" if space else "spline space not recorded")
+                  f"({space['chosen']})" + ("; NURBS patches (segments " + ", ".join(
+                      map(str, space["rational"]["segments"])) + " rational)" if space.get("rational") else "")
+                  if space else "spline space not recorded")
     tool = res["tool"]
     written = f"{tool['name']} {tool['version']}" if tool["version"] else "an earlier paramopt"
     if res.get("upgraded_from"):

@@ -90,7 +90,8 @@ def operation_bound(n, d):
     a difference and a product (homogeneous nets), the extraction (per direction a
     rounded constant, a product and n + 1 sums), two Bernstein products (a product,
     the cross product's subtraction, per direction a rounded constant, a product and
-    (d + 1)^2 sums each) and the two subtractions of the three terms, with margin."""
+    at most d + 1 non-zero sums, counted as (d + 1)^2; exact zeros add exactly) and
+    the two subtractions of the three terms, with margin (proofs/rational_certificate.md §4)."""
     return 2 + 2 * ((n + 1) ** 2 + 5) + 2 * (2 + 2 * (2 + (d + 1) ** 2)) + 2 + 8
 
 

@@ -31,3 +31,7 @@ def test_non_editable_install_solves_an_example_from_an_empty_folder(tmp_path):
     assert res["input"]["format"] == "example" and res["best"]["regularity"]["certified_regular"]
     assert sorted(p.name for p in (work / "out").iterdir()) == [".pagtoolkit", "layout.png", "multipatch.vtu",
                                                                "multipatch.xml", "result.json"]
+    nurbs = subprocess.run([sys.executable, "-m", "paramopt", "-q", "solve", "plate_with_hole", "--no-times", "-o",
+                            "plate"], cwd=work, env=env, capture_output=True, text=True)  # the .xml example ships too
+    assert nurbs.returncode == 0, nurbs.stderr
+    assert "TensorNurbs2" in (work / "plate" / "multipatch.xml").read_text()
