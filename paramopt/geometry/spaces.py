@@ -106,7 +106,7 @@ def choose_space(segments, space=None, degree=None, n_ctrl=None) -> SpaceChoice:
         check_patch_space(degree, degree + 1)
     choice = _choose(segments, space, degree, n_ctrl)
     s = choice.space
-    rational = any(getattr(seg, "rational", False) for seg in segments)  # NURBS patches: a larger rule
+    rational = any(getattr(seg, "rational", False) for seg in segments or ())  # NURBS patches: a larger rule
     check_patch_space(s.degree, s.n + 1, len(s.breaks) - 1, rational_points(s.degree) if rational else None)
     return choice
 
