@@ -91,6 +91,10 @@ def describe_space(problem, default=None):
                      f"{length_text(worst['max_error'], unit, 3)} ({rel:.2g} of the diagonal, segment "
                      f"{worst['segment']})")
     lines += [f"  {note}" for note in problem.boundary.meta.get("notes", [])]
+    if problem.boundary.rational:
+        from .solver.rational_kernel import describe_rational
+
+        lines.append(f"  {describe_rational(problem)}")
     if problem.boundary.meta.get("orientation") and not any("reversed" in n for n in lines):
         lines.append(f"  orientation: {problem.boundary.meta['orientation']}")
     return lines
@@ -197,7 +201,7 @@ def cmd_examples(args):
 
     rows = []
     for name in examples.names():  # the shipped files are checked by the tests; read only what is listed
-        if name in examples.DRAWINGS:  # an SVG or CSV drawing: its b is that of the boundary read
+        if name in examples.DRAWINGS:  # an SVG, CSV or XML drawing: its b is that of the boundary read
             from .geometry.resolve import load_boundary
 
             info = examples.meta(name)
@@ -232,7 +236,9 @@ def cmd_show(args):
     pruned = (f" ({res['solved']} solved, {res['pruning']['unsolved']} pruned by proven lower bounds)"
               if res.get("pruning") else "")
     space_text = (f"degree {space['degree']}, {space['control_points_per_side']} control points per side "
-                  f"({space['chosen']})" if space else "spline space not recorded")
+                  f"({space['chosen']})" + ("; NURBS patches (segments " + ", ".join(
+                      map(str, space["rational"]["segments"])) + " rational)" if space.get("rational") else "")
+                  if space else "spline space not recorded")
     tool = res["tool"]
     written = f"{tool['name']} {tool['version']}" if tool["version"] else "an earlier paramopt"
     if res.get("upgraded_from"):

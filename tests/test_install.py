@@ -35,3 +35,7 @@ def test_non_editable_install_solves_an_example_from_an_empty_folder(tmp_path):
         out = subprocess.run([sys.executable, "-m", "paramopt", "check", drawing], cwd=work, env=env,
                              capture_output=True, text=True)
         assert out.returncode == 0 and "control points" in out.stdout, out.stderr
+    nurbs = subprocess.run([sys.executable, "-m", "paramopt", "-q", "solve", "plate_with_hole", "--no-times", "-o",
+                            "plate"], cwd=work, env=env, capture_output=True, text=True)  # the .xml example ships too
+    assert nurbs.returncode == 0, nurbs.stderr
+    assert "TensorNurbs2" in (work / "plate" / "multipatch.xml").read_text()

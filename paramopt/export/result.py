@@ -16,7 +16,10 @@ every written file against it).  The file states
   relative to the diagonal), every corner with its angle and class
   (:mod:`paramopt.export.boundary_report`), and the notes of the reader;
 * ``spline_space``: degree, control points per side, knots, how the space was
-  chosen, and how each segment was brought into it (method, error);
+  chosen, and how each segment was brought into it (method, error); for a
+  boundary with NURBS segments also ``rational`` (which segments, the weights
+  of the patches, the quadrature, whether the boundary is exact; optional, so
+  the files of earlier versions are still version 3);
 * ``objective``: what (6) is, its weights, how its terms scale with the
   domain (Q_l, Q_u ~ length^2, Q_o, Q_a ~ length^4, Q_s scale-free) and the
   normalisation used for ``terms_normalised`` (the terms divided by
@@ -75,9 +78,10 @@ def input_description(given) -> dict:
 
 
 def boundary_digest(boundary) -> str:
-    """sha256 of the segments (degree, knots, control points, shortest round-trip floats)."""
-    text = json.dumps([[s.degree, s.knots.tolist(), s.ctrl.tolist()] for s in boundary.segments],
-                      separators=(",", ":"))
+    """sha256 of the segments (degree, knots, control points and a NURBS segment's weights, shortest
+    round-trip floats)."""
+    text = json.dumps([[s.degree, s.knots.tolist(), s.ctrl.tolist()] + ([s.weights.tolist()] if s.rational else [])
+                       for s in boundary.segments], separators=(",", ":"))
     return hashlib.sha256(text.encode()).hexdigest()
 
 
@@ -133,7 +137,21 @@ def space_json(problem):
     rep = problem.space_report
     out["segments"] = [] if rep is None else [
         {"segment": e["segment"], "method": e["method"], "max_error": e["max_error"]} for e in rep.entries]
+    if problem.boundary.rational:
+        out["rational"] = rational_json(problem)
     return out
+
+
+def rational_json(problem) -> dict:
+    """``spline_space.rational`` of a boundary with NURBS segments (issue 17)."""
+    from ..solver.rational_kernel import rational_points
+
+    rep, space = problem.space_report, problem.space
+    return {"segments": [k + 1 for k, s in enumerate(problem.boundary.segments) if s.rational],
+            "weights": "fixed: a boundary side carries its segment's weights (standard form, end weights 1), every "
+                       "other control point weight 1",
+            "quadrature": {"nurbs_patches": rational_points(space), "bspline_patches": 2 * space.degree},
+            "exact": rep is None or rep.exact}
 
 
 def _pruning_json(result, times):
