@@ -30,14 +30,14 @@ from pagenum.io.markers import XML_COMMENT
 
 from ..errors import BoundaryError
 from .fits import FitChoice
-from .fitting import line_segment, projected
+from .fitting import line_segment
 from .intersections import check_intersections
 from .limits import DERIVED_LIMIT, MAX_CONTROL_POINTS, extent_problem
 from .points import read_points
 from .provenance import REVERSED, Reading, gismo_infos, notes
 from .readers import check_segment_count, csv_boundary_data, read_geometry_json, read_gismo_curves, segments_from_json
-from .segments import KNOT_TOL, SAMPLES_PER_SPAN, Segment, SpaceReport, check_points, knot_multiplicities
-from .spaces import default_space
+from .segments import KNOT_TOL, SAMPLES_PER_SPAN, Segment, SpaceReport, check_points
+from .spaces import default_space, segment_in_space
 from .spline import SplineSpace
 from .svg import read_svg
 from .units import NOT_GIVEN
@@ -374,22 +374,7 @@ class Boundary:
         space = space or self.default_space()
         report, out = SpaceReport(space), []
         for k, s in enumerate(self.segments):
-            w = None if s.weights is None else s.weights.copy()
-            if s.degree == space.degree and len(s.knots) == len(space.t) and \
-                    np.allclose(s.knots, space.t, rtol=0, atol=KNOT_TOL):
-                new, method = Segment(s.degree, space.t.copy(), s.ctrl.copy(), w), "unchanged"
-            elif s.lies_in(space) and s.degree == space.degree:
-                new, have = s, knot_multiplicities(s.knots, s.degree)
-                for x in space.t[space.degree + 1:-space.degree - 1]:
-                    y = next((y for y in have if abs(y - x) <= KNOT_TOL), None)
-                    if y is not None and have[y] > 0:
-                        have[y] -= 1
-                    else:
-                        new = new.insert_knot(x)
-                new, method = Segment(new.degree, space.t.copy(), new.ctrl, new.weights), "knot insertion"
-            else:
-                new = projected(s, space)  # exact where the space contains it, else end tangents kept
-                method = "degree elevation" if s.lies_in(space) else "least squares"
+            new, method = segment_in_space(s, space)
             report.entries.append({"segment": k + 1, "method": method, "max_error": s.max_deviation(new),
                                    "from": (s.degree, len(s.ctrl))})
             out.append(new)

@@ -152,3 +152,28 @@ def _choose(segments, space, degree, n_ctrl):
     else:
         how = "default: the smallest space containing every segment, closed under reversal t -> 1 - t"
     return SpaceChoice(default_space(segments), how)
+
+
+def segment_in_space(s, space):
+    """``(segment, method)``: the segment ``s`` in ``space`` (§3.1) and how it got
+    there: ``"unchanged"``, ``"knot insertion"`` (Boehm, exact),
+    ``"degree elevation"`` (exact: the space contains the segment's) or
+    ``"least squares"`` (end points and end tangent directions kept,
+    :func:`~paramopt.geometry.fitting.projected`); NURBS weights travel along."""
+    from .fitting import projected
+    from .segments import Segment
+
+    w = None if s.weights is None else s.weights.copy()
+    if s.degree == space.degree and len(s.knots) == len(space.t) and \
+            np.allclose(s.knots, space.t, rtol=0, atol=KNOT_TOL):
+        return Segment(s.degree, space.t.copy(), s.ctrl.copy(), w), "unchanged"
+    if s.lies_in(space) and s.degree == space.degree:
+        new, have = s, knot_multiplicities(s.knots, s.degree)
+        for x in space.t[space.degree + 1:-space.degree - 1]:
+            y = next((y for y in have if abs(y - x) <= KNOT_TOL), None)
+            if y is not None and have[y] > 0:
+                have[y] -= 1
+            else:
+                new = new.insert_knot(x)
+        return Segment(new.degree, space.t.copy(), new.ctrl, new.weights), "knot insertion"
+    return projected(s, space), ("degree elevation" if s.lies_in(space) else "least squares")

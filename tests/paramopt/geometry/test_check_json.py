@@ -80,3 +80,27 @@ def test_check_json_for_every_format(tmp_path, kind):
     if kind == "csv-polygon":
         assert [round(c["angle_deg"], 9) for c in B["corners"]] == [90, 90, 270, 90, 90, 90]
         assert B["nonconvex_corners"] == [3] and B["segments"][0]["origin"]["line"] == 2
+
+
+def test_the_spline_space_is_described_alike_in_check_and_result():
+    """``check --json`` and ``result.json`` share one description of the spline space (no drift)."""
+    import json
+    from pathlib import Path
+
+    folder = Path(__file__).resolve().parents[3] / "paramopt" / "schemas"
+    check = json.loads((folder / "check.schema.json").read_text())["properties"]["spline_space"]
+    result = json.loads((folder / "result.schema.json").read_text())
+    spaces = []
+
+    def walk(o):
+        if isinstance(o, dict):
+            if "spline_space" in o.get("properties", {}):
+                spaces.append(o["properties"]["spline_space"])
+            for v in o.values():
+                walk(v)
+        elif isinstance(o, list):
+            for v in o:
+                walk(v)
+
+    walk(result)
+    assert spaces and all(s == check for s in spaces)
