@@ -209,7 +209,7 @@ def test_result_of_an_earlier_version_plots(folder, tmp_path):
 
 
 @pytest.mark.parametrize("change,words", [
-    (lambda r: {**r, "schema_version": 4}, ["$.schema_version: 4", "newer paramopt", "1 to 3"]),
+    (lambda r: {**r, "schema_version": 5}, ["$.schema_version: 5", "newer paramopt", "1 to 4"]),
     (lambda r: {**r, "format": "something-else"}, ["$.format", "'something-else'"]),
     (lambda r: {"hello": 1}, ["is this a result.json"]),
     (lambda r: [r], ["is not of type 'object'"]),

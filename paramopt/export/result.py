@@ -51,7 +51,7 @@ from .. import examples
 from ..solver.settings import NAMES
 from .result_versions import CURRENT, FORMAT, upgrade
 
-SCHEMA_VERSION = CURRENT  # 1: the unversioned files before the schema; 3: pruning, lower_bound (result_versions)
+SCHEMA_VERSION = CURRENT  # the versions and what each adds: paramopt.export.result_versions
 SCALE_EXPONENTS = {"length": 2, "uniformity": 2, "orthogonality": 4, "skewness": 0, "area": 4}
 
 

@@ -13,9 +13,11 @@ of each, written by the commits it names):
   ``paramopt plot`` also checks it against ``multipatch.xml``);
 * **2**: as 3 without ``pruning`` and the candidates' ``lower_bound``; read with
   both ``null`` (no pruning) and then checked against the current schema;
-* **3**: the current version (``schemas/result.schema.json``); files written since
-  issue 17 add optional ``boundary`` fields (``units_from``, ``diagonal``,
-  ``file_order``, ``segments``, ``corners``), which files without them need not have.
+* **3**: as 4 without the description of the boundary as read (``boundary``'s
+  ``units_from``, ``diagonal``, ``file_order``, ``segments`` with their fits,
+  ``corners``) and without ``spline_space.rational``; all of them optional in 4,
+  so a version-3 file is checked against the current schema as it is;
+* **4**: the current version (``schemas/result.schema.json``).
 
 The dict returned has the current shape and says where it came from:
 ``upgraded_from`` is the file's version (absent for a current file).  A file of
@@ -28,9 +30,9 @@ from pagenum.io.jsonio import validate
 
 from ..errors import ResultError
 
-CURRENT = 3
+CURRENT = 4
 FORMAT = "paramopt-result"
-SCHEMAS = {1: ("paramopt", "result-v1"), 3: ("paramopt", "result")}
+SCHEMAS = {1: ("paramopt", "result-v1"), CURRENT: ("paramopt", "result")}
 
 
 def schema_version(res, path) -> int:
@@ -60,7 +62,9 @@ def upgrade(res, path) -> dict:
     version = schema_version(res, path)
     if version == CURRENT:
         return validate(res, SCHEMAS[CURRENT], path, ResultError)
-    if version == 2:
+    if version == 3:
+        out = validate({**res, "schema_version": CURRENT}, SCHEMAS[CURRENT], path, ResultError)
+    elif version == 2:
         out = {**res, "schema_version": CURRENT, "pruning": res.get("pruning")}
         for c in [out.get("best"), out.get("best_uncertified"), *out.get("candidates", [])]:
             if isinstance(c, dict):

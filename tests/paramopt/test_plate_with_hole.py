@@ -82,7 +82,7 @@ def test_result_records_the_rational_patches(solved):
     assert rational["quadrature"] == {"nurbs_patches": 8, "bspline_patches": 4}
     assert res["best"]["regularity"]["certified_regular"]
     raw = json.loads((out / "result.json").read_text())
-    assert raw["schema_version"] == 3
+    assert raw["schema_version"] == 4
 
 
 def test_vtu_samples_the_rational_map(solved):
