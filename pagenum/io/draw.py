@@ -2,14 +2,18 @@
 
 Only the Agg canvas is used (no pyplot, so no window is ever opened).
 
-Layout positions: the domain corners on the unit circle, counter-clockwise
-(corner ``k-1``, between segments ``k`` and ``k+1``, at angle
-``2 pi (k - 1/2) / b``, so segment ``k`` is centred at angle
+Positions: :func:`pagenum.io.plane_embedding.layout_drawing`, a drawing
+without crossings for every PAG: the domain corners on the unit circle,
+counter-clockwise (corner ``k-1``, between segments ``k`` and ``k+1``, at
+angle ``2 pi (k - 1/2) / b``, so segment ``k`` is centred at angle
 ``2 pi (k-1) / b``), the interior layout vertices by Tutte's barycentric
-embedding (each the mean of its neighbours; a sparse linear system).  The PAG
-is drawn on top of this: boundary vertex ``k`` at the midpoint of segment
-``k``, patch vertices at quad centroids, every edge through the midpoint of
-the layout side it crosses, so multi-edges (Fig. 3) stay apart.
+embedding where that is proper, and otherwise by Tutte's embedding of a
+triangulation of the layout, relaxed (sides may bend at their midpoints, so
+that a doubled layout edge gives two quads of positive area).  The PAG is drawn
+on top of this: boundary vertex ``k`` at the midpoint of segment ``k``, its
+boundary edges outside the circle, patch vertices at the drawing's patch
+centres, every edge through the midpoint of the layout side it crosses, so
+multi-edges (Fig. 3) stay apart.
 
 Sizes follow the axes: fonts and node circles scale with the axes' size in
 points, so one drawing reads in a full figure and in a small inset.  The side
@@ -28,8 +32,6 @@ import io
 import os
 
 import numpy as np
-import scipy.sparse as sp
-import scipy.sparse.linalg as spla
 from matplotlib.backends.backend_agg import FigureCanvasAgg
 from matplotlib.figure import Figure
 from matplotlib.font_manager import FontProperties
@@ -38,6 +40,10 @@ from matplotlib.textpath import TextToPath
 
 from .files import atomic_output
 from .markers import PNG_KEY, PNG_VALUE
+from .plane_embedding import (  # noqa: F401  (centroid, corner_angle, layout_positions: this module's API)
+    LayoutDrawing, centroid, corner_angle, cycle_edge, layout_drawing, layout_positions, segment_arc, side_ends,
+    straight_drawing,
+)
 
 SIDE_LETTERS = "SENW"
 """The letters of sides 0..3, as :data:`pagenum.model.pag.SIDES`."""
@@ -45,70 +51,10 @@ LIMIT = 1.25
 """The axes show ``[-LIMIT, LIMIT]^2``."""
 
 
-def side_ends(quad, s):
-    """Layout vertices at the two ends of side ``s`` of a quad (corners in the
-    order ``(1,0), (1,1), (0,1), (0,0)``): side ``s`` runs from
-    ``quad[s-1]`` to ``quad[s]``."""
-    return quad[(s - 1) % 4], quad[s]
-
-
-def corner_angle(b, c):
-    """Angle of corner ``c`` (0-based: between segments ``c+1`` and ``c+2``)."""
-    return 2 * np.pi * (c + 0.5) / b
-
-
-def segment_arc(b, k, n=9):
-    """``n`` points on the unit circle along segment ``k``, from corner
-    ``k-2`` to corner ``k-1`` (counter-clockwise, domain on the left)."""
-    t = np.linspace(corner_angle(b, k - 2), corner_angle(b, k - 1), n)
-    return np.column_stack([np.cos(t), np.sin(t)])
-
-
-def layout_positions(pag):
-    """``(layout, xy)``: the :class:`~pagenum.model.darts.QuadLayout` of ``pag`` and
-    an array of layout-vertex positions (corners on the circle, the interior
-    by Tutte's barycentric embedding).  For ``b = 2`` the two corners alone
-    span no polygon, so there each segment's arc midpoint also pulls on the
-    two far corners of the patch on it."""
-    layout = pag.layout()
-    b, n = pag.b, layout.vertices
-    xy = np.zeros((n, 2))
-    xy[:b] = [(np.cos(corner_angle(b, c)), np.sin(corner_angle(b, c))) for c in range(b)]
-    m = n - b
-    if not m:
-        return layout, xy
-    diag, rhs = np.zeros(m), np.zeros((m, 2))
-    rows, cols, vals = [], [], []
-
-    def spring(x, y, w, fixed=None):
-        for a, c in ((x, y), (y, x)):
-            if a is None or a < b:
-                continue
-            diag[a - b] += w
-            if c is not None and c >= b:
-                rows.append(a - b)
-                cols.append(c - b)
-                vals.append(-w)
-            else:
-                rhs[a - b] += w * (xy[c] if c is not None else fixed)
-
-    for j, quad in enumerate(layout.quads):  # an inner layout edge lies on two quads
-        for s in range(4):
-            u, v = side_ends(quad, s)
-            segment = pag.nbr[j][s] <= b
-            spring(u, v, 1.0 if segment else 0.5)
-            if segment and b == 2:
-                mid = segment_arc(b, pag.nbr[j][s], 3)[1]
-                for far in (quad[(s + 1) % 4], quad[(s + 2) % 4]):
-                    spring(far, None, 1.0, fixed=mid)
-    A = sp.csr_matrix((vals, (rows, cols)), shape=(m, m)) + sp.diags(diag)
-    solve = spla.factorized(A.tocsc())
-    xy[b:, 0], xy[b:, 1] = solve(rhs[:, 0]), solve(rhs[:, 1])
-    return layout, xy
-
-
 def quad_outline(pag, layout, xy, j):
-    """Outline of patch ``b+1+j``: its four corners, segments as arcs."""
+    """Outline of patch ``b+1+j`` with straight sides through the positions
+    ``xy``: its four corners, segments as arcs (where the sides bend, the
+    outline is :meth:`~pagenum.io.plane_embedding.LayoutDrawing.outline`)."""
     pts = []
     for s in range(4):
         u, v = side_ends(layout.quads[j], s)
@@ -118,7 +64,8 @@ def quad_outline(pag, layout, xy, j):
 
 
 def side_midpoint(pag, layout, xy, j, s):
-    """Midpoint of side ``s`` of patch ``b+1+j`` (on the arc for a segment)."""
+    """Midpoint of side ``s`` of patch ``b+1+j`` (on the arc for a segment),
+    straight sides through ``xy``."""
     k = pag.nbr[j][s]
     if k <= pag.b:
         return segment_arc(pag.b, k, 3)[1]
@@ -231,30 +178,34 @@ def place_side_labels(starts, ends, letters, size, circles, radii, unit, start_r
     return where, sizes
 
 
-def centroid(pts):
-    """Area centroid of a polygon (the vertex mean if it is degenerate)."""
-    x, y = pts[:, 0], pts[:, 1]
-    cross = x * np.roll(y, -1) - np.roll(x, -1) * y
-    area = cross.sum() / 2
-    if abs(area) < 1e-12:
-        return pts.mean(axis=0)
-    return np.array([((x + np.roll(x, -1)) * cross).sum(), ((y + np.roll(y, -1)) * cross).sum()]) / (6 * area)
-
-
 def _labeller(pag, patch_label):
     return patch_label if patch_label is not None else (lambda j: str(pag.b + 1 + j))
+
+
+def _drawing(pag, positions):
+    """A :class:`~pagenum.io.plane_embedding.LayoutDrawing`: ``positions`` itself,
+    straight sides through a ``(layout, xy)`` pair, or :func:`layout_drawing`."""
+    if positions is None:
+        return layout_drawing(pag)
+    if isinstance(positions, LayoutDrawing):
+        return positions
+    layout, xy = positions
+    return straight_drawing(pag, layout, np.asarray(xy, dtype=float))
 
 
 def draw_layout(pag, ax, positions=None, patch_label=None):
     """The quad layout on ``ax``: quads filled in distinct colours with the
     patch number at the centroid (``patch_label(j)`` for patch ``b+1+j``,
-    by default ``b+1+j``), segments labelled ``1..b``."""
-    layout, xy = positions or layout_positions(pag)
+    by default ``b+1+j``), segments labelled ``1..b``.  ``positions``: a
+    :class:`~pagenum.io.plane_embedding.LayoutDrawing` or a ``(layout, xy)``
+    pair (straight sides), by default :func:`layout_drawing`."""
+    drawing = _drawing(pag, positions)
+    xy = drawing.xy
     b, fs, label = pag.b, _fontsize(pag, points_per_unit(ax)), _labeller(pag, patch_label)
     for j, colour in enumerate(_colours(pag.p)):
-        pts = quad_outline(pag, layout, xy, j)
+        pts = drawing.outline(j)
         ax.add_patch(Polygon(pts, closed=True, facecolor=colour, edgecolor="black", lw=0.8, alpha=0.75))
-        ax.text(*centroid(pts), label(j), ha="center", va="center", fontsize=fs, weight="bold")
+        ax.text(*drawing.centres[j], label(j), ha="center", va="center", fontsize=fs, weight="bold")
     ax.plot(*xy[:b].T, "ko", ms=3)
     for k in range(1, b + 1):
         ax.text(*(1.09 * segment_arc(b, k, 3)[1]), str(k), ha="center", va="center", fontsize=fs,
@@ -265,25 +216,25 @@ def draw_pag(pag, ax, positions=None, patch_label=None):
     """The PAG on ``ax`` over its faint layout: every edge through the
     midpoint of the layout side it crosses, sides labelled S/E/N/W where
     they do not overlap (:func:`place_side_labels`), patch ``b+1+j`` named
-    ``patch_label(j)`` (by default ``b+1+j``)."""
-    layout, xy = positions or layout_positions(pag)
+    ``patch_label(j)`` (by default ``b+1+j``); ``positions`` as in
+    :func:`draw_layout`.  The boundary edges run outside the circle
+    (:func:`~pagenum.io.plane_embedding.cycle_edge`)."""
+    drawing = _drawing(pag, positions)
     unit = points_per_unit(ax)
     b, fs, label = pag.b, _fontsize(pag, unit), _labeller(pag, patch_label)
-    outlines = [quad_outline(pag, layout, xy, j) for j in range(pag.p)]
-    centre = np.array([centroid(pts) for pts in outlines])
+    centre = drawing.centres
     seg_mid = np.array([segment_arc(b, k, 3)[1] for k in range(1, b + 1)])
-    for pts in outlines:
-        ax.add_patch(Polygon(pts, closed=True, fill=False, edgecolor="0.85", lw=0.6))
-    for k in range(b):  # cycle edge k+1 -> k+2 passes outside corner k
-        path = np.array([seg_mid[k], 1.15 * xy[k], seg_mid[(k + 1) % b]])
-        ax.plot(*path.T, color="tab:blue", lw=1)
+    for j in range(pag.p):
+        ax.add_patch(Polygon(drawing.outline(j), closed=True, fill=False, edgecolor="0.85", lw=0.6))
+    for k in range(1, b + 1):  # cycle edge k -> k+1 passes outside corner k-1
+        ax.plot(*cycle_edge(b, k).T, color="tab:blue", lw=1)
     starts, ends, letters = [], [], []
     for j in range(pag.p):
         for s in range(4):
-            mid = side_midpoint(pag, layout, xy, j, s)
-            ax.plot(*np.array([centre[j], mid]).T, color="black", lw=0.9)
+            spoke = drawing.spokes[j][s]
+            ax.plot(*spoke.T, color="black", lw=0.9)
             starts.append(centre[j])
-            ends.append(mid)
+            ends.append(spoke[1])  # the first leg of the edge
             letters.append(SIDE_LETTERS[s])
     patch_ms, seg_ms = 1.4 * fs, 1.1 * fs
     radii = [patch_ms / 2 + 0.5] * pag.p + [seg_ms / 2 + 0.5] * b  # the marker edge is 1 pt wide
@@ -318,7 +269,7 @@ def pag_figure(pag, title=None, figsize=(12, 6)):
     fig = Figure(figsize=figsize)
     FigureCanvasAgg(fig)
     left, right = fig.subplots(1, 2)
-    positions = layout_positions(pag)
+    positions = layout_drawing(pag)
     draw_pag(pag, left, positions)
     draw_layout(pag, right, positions)
     left.set_title("PAG", fontsize=10)

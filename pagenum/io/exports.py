@@ -14,10 +14,11 @@ Where the output goes (``-o OUT``):
 * ``layout-json``: OUT is one JSON file (schema
   ``pagenum/schemas/layout.schema.json``): per PAG its id, b, p, code, the
   five functions and mates, and the coordinates of its quad layout, which
-  are what :func:`pagenum.io.draw.layout_positions` computes (§2.2, the dual
-  layout: domain corners on the unit circle, interior layout vertices by
-  Tutte's barycentric embedding), rounded to 12 digits; the same catalog
-  gives the same bytes.
+  are those of :func:`pagenum.io.plane_embedding.layout_drawing` (§2.2, the
+  dual layout: domain corners on the unit circle, the interior without
+  crossings, every quad of positive area; per patch its four sides as
+  polylines, bent where the drawing bends them), rounded to 12 digits; the
+  same catalog gives the same bytes.
 
 A catalog is a JSON Lines file (checked completely as it streams,
 :func:`pagenum.io.catalog.iter_records`) or an authors' G+Smo ``.xml``
@@ -169,11 +170,19 @@ def _num(x):
 
 def layout_record(pag, ident):
     """The layout-JSON object of one PAG (see ``layout.schema.json``)."""
-    from .draw import layout_positions
+    from .plane_embedding import layout_drawing
 
-    layout, xy = layout_positions(pag)
-    b = pag.b
-    points = [[_num(x), _num(y)] for x, y in xy]
+    drawing = layout_drawing(pag)
+    layout, b = drawing.layout, pag.b
+    points = [[_num(x), _num(y)] for x, y in drawing.xy]
+
+    def side(j, s):  # a segment's side is its arc, named by its two ends
+        u, v = layout.quads[j][(s - 1) % 4], layout.quads[j][s]
+        if pag.nbr[j][s] <= b:
+            return [points[u], points[v]]
+        inner = drawing.sides[j][s][1:-1]
+        return [points[u]] + [[_num(x), _num(y)] for x, y in inner] + [points[v]]
+
     return {
         "id": ident, "b": b, "p": pag.p, "code": list(pag.code),
         "I": list(pag.I), "S": list(pag.S), "E": list(pag.E), "N": list(pag.N), "W": list(pag.W),
@@ -182,7 +191,8 @@ def layout_record(pag, ident):
         "boundary": points[:b],
         "segments": [{"segment": k, "from": (k - 2) % b, "to": (k - 1) % b, "patch": pag.I[k - 1]}
                      for k in range(1, b + 1)],
-        "patches": [{"patch": b + 1 + j, "vertices": list(quad), "corners": [points[v] for v in quad]}
+        "patches": [{"patch": b + 1 + j, "vertices": list(quad), "corners": [points[v] for v in quad],
+                     "sides": [side(j, s) for s in range(4)]}
                     for j, quad in enumerate(layout.quads)],
     }
 

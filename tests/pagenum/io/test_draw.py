@@ -11,7 +11,8 @@ from matplotlib.figure import Figure
 
 from pagenum import iter_pags
 from pagenum.io.draw import (
-    corner_angle, draw_layout, draw_pag, layout_positions, quad_outline, save_png, segment_arc, side_ends,
+    corner_angle, draw_layout, draw_pag, layout_drawing, layout_positions, quad_outline, save_png, segment_arc,
+    side_ends,
 )
 from pagenum.theory.lemma1 import lemma1
 
@@ -29,14 +30,20 @@ def _disc_area(b):
 
 @pytest.mark.parametrize("b,p", [(2, 6), (2, 8), (4, 5), (4, 7), (6, 4), (6, 6), (8, 6), (10, 5)])
 def test_quads_tile_the_disc_without_folds(b, p):
-    """Signed quad areas add up to the domain and none is negative, so every
-    quad is drawn counter-clockwise, matching the corner order of the layout."""
+    """Signed quad areas add up to the domain and every one is positive, so every
+    quad is drawn counter-clockwise, matching the corner order of the layout.
+    The outlines are the drawing's own (its sides bend where a layout is not
+    3-connected; straight sides through ``layout_positions`` would fold there,
+    and before issue 17 zero areas were let through here)."""
     for pag in iter_pags(b, p):
-        layout, xy = layout_positions(pag)
-        areas = [_area(quad_outline(pag, layout, xy, j)) for j in range(p)]
+        drawing = layout_drawing(pag)
+        areas = [_area(drawing.outline(j)) for j in range(p)]
         assert sum(areas) == pytest.approx(_disc_area(b))
-        assert min(areas) > -1e-9
-        assert np.all(np.hypot(*xy[b:].T) < 1)
+        assert min(areas) > 1e-4
+        assert np.all(np.hypot(*drawing.xy[b:].T) < 1)
+        if drawing.method == "tutte":  # straight sides: the outline through the positions is the same
+            layout, xy = layout_positions(pag)
+            assert [_area(quad_outline(pag, layout, xy, j)) for j in range(p)] == pytest.approx(areas)
 
 
 @pytest.mark.parametrize("b", [2, 4, 6, 10, 30])
