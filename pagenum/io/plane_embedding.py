@@ -32,9 +32,11 @@ takes the first that is a simple graph:
 
 ``T``'s boundary vertices (the corners and the points splitting the arcs) are
 fixed on the circle, every other vertex is first put at the mean of its
-neighbours (Tutte) and then moved apart by :func:`pagenum.io.relax.relax`,
-which keeps every triangle positively oriented; the patch's PAG vertex is its
-star centre, its edges run through the side midpoints.
+neighbours (Tutte; where that loses a triangle to rounding, with the
+mean-value weights of a grid drawing, :mod:`pagenum.io.disc_maps`) and then
+moved apart by :func:`pagenum.io.relax.relax`, which keeps every triangle
+positively oriented; the patch's PAG vertex is its star centre, its edges run
+through the side midpoints.
 
 Why the result is crossing-free.  (a) A map of the disc drawn with its boundary
 a simple counter-clockwise polygon and every triangle of positive signed area
@@ -47,8 +49,9 @@ of an equal share of the disc.  (b) For the other methods ``T`` is a simple
 triangulation of the disc with its boundary on a strictly convex polygon and
 every interior vertex the mean of its neighbours; by Floater's theorem (Math.
 Comp. 72 (2003) 685-696: Tutte's theorem for triangulations) its straight-line
-drawing is one-to-one with every triangle positively oriented, and the
-relaxation keeps (a) true at every step.  The quads' sides and the PAG's edges
+drawing is one-to-one with every triangle positively oriented (for any positive
+weights: the mean-value ones too; in floating point this is checked, triangle
+by triangle), and the relaxation keeps (a) true at every step.  The quads' sides and the PAG's edges
 (centre to side midpoint to centre) are paths of ``T``, or, for ``"stars"``,
 lie inside one triangle (centre, corner, corner) of their quad (a segment's arc
 midpoint is seen from the centre through its chord, since the centre lies
@@ -64,6 +67,7 @@ import numpy as np
 import scipy.sparse as sp
 import scipy.sparse.linalg as spla
 
+from .disc_maps import DiscMap, grid_start, mean_value_weights, split, star, triangles, tutte
 from .relax import areas, relax
 
 METHODS = ("tutte", "stars", "subdivided", "subdivided stars", "subdivided twice")
@@ -71,6 +75,10 @@ METHODS = ("tutte", "stars", "subdivided", "subdivided stars", "subdivided twice
 MIN_SHARE = 1e-3
 """The Tutte drawing is kept where every triangle of its test has at least this
 fraction of the disc's area over the number of triangles."""
+START_SHARE = 1e-12
+"""Below this fraction of an equal share of the disc, a triangle of Tutte's
+embedding with equal weights is taken as lost to rounding, and the grid start
+of :mod:`pagenum.io.disc_maps` is used."""
 ARC_POINTS = 9
 """Points on a segment's arc in an outline."""
 
@@ -92,93 +100,6 @@ def side_ends(quad, s):
     order ``(1,0), (1,1), (0,1), (0,0)``): side ``s`` runs from
     ``quad[s-1]`` to ``quad[s]``."""
     return quad[(s - 1) % 4], quad[s]
-
-
-# -------------------------------------------------------------- maps of the disc
-@dataclass
-class DiscMap:
-    """A map of the closed disc: ``edges[e] = (u, v)``; dart ``2e`` runs
-    ``u -> v`` and ``2e+1`` back; ``faces`` are the inner faces as dart cycles
-    (face on the left); ``boundary`` the boundary cycle, counter-clockwise."""
-
-    n: int
-    edges: list
-    faces: list
-    boundary: list
-
-    def tail(self, d):
-        return self.edges[d >> 1][d & 1]
-
-    def path_vertices(self, darts):
-        return [self.tail(darts[0])] + [self.edges[d >> 1][1 - (d & 1)] for d in darts]
-
-    def is_simple(self):
-        pairs = [frozenset(e) for e in self.edges]
-        return all(len(q) == 2 for q in pairs) and len(set(pairs)) == len(pairs)
-
-
-def split(m):
-    """Every edge split at a new vertex: ``(map, refine)``, ``refine(darts)`` the
-    same path in the new map.  Edge ``e`` becomes ``2e`` (to the new vertex
-    ``n + e``) and ``2e+1`` (from it)."""
-    edges = []
-    for e, (u, v) in enumerate(m.edges):
-        edges += [(u, m.n + e), (m.n + e, v)]
-
-    def refine(darts):
-        out = []
-        for d in darts:
-            e = d >> 1
-            out += [4 * e, 4 * e + 2] if d & 1 == 0 else [4 * e + 3, 4 * e + 1]
-        return out
-
-    return DiscMap(m.n + len(m.edges), edges, [refine(f) for f in m.faces], refine(m.boundary)), refine
-
-
-def star(m):
-    """A new vertex in every inner face joined to each of its angles: ``(map,
-    centres, spokes)``, ``spokes[f][i]`` the edge from centre ``centres[f]`` to
-    the tail of dart ``i`` of face ``f``.  The faces become triangles."""
-    edges, faces, centres, spokes = list(m.edges), [], [], []
-    for f, face in enumerate(m.faces):
-        c = m.n + f
-        first = len(edges)
-        edges += [(c, m.tail(d)) for d in face]
-        k = len(face)
-        spokes.append([first + i for i in range(k)])
-        faces += [[2 * (first + i), d, 2 * (first + (i + 1) % k) + 1] for i, d in enumerate(face)]
-        centres.append(c)
-    return DiscMap(m.n + len(m.faces), edges, faces, list(m.boundary)), centres, spokes
-
-
-def tutte(m, fixed):
-    """Positions of all vertices of ``m``: ``fixed`` ({vertex: point}) kept, every
-    other vertex the mean of its neighbours (a sparse linear system)."""
-    free = [v for v in range(m.n) if v not in fixed]
-    index = {v: i for i, v in enumerate(free)}
-    xy = np.zeros((m.n, 2))
-    for v, pt in fixed.items():
-        xy[v] = pt
-    rows, cols, rhs, deg = [], [], np.zeros((len(free), 2)), np.zeros(len(free))
-    for u, v in m.edges:
-        for a, c in ((u, v), (v, u)):
-            if a in index:
-                deg[index[a]] += 1
-                if c in index:
-                    rows.append(index[a])
-                    cols.append(index[c])
-                else:
-                    rhs[index[a]] += xy[c]
-    if free:
-        A = sp.diags(deg) - sp.csr_matrix((np.ones(len(rows)), (rows, cols)), shape=(len(free),) * 2)
-        solve = spla.factorized(A.tocsc())
-        xy[free, 0], xy[free, 1] = solve(rhs[:, 0]), solve(rhs[:, 1])
-    return xy
-
-
-def triangles(m):
-    """The faces of ``m`` (triangles) as rows of three vertices."""
-    return np.array([[m.tail(d) for d in face] for face in m.faces])
 
 
 def layout_map(pag, layout):
@@ -313,13 +234,29 @@ def _tutte_is_proper(pag, layout, drawing):
     return bool(a.min() >= MIN_SHARE * a.sum() / len(a))
 
 
-def _refined(pag, layout, method):
-    """The drawing of a method other than ``"tutte"`` (module docstring), or
-    None where its triangulation is not a simple graph."""
+@dataclass
+class Triangulation:
+    """The map ``T`` of a method: ``fixed`` its boundary points on the circle,
+    ``centres[j]`` the vertex of patch ``b+1+j``, ``sides[d]`` the dart path of
+    the layout side with dart ``d`` (:func:`layout_map`), ``spokes[j][s]`` the
+    dart path from the centre to the midpoint of side ``s`` (None: straight)."""
+
+    t: DiscMap
+    fixed: dict
+    centres: list
+    sides: dict
+    spokes: list
+    side_darts: list
+
+
+def triangulation(pag, method, layout=None):
+    """The :class:`Triangulation` of a method other than ``"tutte"``, or None where
+    it is not a simple graph."""
+    layout = layout or pag.layout()
     b, p = pag.b, pag.p
     m, side_darts = layout_map(pag, layout)
     sides = {d: [d] for row in side_darts for d in row}
-    spokes = None  # the PAG's half-edges as dart paths; None: straight to the side midpoint
+    spokes = None
     if method in ("subdivided", "subdivided twice"):
         m, refine = split(m)
         sides = {d: refine(path) for d, path in sides.items()}
@@ -341,15 +278,41 @@ def _refined(pag, layout, method):
     for k in range(1, b + 1):  # the boundary: corners, and the points splitting each arc evenly
         path = t.path_vertices(sides[2 * (k - 1)])
         fixed.update(zip(path, segment_arc(b, k, len(path))))
+    return Triangulation(t, fixed, centres, sides, spokes, side_darts)
+
+
+def triangulation_positions(tr):
+    """Positions of all vertices of ``tr.t``: Tutte's embedding (with the grid
+    start where equal weights lose a triangle to rounding), relaxed; None where
+    no start gives every triangle a positive area."""
+    t, fixed = tr.t, tr.fixed
     free = [v for v in range(t.n) if v not in fixed]
-    pts = relax(tutte(t, fixed), triangles(t), free)
-    xy = pts[:layout.vertices]
-    centre_pts = pts[centres]
-    if spokes is None:
+    tri = triangles(t)
+    pts = tutte(t, fixed)
+    if not areas(pts, tri).min() > START_SHARE * np.pi / len(tri):
+        grid = grid_start(t)
+        if grid is None:
+            return None
+        pts = tutte(t, fixed, mean_value_weights(t, grid, free))
+        if not areas(pts, tri).min() > 0:
+            return None
+    return relax(pts, tri, free)
+
+
+def _refined(pag, layout, method):
+    """The drawing of a method other than ``"tutte"``, or None where it does not apply."""
+    b, p = pag.b, pag.p
+    tr = triangulation(pag, method, layout)
+    pts = None if tr is None else triangulation_positions(tr)
+    if pts is None:
+        return None
+    xy, centre_pts = pts[:layout.vertices], pts[tr.centres]
+    if tr.spokes is None:
         return straight_drawing(pag, layout, xy, centre_pts, method)
     side_pts = tuple(tuple(segment_arc(b, pag.nbr[j][s]) if pag.nbr[j][s] <= b
-                           else pts[t.path_vertices(sides[side_darts[j][s]])] for s in range(4)) for j in range(p))
-    spoke_pts = tuple(tuple(pts[t.path_vertices(path)] for path in row) for row in spokes)
+                           else pts[tr.t.path_vertices(tr.sides[tr.side_darts[j][s]])] for s in range(4))
+                     for j in range(p))
+    spoke_pts = tuple(tuple(pts[tr.t.path_vertices(path)] for path in row) for row in tr.spokes)
     mids = np.array([[row[s][-1] for s in range(4)] for row in spoke_pts])
     return LayoutDrawing(layout, xy, side_pts, centre_pts, mids, spoke_pts, method)
 
@@ -367,6 +330,8 @@ def layout_drawing(pag, method=None):
         drawing = _refined(pag, layout, name)
         if drawing is not None:
             return drawing
+    if method is None:  # "subdivided twice" is always simple and the grid start always proper
+        raise RuntimeError(f"no drawing without crossings found for the PAG {pag!r}")
     return None
 
 

@@ -291,3 +291,34 @@ def test_layout_json_has_no_quad_without_area(tmp_path, catalog_4_8):
                     side = segment_arc(b, k)
                 outline.extend(side[1:])
             assert shoelace(np.array(outline)) > 1e-4, (obj["id"], patch["patch"])
+
+
+# ------------------------------------------------------------- where equal weights collapse
+
+DEEP = (0, 6, 10, 1, 3, 13, 14, 18, 4, 21, 15, 7, 8, 12, 22, 19, 9, 17, 23, 11, 16, 20, 26, 30, 24, 34, 38, 42, 25,
+        45, 46, 35, 27, 33, 49, 39, 28, 37, 48, 43, 29, 41, 47, 31, 32, 44, 40, 36)
+"""A PAG of (2, 12) (Cell(2, 12).random_element(5) when this was written) whose layout nests so deep that
+Tutte's embedding with equal weights shrinks a triangle below rounding."""
+
+
+def test_grid_start_where_equal_weights_collapse():
+    from pagenum import from_code
+    from pagenum.io.disc_maps import grid_start, mean_value_weights, triangles, tutte
+    from pagenum.io.plane_embedding import START_SHARE, triangulation
+    from pagenum.io.relax import areas
+
+    pag = from_code(2, DEEP)
+    tr = triangulation(pag, "subdivided stars")
+    tri, free = triangles(tr.t), [v for v in range(tr.t.n) if v not in tr.fixed]
+    share = np.pi / len(tri)
+    assert areas(tutte(tr.t, tr.fixed), tri).min() < START_SHARE * share  # equal weights: lost
+    grid = grid_start(tr.t)
+    assert np.array_equal(grid, np.round(grid)) and areas(grid, tri).min() >= 0.5  # on the integer grid
+    weights = mean_value_weights(tr.t, grid, free)
+    assert min(w for ws in weights.values() for w in ws.values()) > 0
+    # the weights reproduce the grid drawing when its own boundary is kept (they are its mean-value weights)
+    assert np.allclose(tutte(tr.t, {v: grid[v] for v in tr.fixed}, weights), grid)
+    start = tutte(tr.t, tr.fixed, weights)
+    assert areas(start, tri).min() > 1e-9 * share  # the boundary on the circle: nothing lost
+    drawing = layout_drawing(pag)
+    assert drawing.method == "subdivided stars" and check_drawing(pag, drawing) == []
