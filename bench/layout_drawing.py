@@ -52,7 +52,7 @@ def main():
     ap.add_argument("--cells", nargs="+", default=["4,8", "6,8", "2,10", "4,10"])
     ap.add_argument("--baseline", default="f8a8bd2")
     args = ap.parse_args()
-    print(f"| cell | PAGs | tree | cold ms | warm ms/PAG | worst quad | collapsed | methods |")
+    print("| cell | PAGs | tree | cold ms | warm ms/PAG | worst quad | collapsed | methods |")
     print("|---|---|---|---|---|---|---|---|")
     with exported(args.baseline) as base:
         for cell in args.cells:

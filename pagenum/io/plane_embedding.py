@@ -51,13 +51,17 @@ every interior vertex the mean of its neighbours; by Floater's theorem (Math.
 Comp. 72 (2003) 685-696: Tutte's theorem for triangulations) its straight-line
 drawing is one-to-one with every triangle positively oriented (for any positive
 weights: the mean-value ones too; in floating point this is checked, triangle
-by triangle), and the relaxation keeps (a) true at every step.  The quads' sides and the PAG's edges
-(centre to side midpoint to centre) are paths of ``T``, or, for ``"stars"``,
+by triangle), and the relaxation keeps (a) true at every step.  The quads'
+sides and the PAG's edges (centre to side midpoint to centre) are paths of
+``T``, or, for ``"stars"``,
 lie inside one triangle (centre, corner, corner) of their quad (a segment's arc
 midpoint is seen from the centre through its chord, since the centre lies
 inside the disc on the chord's side): so two of them meet only at common ends.
 An orientation-preserving embedding keeps the cyclic order of the edges at
-every vertex, so the rotation at every vertex is the PAG's.
+every vertex, so the rotation at every vertex is the PAG's.  Every quad is the
+union of its fan of positive triangles around its centre, so it has a positive
+area and is star-shaped from its PAG vertex; convex it is for ``"tutte"`` on a
+3-connected layout graph (Tutte's theorem), not necessarily elsewhere.
 """
 from __future__ import annotations
 

@@ -291,6 +291,34 @@ def test_layout_json_has_no_quad_without_area(tmp_path, catalog_4_8):
                     side = segment_arc(b, k)
                 outline.extend(side[1:])
             assert shoelace(np.array(outline)) > 1e-4, (obj["id"], patch["patch"])
+    # the schema takes the sides, says no to a side of one point, and still takes a file without sides
+    from importlib import resources
+
+    from jsonschema import Draft7Validator
+
+    schema = json.loads(resources.files("pagenum").joinpath("schemas", "layout.schema.json").read_text())
+    validator = Draft7Validator(schema)
+    assert not list(validator.iter_errors(doc))
+    doc["pags"][0]["patches"][0]["sides"][0] = doc["pags"][0]["patches"][0]["sides"][0][:1]
+    assert list(validator.iter_errors(doc))
+    for obj in doc["pags"]:
+        for patch in obj["patches"]:
+            del patch["sides"]
+    assert not list(validator.iter_errors(doc))
+
+
+def test_layout_json_of_a_relaxed_drawing_is_the_same_bytes_twice(tmp_path, catalog_4_8):
+    """In this process and in a fresh one."""
+    import subprocess
+    import sys
+
+    n = next(n for n in range(1, 67) if drawing_4_8(n).method == "subdivided stars")
+    args = ["export", str(catalog_4_8), "layout-json", "--p", "8", "--id", str(n), "-o"]
+    assert main(["-q", *args, str(tmp_path / "0.json")]) == 0
+    done = subprocess.run([sys.executable, "-m", "pagenum", "-q", *args, str(tmp_path / "1.json")],
+                          capture_output=True, text=True)
+    assert done.returncode == 0, done.stderr
+    assert (tmp_path / "0.json").read_bytes() == (tmp_path / "1.json").read_bytes()
 
 
 # ------------------------------------------------------------- where equal weights collapse
