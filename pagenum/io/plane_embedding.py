@@ -58,10 +58,12 @@ lie inside one triangle (centre, corner, corner) of their quad (a segment's arc
 midpoint is seen from the centre through its chord, since the centre lies
 inside the disc on the chord's side): so two of them meet only at common ends.
 An orientation-preserving embedding keeps the cyclic order of the edges at
-every vertex, so the rotation at every vertex is the PAG's.  Every quad is the
-union of its fan of positive triangles around its centre, so it has a positive
-area and is star-shaped from its PAG vertex; convex it is for ``"tutte"`` on a
-3-connected layout graph (Tutte's theorem), not necessarily elsewhere.
+every vertex, so the rotation at every vertex is the PAG's.  Every quad is a
+union of positive triangles of ``T`` bounded by a simple polygon, so it has a
+positive area; for ``"tutte"``, ``"stars"`` and ``"subdivided"`` they are a fan
+around its PAG vertex, which it is star-shaped from; it is convex for
+``"tutte"`` on a 3-connected layout graph (Tutte's theorem), not necessarily
+elsewhere.
 """
 from __future__ import annotations
 
