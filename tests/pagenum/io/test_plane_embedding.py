@@ -5,6 +5,7 @@ test on every piece of every polyline, signed areas by the shoelace formula, the
 around each vertex by their angles, against the rotation read from the PAG's functions and mates."""
 import json
 from functools import lru_cache
+from itertools import combinations
 
 import numpy as np
 import pytest
@@ -350,3 +351,20 @@ def test_grid_start_where_equal_weights_collapse():
     assert areas(start, tri).min() > 1e-9 * share  # the boundary on the circle: nothing lost
     drawing = layout_drawing(pag)
     assert drawing.method == "subdivided stars" and check_drawing(pag, drawing) == []
+
+
+def test_double_edges_of_the_pag_are_two_curves():
+    """Where two patches share two sides (Fig. 3), their two edges pass through two different side midpoints,
+    far apart (and, by check_drawing, meet only at their ends)."""
+    seen = 0
+    for b, p in [(2, 8), (4, 9)]:
+        for pag in iter_pags(b, p):
+            if not pag.has_multi_edge:
+                continue
+            drawing = layout_drawing(pag)
+            for j, row in enumerate(pag.nbr):
+                for s, t in combinations(range(4), 2):
+                    if row[s] == row[t] > b:
+                        seen += 1
+                        assert np.hypot(*(drawing.mids[j][s] - drawing.mids[j][t])) > 1e-2
+    assert seen > 0
