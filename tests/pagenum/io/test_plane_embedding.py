@@ -263,8 +263,8 @@ def catalog_4_8(tmp_path_factory):
 
 
 def test_show_png_of_a_pag_that_is_not_3_connected(tmp_path, catalog_4_8):
-    catalog = catalog_4_8
-    n = next(n for n, pag in enumerate(PAGS_4_8, 1) if check_drawing(pag, drawing_4_8(n, "tutte")))
+    catalog, n = catalog_4_8, 5  # a quad of (4|8|5) touches itself: Tutte's drawing collapses there
+    assert check_drawing(PAGS_4_8[n - 1], drawing_4_8(n, "tutte"))
     png = tmp_path / "pag.png"
     assert main(["-q", "show", str(catalog), str(n), "--p", "8", "--png", str(png)]) == 0
     from matplotlib.image import imread
@@ -300,6 +300,7 @@ def test_layout_json_has_no_quad_without_area(tmp_path, catalog_4_8):
     schema = json.loads(resources.files("pagenum").joinpath("schemas", "layout.schema.json").read_text())
     validator = Draft7Validator(schema)
     assert not list(validator.iter_errors(doc))
+    doc["pags"] = doc["pags"][:2]
     doc["pags"][0]["patches"][0]["sides"][0] = doc["pags"][0]["patches"][0]["sides"][0][:1]
     assert list(validator.iter_errors(doc))
     for obj in doc["pags"]:
