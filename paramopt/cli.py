@@ -15,7 +15,8 @@ import json
 import os
 import sys
 
-from pagenum.cli_support import TABLE_FORCE, add_workers, bounded_int, command_parser, run_cli
+from pagenum.cli.options import TABLE_FORCE, add_workers, bounded_int
+from pagenum.cli.run import command_parser, run_cli
 from pagenum.errors import PagError
 
 from .cli_inputs import add_input_options, check_input_options, corners_of

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import contextlib
 
-from pagenum.cli_support import bounded_int
+from pagenum.cli.options import bounded_int
 
 from .errors import UsageError
 

@@ -10,42 +10,39 @@ from __future__ import annotations
 
 import json
 
-from .errors import UsageError
+from ..errors import UsageError
+from .listing import check_listable, progress
 
 
-def pattern_arg(c, what):
+def add_pattern(c, what):
     """Add ``--pattern`` to the sub-parser ``c``."""
     c.add_argument("--pattern", metavar="NC...", default=None,
                    help=f"a corner pattern, one letter per corner (N non-convex, C convex; letter k is the corner "
                         f"between segments k and k+1): {what} (condition (2), generator G under the pattern)")
 
 
-def parse_pattern(args):
-    """The ``--pattern`` of a command, checked for ``args.b`` corners (None if not given)."""
-    if args.pattern is None:
+def parse_pattern(text, b):
+    """The corner pattern ``text`` of ``--pattern``, checked for ``b`` corners (None if not given)."""
+    if text is None:
         return None
-    from .model.corners import CornerPattern
+    from ..model.corners import CornerPattern
 
-    return CornerPattern.parse(args.pattern, args.b)
+    return CornerPattern.parse(text, b)
 
 
-def count_valid(args, check_listing):
+def count_valid(b, p, pattern, *, method, workers, as_json, quiet):
     """``pagenum count B P --pattern NC...``: the count is the last line (or one JSON object)."""
-    from tqdm import tqdm
+    from ..generators.shards import iter_codes_sharded
 
-    from .generators.shards import iter_codes_sharded
-
-    pattern = parse_pattern(args)
-    if args.method == "T":
+    if method == "T":
         raise UsageError("--pattern counts with generator G under the pattern; leave out --method T")
-    check_listing(args.b, args.p)
-    with tqdm(desc=f"G b={args.b} p={args.p} {pattern}", unit=" PAG", disable=args.quiet, leave=False,
-              mininterval=0.5) as bar:
-        n = sum(1 for _ in iter_codes_sharded(args.b, args.p, args.workers, progress=bar.update, pattern=pattern))
-    if args.json:
-        print(json.dumps({"b": args.b, "p": args.p, "count": n, "method": "G", "pattern": str(pattern)}))
+    check_listable(b, p)
+    with progress(f"G b={b} p={p} {pattern}", quiet) as bar:
+        n = sum(1 for _ in iter_codes_sharded(b, p, workers, progress=bar.update, pattern=pattern))
+    if as_json:
+        print(json.dumps({"b": b, "p": p, "count": n, "method": "G", "pattern": str(pattern)}))
         return
-    print(f"PAGs with b = {args.b} boundary segments and p = {args.p} patches valid for the corner pattern "
+    print(f"PAGs with b = {b} boundary segments and p = {p} patches valid for the corner pattern "
           f"{pattern} (generator G under the pattern, condition (2) during the construction):")
     print(n)
 
@@ -53,8 +50,8 @@ def count_valid(args, check_listing):
 def valid_ids(b, p, pattern, workers, update):
     """``(full-cell id, code)`` of the PAGs of ``(b, p)`` valid for ``pattern``, in
     catalog order; ``update`` advances a bar by the full-cell positions passed."""
-    from .generators.shards import iter_codes_sharded
-    from .theory.counting import count_cell
+    from ..generators.shards import iter_codes_sharded
+    from ..theory.counting import count_cell
 
     done = 0
     for rank, code in iter_codes_sharded(b, p, workers, pattern=pattern, ranked=True):
