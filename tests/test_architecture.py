@@ -94,3 +94,41 @@ def test_production_code_does_not_use_the_oracles():
            if (t.startswith("pagenum.oracles") and not m.startswith("pagenum.oracles"))
            or (t.startswith("paramopt.reference") and not m.startswith("paramopt.reference"))]
     assert not bad
+
+
+# ------------------------------------------------------------------ the command-line packages
+CLI_RUNNER = "pagenum.cli.run"  # the one layer that sees the argparse Namespace (it unpacks it: dispatch)
+CLI_PACKAGES = [p for p in ("pagenum.cli", "paramopt.cli") if (ROOT / p.replace(".", "/") / "__init__.py").is_file()]
+CLI_MODULES = sorted(m for m in MODULES if any(m == p or m.startswith(p + ".") for p in CLI_PACKAGES))
+
+
+def namespace_takers(path):
+    """``line: function(param)`` of every function in ``path`` taking an ``args`` parameter, one annotated
+    as a Namespace, or registered with ``set_defaults(func=...)`` (called with the Namespace)."""
+    tree = ast.parse(path.read_text(encoding="utf-8"))
+    bad = []
+    for node in ast.walk(tree):
+        if isinstance(node, (ast.FunctionDef, ast.AsyncFunctionDef, ast.Lambda)):
+            a = node.args
+            for param in [*a.posonlyargs, *a.args, *a.kwonlyargs, a.vararg, a.kwarg]:
+                if param is not None and (param.arg == "args" or "Namespace" in ast.dump(param.annotation or ast.Pass())):
+                    bad.append(f"{node.lineno}: {getattr(node, 'name', 'lambda')}({param.arg})")
+        elif isinstance(node, ast.Call) and getattr(node.func, "attr", None) == "set_defaults":
+            bad += [f"{node.lineno}: set_defaults(func=...)" for k in node.keywords if k.arg == "func"]
+    return bad
+
+
+def test_pagenum_has_a_cli_package():
+    assert "pagenum.cli" in CLI_PACKAGES and "pagenum.cli.run" in MODULES
+
+
+@pytest.mark.parametrize("name", [m for m in CLI_MODULES if m != CLI_RUNNER])
+def test_no_namespace_below_the_dispatch_layer(name):
+    """Commands take the parsed values as keyword arguments; only the runner unpacks the Namespace."""
+    assert not namespace_takers(MODULES[name]), f"{name} passes the argparse Namespace: {namespace_takers(MODULES[name])}"
+
+
+@pytest.mark.parametrize("name", CLI_MODULES)
+def test_cli_modules_stay_small(name):
+    """One module per command group: none of the command-line package reaches 400 lines."""
+    assert len(MODULES[name].read_text(encoding="utf-8").splitlines()) < 400

@@ -76,3 +76,12 @@ def test_space_options_are_used(capsys):
     assert code == 0 and "degree 2, 7 control points per side" in out and "least squares" in out, out
     code, out, err = run_main(paramopt.cli.main, ["check", "hexagon", "--knots", "0,0,0,0.2,0.5,1,1,1"])
     assert code == 0 and "closed under reversal" in out and "6 control points per side" in out, out
+
+
+@pytest.mark.parametrize("prog", COMMANDS)
+def test_the_module_docstring_lists_every_command(prog):
+    names = next(a.choices for a in COMMANDS[prog].build_parser()._actions
+                 if isinstance(a, argparse._SubParsersAction))
+    doc = COMMANDS[prog].__doc__
+    missing = [n for n in names if f"``{n}``" not in doc and f"``{prog} {n}" not in doc]
+    assert len(names) >= 7 and not missing, f"{prog}'s docstring does not list {missing}"
