@@ -1,21 +1,25 @@
 """The command line ``pagenum`` (exact enumeration of PAGs, §2.2 and Appendix A).
 
 =============================================  ============================================================
-``pagenum count B P [--method] [--pattern]``   the number of PAGs of a cell (:mod:`.counting`)
-``pagenum catalog B P -o FILE``                the catalog of cells (b, p_min..p) as JSON Lines (:mod:`.catalogs`)
-``pagenum show FILE ID [--png]``               one PAG of a catalog, as text and drawn (:mod:`.catalogs`)
-``pagenum verify FILE``                        a catalog checked completely, .jsonl or G+Smo .xml (:mod:`.catalogs`)
-``pagenum convert INPUT OUTPUT``               G+Smo XML <-> JSON Lines (:mod:`.catalogs`)
-``pagenum export CATALOG FORMAT -o OUT``       GraphML, GML, planar_code or layout JSON (:mod:`.catalogs`)
-``pagenum table``                              ``tables/table_a3.{md,csv}``, Table A.3 corrected (:mod:`.tables`)
-``pagenum fewest``                             ``tables/fewest_patches.md`` (:mod:`.tables`)
-``pagenum diagonals``                          ``tables/diagonals.{md,csv}`` (:mod:`.tables`)
-``pagenum random B P [--seed] [--count]``      uniform random PAGs of a cell, without listing it (:mod:`.counting`)
-``pagenum counts``                             ``tables/counts_large.{md,csv}`` (:mod:`.tables`)
-``pagenum asymptotics``                        ``tables/asymptotics.md`` (:mod:`.tables`)
-``pagenum symmetry``                           ``tables/table_a3_symmetry.{md,csv}`` (:mod:`.tables`)
-``pagenum definitions``                        ``tables/definitions.{md,csv}`` (:mod:`.tables`)
+``pagenum count B P [--method] [--pattern]``   the number of PAGs of a cell
+``pagenum catalog B P -o FILE``                the catalog of cells (b, p_min..p) as JSON Lines
+``pagenum show FILE ID [--png]``               one PAG of a catalog, as text and drawn
+``pagenum verify FILE``                        a catalog checked completely, .jsonl or G+Smo .xml
+``pagenum convert INPUT OUTPUT``               G+Smo XML <-> JSON Lines
+``pagenum export CATALOG FORMAT -o OUT``       GraphML, GML, planar_code or layout JSON
+``pagenum table``                              ``tables/table_a3.{md,csv}``, Table A.3 corrected
+``pagenum fewest``                             ``tables/fewest_patches.md``
+``pagenum diagonals``                          ``tables/diagonals.{md,csv}``
+``pagenum random B P [--seed] [--count]``      uniform random PAGs of a cell, without listing it
+``pagenum counts``                             ``tables/counts_large.{md,csv}``
+``pagenum asymptotics``                        ``tables/asymptotics.md``
+``pagenum symmetry``                           ``tables/table_a3_symmetry.{md,csv}``
+``pagenum definitions``                        ``tables/definitions.{md,csv}``
 =============================================  ============================================================
+
+``count`` and ``random`` are in :mod:`pagenum.cli.counting`, ``catalog`` ..
+``export`` in :mod:`pagenum.cli.catalogs`, the commands that regenerate
+``tables/`` in :mod:`pagenum.cli.tables`, ``--pattern`` in :mod:`pagenum.cli.pattern`.
 
 Bad input (odd ``b``, ``b < 2``, ``p < 1``, a missing or damaged file, an
 option out of range) gets a one-line message naming the problem and exit code
