@@ -1,12 +1,12 @@
 """The ``pagenum`` commands of counting without listing (issue 12), registered by :mod:`pagenum.cli`.
 
-========================================================  ==========================================
-``pagenum random B P [--seed S] [--count K]``              K uniform random PAGs, printed as text
-``pagenum counts [--b-max 40 --p-max 30 --out-dir]``       ``tables/counts_large.{md,csv}``
+==========================================================  ======================================
+``pagenum random B P [--seed S] [--count K]``               K uniform random PAGs, printed as text
+``pagenum counts [--b-max 40 --p-max 30 --out-dir]``        ``tables/counts_large.{md,csv}``
 ``pagenum asymptotics [--i-max 12 --p-max 100 --out-dir]``  ``tables/asymptotics.md``
-``pagenum symmetry [--b-max 12 --p-max 9 --out-dir]``      ``tables/table_a3_symmetry.{md,csv}``
-``pagenum definitions [--b-max 12 --p-max 9 --out-dir]``   ``tables/definitions.{md,csv}``
-========================================================  ==========================================
+``pagenum symmetry [--b-max 12 --p-max 9 --out-dir]``       ``tables/table_a3_symmetry.{md,csv}``
+``pagenum definitions [--b-max 12 --p-max 9 --out-dir]``    ``tables/definitions.{md,csv}``
+==========================================================  ======================================
 
 Each ``cmd_*`` takes the parsed :class:`argparse.Namespace` (``quiet`` and
 ``debug`` set by :func:`pagenum.cli_support.run_cli`) and prints; bad input

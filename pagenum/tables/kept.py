@@ -97,7 +97,7 @@ def generated_command(text):
 
 
 def section(text, heading):
-    """The lines of ``text`` from the line ``heading`` up to the next ``## `` heading (or the end)."""
+    """The lines of ``text`` from the line ``heading`` up to the next ``"## "`` heading (or the end)."""
     lines = text.split("\n")
     if heading not in lines:
         return None
