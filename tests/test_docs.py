@@ -304,3 +304,44 @@ def test_l_shape_svg_through_the_cli(tmp_path):
     mp = gs.core.gsMultiPatch()
     assert gs.io.gsFileData(str(tmp_path / "L-out" / "multipatch.xml")).getAnyFirst(mp)
     assert mp.nPatches() == res["best"]["p"]
+
+
+# --- names ---------------------------------------------------------------------------------------------------
+
+NAME = re.compile(r"\b((?:pagenum|paramopt)(?:\.[A-Za-z_]\w*)+)")
+
+
+def resolves(dotted):
+    """Import the longest module prefix of the dotted name, then look the rest up as attributes."""
+    import importlib
+    import warnings
+
+    parts = dotted.split(".")
+    for k in range(len(parts), 0, -1):
+        try:
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore", DeprecationWarning)
+                obj = importlib.import_module(".".join(parts[:k]))
+        except ImportError:
+            continue
+        for attr in parts[k:]:
+            if not hasattr(obj, attr):
+                return False
+            obj = getattr(obj, attr)
+        return True
+    return False
+
+
+def test_every_module_and_name_the_docs_mention_exists():
+    """`pagenum.generators.g.count_filling` and the like: a renamed module or function fails here, so the
+    guide cannot keep an old name (file names such as `paramopt/schemas/...` are paths, not names)."""
+    missing = set()
+    for path in pages():
+        prose = FENCE.sub("", path.read_text(encoding="utf-8"))  # the fenced blocks are run or parsed above
+        for code in re.findall(r"`([^`]+)`", prose):
+            for dotted in NAME.findall(code):
+                if dotted.endswith((".py", ".md", ".json")) or "/" in code.split(dotted)[0][-1:]:
+                    continue
+                if not resolves(dotted):
+                    missing.add(f"{path.relative_to(ROOT)}: {dotted}")
+    assert not missing, "\n".join(sorted(missing))
