@@ -7,7 +7,8 @@ The subpackages read as the pipeline:
 * :mod:`paramopt.solver`: settings, control structure (§3.1), linear start
   (5), Gauss–Newton on (6) (both schemes), the Solution;
 * :mod:`paramopt.regularity`: the certificate of det J > 0;
-* :mod:`paramopt.layout_search`: every valid layout solved, the best chosen (:func:`paramopt.search`);
+* :mod:`paramopt.layout_search`: the valid layouts solved, the best chosen (:func:`paramopt.search`, one
+  entry point with ``method=``, one :class:`SearchResult`);
 * :mod:`paramopt.export`: G+Smo XML, VTK, pictures, result.json;
 * :mod:`paramopt.paper`: Tables 1 and 2 of the paper;
 * :mod:`paramopt.reference`: the independent reference the tests compare with.
@@ -36,7 +37,11 @@ _EXPORTS = {
     "certify": "paramopt.regularity",
     "Regularity": "paramopt.regularity",
     "search": "paramopt.layout_search.search",
-    "SearchResult": "paramopt.layout_search.search",
+    "SearchResult": "paramopt.layout_search.result",
+    "SearchStatus": "paramopt.layout_search.result",
+    "Execution": "paramopt.layout_search.options",
+    "Budget": "paramopt.layout_search.options",
+    "SearchOptions": "paramopt.layout_search.options",
     "ParamoptError": "paramopt.errors",
     "BoundaryError": "paramopt.errors",
     "SettingsError": "paramopt.errors",

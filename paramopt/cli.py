@@ -19,7 +19,7 @@ from pagenum.cli_support import TABLE_FORCE, add_workers, bounded_int, command_p
 from pagenum.errors import PagError
 
 from .cli_inputs import add_input_options, check_input_options, corners_of
-from .cli_search import add_search_options, anytime, check_search_options, scale_out
+from .cli_search import add_search_options, search_request
 from .cli_space import add_space_options, given_space, problem_of
 from .errors import ParamoptError, UsageError
 
@@ -105,16 +105,17 @@ def cmd_solve(args):
 
     given = parse_weights(args.weights) if args.weights else {}
     inputs = _geometry_inputs(args.geometry)
-    check_search_options(args)
+    request = search_request(prune=args.prune, screen=args.screen, anytime=args.anytime,
+                             local_search=args.local_search, workers=args.workers, shards=args.shards,
+                             scheduler=args.scheduler)
     check_input_options(args)
     given_space(args)  # the space options, as 'check' does
     check_folder(args.output, args.force, inputs)  # before any work
-    with scale_out(args) as options:
-        return solved(args, given, inputs, options)
+    return solved(args, given, inputs, request)
 
 
-def solved(args, given, inputs, options):
-    """``paramopt solve`` once the output folder and the scheduler are checked."""
+def solved(args, given, inputs, request):
+    """``paramopt solve`` once its options and the output folder are checked."""
     from pagenum.io.outputs import output_folder
 
     from .export.gismo import write_multipatch_xml
@@ -125,6 +126,7 @@ def solved(args, given, inputs, options):
     from pagenum.model.corners import CornerPattern
 
     from .layout_search.search import search
+    from .layout_search.options import SearchOptions
     from .solver.problem import Problem
 
     problem = problem_of(args, steps=args.steps)
@@ -133,18 +135,15 @@ def solved(args, given, inputs, options):
             weights=merged_weights(problem.settings.weights, given)))
     B, s = problem.boundary, problem.settings
     chosen = corners_of(args, B)
-    args.corners = CornerPattern(chosen[0])
     if not args.quiet:
         print(f"{B.name or args.geometry}: b = {B.b}; weights of (6): {s.weights}; linear start (5): "
               f"{s.start_weights}; {s.scheme}", flush=True)
         print("\n".join(describe_space(problem, args.default_space)), flush=True)
         print(f"non-convex corners: {', '.join(str(k + 1) for k, f in enumerate(chosen[0]) if f) or 'none'}; "
               + describe(B, chosen=chosen).splitlines()[-1], flush=True)
-    if args.anytime is not None or args.local_search is not None:
-        result = anytime(args, problem)
-    else:
-        result = search(problem, p_max=args.p_max, corners=args.corners, workers=args.workers, screen=args.screen,
-                        prune=args.prune, progress=not args.quiet, **options)
+    method, execution, budget = request
+    result = search(problem, args.p_max, method=method, execution=execution, budget=budget,
+                    progress=not args.quiet, options=SearchOptions(corners=CornerPattern(chosen[0])))
     shown = result.best or result.best_uncertified
     with output_folder(args.output, args.force, inputs, command="paramopt solve") as tmp:
         write_result_json(tmp / "result.json", result, times=not args.no_times, given=args.geometry,
@@ -160,11 +159,11 @@ def solved(args, given, inputs, options):
     if best is None:
         what = (f"the files show the best uncertified layout {shown.label} ({shown.solution.regularity}, "
                 f"objective (6) {shown.objective:.4g})" if shown else "no layout could be solved")
-        searched = (f"{result.solves} PAGs solved by the local search ({result.status})"
-                    if hasattr(result, "search_json") else f"{result.valid_pags} valid PAGs")
+        searched = (f"{result.solved} PAGs solved by the local search ({result.status})"
+                    if result.method == "local" else f"{result.valid_pags} valid PAGs")
         print(f"{searched}, none certified regular; {what}; files in {args.output}", file=sys.stderr)
         return EXIT_NOT_CERTIFIED
-    if hasattr(result, "search_json"):
+    if result.method == "local":
         print(f"{result}; files in {args.output}")
         return 0
     pruned = (f" ({result.solved} solved, the other {result.pruning.unsolved} pruned by their proven lower bounds)"

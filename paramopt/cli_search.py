@@ -1,10 +1,12 @@
 """The search options of ``paramopt solve``: exact (every PAG, or ``--prune``),
 heuristic (``--screen``), anytime (``--anytime``, ``--local-search``) and where
-the work runs (``--workers``, ``--shards``, ``--scheduler``); which of them
-combine, checked before any work."""
+the work runs (``--workers``, ``--shards``, ``--scheduler``), mapped onto the
+``method``, :class:`~paramopt.layout_search.options.Execution` and
+:class:`~paramopt.layout_search.options.Budget` of
+:func:`paramopt.layout_search.search.search`; which of them combine is
+:func:`paramopt.layout_search.plan.plan`'s, asked before any work, in the
+command line's words."""
 from __future__ import annotations
-
-import contextlib
 
 from pagenum.cli_support import bounded_int
 
@@ -50,41 +52,35 @@ def add_search_options(c):
                         "--prune, its bound and solve tasks; the workers need the same pagtoolkit installed)")
 
 
-def check_search_options(args):
-    """One line naming the two options that do not combine (exit 2), before any work."""
-    if (args.screen is not None or args.prune) and (args.anytime is not None or args.local_search is not None):
-        raise UsageError(f"{'--screen' if args.screen is not None else '--prune'} belongs to the full search; the "
+CLI_WORDS = {"exhaustive": "the full search", "prune": "--prune", "screen": "--screen", "shards": "--shards",
+             "scheduler": "--scheduler", "local": "the local search (--anytime, --local-search)"}
+"""How :func:`paramopt.layout_search.plan.plan`'s messages name the options here."""
+
+
+def method_of(prune=False, screen=None, anytime=None, local_search=None):
+    """``(method, budget)`` of the options; one line naming the two that choose different methods."""
+    from .layout_search.options import Budget
+
+    local = anytime is not None or local_search is not None
+    if local and (screen is not None or prune):
+        raise UsageError(f"{'--screen' if screen is not None else '--prune'} belongs to the full search; the "
                          "local search (--anytime, --local-search) solves the layouts it visits and skips those "
                          "its proven bound rules out")
-    if (args.shards or args.scheduler) and (args.anytime is not None or args.local_search is not None):
-        raise UsageError("--shards and --scheduler split the full search; the local search (--anytime, "
-                         "--local-search) runs on the local process pool")
-    if args.prune and args.shards:
-        raise UsageError("--prune streams the valid PAGs from one process and does not take --shards; give "
-                         "--scheduler ADDRESS alone to run its tasks on a dask cluster")
+    if local:
+        return "local", Budget(solves=local_search, seconds=anytime)
+    if screen is not None:
+        return "screen", Budget(solves=screen)
+    return ("prune" if prune else "exhaustive"), None
 
 
-def anytime(args, problem):
-    """``--anytime SECONDS`` / ``--local-search SOLVES``: the local search (:mod:`paramopt.layout_search.local`)."""
-    from .layout_search.local import local_search
+def search_request(*, prune=False, screen=None, anytime=None, local_search=None, workers=1, shards=False,
+                   scheduler=None):
+    """``(method, execution, budget)`` of the parsed options, checked as the search will check them
+    (one line, exit 2) before any work; an empty ``--scheduler`` is none."""
+    from .layout_search.options import Execution
+    from .layout_search.plan import plan
 
-    return local_search(problem, p_max=args.p_max, corners=args.corners, workers=args.workers,
-                        max_seconds=args.anytime, max_solves=args.local_search, progress=not args.quiet)
-
-
-@contextlib.contextmanager
-def scale_out(args):
-    """--shards / --scheduler (issue 11): the search split by generator prefixes,
-    locally or on a dask cluster; the scheduler is reached before any work."""
-    if args.screen is not None and (args.shards or args.scheduler):
-        raise UsageError("--screen ranks all candidates at once: it does not combine with --shards or --scheduler")
-    if not args.scheduler:
-        yield {"shards": True} if args.shards else {}
-        return
-    from .layout_search.cluster import connect
-
-    client = connect(args.scheduler)
-    try:
-        yield {"scheduler": client}
-    finally:
-        client.close()
+    method, budget = method_of(prune, screen, anytime, local_search)
+    execution = Execution(workers=workers, shards=shards, scheduler=scheduler or None)
+    plan(method, execution, budget, words=CLI_WORDS)
+    return method, execution, budget

@@ -155,7 +155,7 @@ def rational_json(problem) -> dict:
 
 
 def _pruning_json(result, times):
-    pr = getattr(result, "pruning", None)  # a local search (layout_search.local) prunes no full list
+    pr = result.pruning
     if pr is None:
         return None
     return {"exact": True, "unsolved": pr.unsolved, "stop_bound": pr.stop_bound,
@@ -163,6 +163,20 @@ def _pruning_json(result, times):
             "bound": "proven lower bounds on (6) per layout, proofs/lower_bounds.md; the PAGs were solved in "
                      "increasing bound order until the next bound exceeded the best certified-regular (6) "
                      "by more than the tie tolerance, so every unsolved PAG has a larger (6)"}
+
+
+def _local_search_json(result, times):
+    """The ``search`` object of a local search's ``result.json`` (its walk, budget, bound and gap)."""
+    t = (lambda x: None if x is None else round(x, 6)) if times else (lambda x: None)
+    walk, budget = result.walk, result.budget
+    return {"mode": "local", "status": result.status.value, "message": result.message, "order": walk.order,
+            "budget": {k: v for k, v in (("max_solves", budget.solves), ("max_seconds", budget.seconds))
+                       if v is not None},
+            "deterministic": result.deterministic, "p_min": walk.p_min, "start_solves": walk.start_solves,
+            "valid_pags_met": walk.met, "pruned_by_bound": walk.pruned, "lower_bound": result.lower_bound,
+            "bound_source": result.bound_source, "gap": result.gap, "gap_relative": result.gap_relative,
+            "solves_to_first": walk.solves_to_first, "solves_to_best": walk.solves_to_best,
+            "time_to_first_s": t(walk.time_to_first_s), "time_to_best_s": t(walk.time_to_best_s)}
 
 
 def result_json(result, times=True, given=None, corner_sources=None) -> dict:
@@ -196,8 +210,8 @@ def result_json(result, times=True, given=None, corner_sources=None) -> dict:
         "best_uncertified": _chosen(fallback, A, times) if fallback else None,
         "candidates": [candidate_json(c, A, times) for c in result.candidates],
     }
-    if hasattr(result, "search_json"):  # the local search (paramopt.layout_search.local)
-        out["search"] = result.search_json(times)
+    if result.method == "local":  # the anytime local search (paramopt.layout_search.local)
+        out["search"] = _local_search_json(result, times)
     return out
 
 

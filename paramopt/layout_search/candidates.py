@@ -92,6 +92,32 @@ def best_of(cands, tie_rtol=1e-9):
     return min((c for c in regular if c.objective <= low + tie_rtol * abs(low)), key=lambda c: (c.p, c.id))
 
 
+def lowest_uncertified(solutions):
+    """The index of the solution with the smallest (6) among those the
+    certificate ran on and did not certify regular (first in order on ties;
+    None if there is none): the one definition of the best uncertified."""
+    failed = [k for k, s in enumerate(solutions)
+              if s is not None and s.certificate is not None and not s.regular and s.objective is not None]
+    return min(failed, key=lambda k: solutions[k].objective, default=None)
+
+
+def best_uncertified(cands):
+    """The candidate of :func:`lowest_uncertified` (ties: the first in the
+    candidates' (p, id) order), what a user may look at when no layout is certified."""
+    k = lowest_uncertified([c.solution for c in cands])
+    return None if k is None else cands[k]
+
+
+def source_of(b, p_max, pattern, catalog, count=False):
+    """``(valid (p, id, pag) in (p, id) order, their number or None)``: from
+    generator G (:func:`generated`) or the catalogs; ``count``: the number too
+    (a counting pass, for a progress bar's total)."""
+    if catalog is None:
+        return generated(b, p_max, pattern), count_valid(b, p_max, pattern) if count else None
+    source = from_catalogs(catalog, b, p_max, pattern)
+    return source, len(source)
+
+
 def no_valid_pag(b, p_max, pattern):
     """The error for a search without candidates, with the least p that has one."""
     from pagenum.theory.fewest import fewest_patches

@@ -1,4 +1,9 @@
-"""Where the shards of a search run: in-process, a process pool, any Executor, or a dask.distributed cluster.
+"""Where a search runs: in-process, a process pool, any Executor, or a dask.distributed cluster.
+
+:func:`executor_for` is the one place that makes (and closes) what runs the
+tasks of a search, for an :class:`~paramopt.layout_search.options.Execution`,
+and that puts OpenBLAS on one thread while the work runs in this process;
+:func:`progress_bar` is the one maker of the search's progress bars.
 
 ``scheduler``: the address of a running ``dask scheduler``
 (``tcp://host:8786``) or a ``distributed.Client``; its workers must have the
@@ -12,10 +17,14 @@ accepts and never answers does not hang the run) is a one-line
 from __future__ import annotations
 
 import contextlib
+from typing import NamedTuple
+
+from tqdm import tqdm
 
 from pagenum.processes import worker_pool
 
 from ..errors import SearchError
+from ..solver.blas import single_threaded
 from .dispatch import worker_init
 
 CONNECT_TIMEOUT = 3  # seconds
@@ -81,12 +90,13 @@ def nthreads(client, timeout=CONNECT_TIMEOUT):
 
 
 @contextlib.contextmanager
-def executor_for(workers=1, executor=None, scheduler=None):
-    """``(executor or None for in-process, how many tasks to keep out at once)``;
-    a pool or client made here is closed on exit (Ctrl-C: pending work cancelled)."""
+def executor_for(execution):
+    """``(executor or None for in-process, how many tasks to keep out at once)``
+    for an :class:`~paramopt.layout_search.options.Execution`; a pool or client
+    made here is closed on exit (Ctrl-C: pending work cancelled), and in-process
+    OpenBLAS runs on one thread meanwhile."""
+    scheduler, executor = execution.scheduler, execution.executor
     if scheduler is not None:
-        if executor is not None:
-            raise SearchError("give scheduler= or executor=, not both")
         own = isinstance(scheduler, str)
         client = connect(scheduler) if own else scheduler
         try:
@@ -97,10 +107,26 @@ def executor_for(workers=1, executor=None, scheduler=None):
                 client.close()
         return
     if executor is not None:
-        yield executor, WINDOW_PER_WORKER * max(1, workers or 1)
+        yield executor, WINDOW_PER_WORKER * execution.processes
         return
-    if (workers or 1) <= 1:
-        yield None, 1
+    if execution.processes <= 1:
+        with single_threaded():
+            yield None, 1
         return
-    with worker_pool(workers, initializer=worker_init) as pool:  # workers watch this process; ended on any error
-        yield pool, WINDOW_PER_WORKER * workers
+    with worker_pool(execution.processes, initializer=worker_init) as pool:  # workers watch this process
+        yield pool, WINDOW_PER_WORKER * execution.processes
+
+
+class Run(NamedTuple):
+    """What a method's run is given besides the problem and the plan: the executor of
+    :func:`executor_for` (None: in-process) and its window, whether bars show, and when the search started."""
+
+    executor: object
+    window: int
+    progress: bool
+    started: float
+
+
+def progress_bar(progress, desc, total=None, unit=" PAG"):
+    """A tqdm bar of the search (shown only with ``progress``, removed when done)."""
+    return tqdm(desc=desc, total=total, disable=not progress, unit=unit, leave=False)

@@ -31,10 +31,11 @@ import numpy as np
 
 from pagenum.model.pag import PAG
 
-from ..solver.blas import blas_threads
 from ..solver.bounds import ITERATIONS, lower_bounds
-from .candidates import Candidate
-from .dispatch import dispatch
+from .candidates import Candidate, source_of
+from .cluster import progress_bar
+from .dispatch import dispatch, pin_blas_once
+from .result import Found
 
 CHUNK = 64
 """PAGs per bound task."""
@@ -62,9 +63,10 @@ def unpack(b, item):
     return PAG.from_code(b, np.frombuffer(item, dtype=np.uint16).tolist()) if isinstance(item, bytes) else item
 
 
-def bound_task(problem, b, items, iterations, above):
+def bound_task(problem, b, items, iterations, above, worker=True):
     """One task: ``[(index, packed PAG), ...]`` -> ``(indices, LB)``."""
-    blas_threads(1)
+    if worker:
+        pin_blas_once()
     return [i for i, _ in items], lower_bounds(problem, [unpack(b, x) for _, x in items], iterations, above)
 
 
@@ -84,7 +86,7 @@ def bound_pass(executor, problem, b, chunks, iterations, above, put, bar):
     try:
         for chunk in chunks:
             if executor is None:
-                put(*bound_task(problem, b, chunk, iterations, above))
+                put(*bound_task(problem, b, chunk, iterations, above, worker=False))
                 bar.update(len(chunk))
                 continue
             futures.append(executor.submit(bound_task, problem, b, chunk, iterations, above))
@@ -103,7 +105,7 @@ def threshold(best, tie_rtol):
 
 
 class Pruned:
-    """The outcome of :func:`pruned_search`: the solved candidates (in (p, id) order), the number
+    """The outcome of :func:`pruned_candidates`: the solved candidates (in (p, id) order), the number
     of valid PAGs, how the search stopped, and ``bounds`` (the LB of every valid PAG in (p, id)
     order; an ascent stopped early once above the threshold)."""
 
@@ -113,7 +115,22 @@ class Pruned:
         self.bounds = np.zeros(0) if bounds is None else bounds
 
 
-def pruned_search(problem, source, executor, group, bar, tie_rtol, solve_bar):
+BOUND_SOURCE = "paramopt.solver.bounds.lower_bounds (the least over the valid PAGs)"
+
+
+def run_pruned(problem, pattern, p_max, how, run) -> Found:
+    """``method="prune"``: the passes below on the valid PAGs; the solved ones as candidates, the least
+    bound of a valid PAG as the proven lower bound of every layout with p <= p_max."""
+    source, total = source_of(problem.b, p_max, pattern, how.options.catalog, count=run.progress)
+    name = problem.boundary.name or "search"
+    with progress_bar(run.progress, name, total) as bar, progress_bar(run.progress, f"{name}: solves") as solve_bar:
+        pruning = pruned_candidates(problem, source, run.executor, how.group, bar, how.options.tie_rtol, solve_bar)
+    least = float(np.min(pruning.bounds)) if len(pruning.bounds) else None
+    lower = None if least is None else (least if np.isfinite(least) and least > 0 else 0.0)  # (6) >= 0
+    return Found(pruning.solved, lower_bound=lower, bound_source=BOUND_SOURCE, pruning=pruning)
+
+
+def pruned_candidates(problem, source, executor, group, bar, tie_rtol, solve_bar):
     """Run the passes of the module docstring on the ``(p, id, pag)`` stream ``source``."""
     b = problem.b
     t0 = time.perf_counter()

@@ -1,4 +1,4 @@
-"""The search split by generator prefixes: no process holds the whole catalog (issue 11, part 4).
+"""The exhaustive search split by generator prefixes: no process holds the whole catalog.
 
 Generator G visits its decision prefixes in catalog order
 (:mod:`pagenum.generators.g`), so the cells ``(b, p)`` cut at a fixed depth
@@ -29,18 +29,18 @@ import math
 from dataclasses import dataclass
 
 import numpy as np
-from tqdm import tqdm
 
 from pagenum.generators.g import iter_codes
 from pagenum.model.corners import CornerPattern
 from pagenum.model.pag import PAG
 from pagenum.theory.counting import count_cell
 
-from ..solver.blas import blas_threads
 from ..solver.solve import solve_group
-from .candidates import Candidate, best_of
-from .cluster import executor_for
+from .candidates import Candidate, lowest_uncertified
+from .cluster import executor_for, progress_bar
 from .dispatch import pin_blas_once
+from .options import Execution
+from .result import Found
 
 UNIT_CODES = 200  # a unit holds about this many codes of the cell (valid or not): ~20 ms of G
 COUNT_UNITS = 16  # units per task of the counting pass
@@ -114,16 +114,17 @@ def kept(rows, tie_rtol):
     """Indices of the rows whose full Solution a unit returns: every certified-
     regular row within ``tie_rtol`` of the unit's lowest (6) (the global best,
     chosen by :func:`~paramopt.layout_search.candidates.best_of` with a lower or
-    equal lowest (6), is among them if it is in this unit), and the lowest
-    (6) among the others that are certified (``best_uncertified``)."""
+    equal lowest (6), is among them if it is in this unit), and the unit's
+    :func:`~paramopt.layout_search.candidates.lowest_uncertified` (the global
+    one is among those of the units)."""
     regular = [k for k, s in enumerate(rows) if s.regular]
     out = set()
     if regular:
         low = min(rows[k].objective for k in regular)
         out |= {k for k in regular if rows[k].objective <= low + tie_rtol * abs(low)}
-    others = [k for k, s in enumerate(rows) if not s.regular and s.certificate is not None and s.objective is not None]
-    if others:
-        out.add(min(others, key=lambda k: (rows[k].objective, k)))
+    other = lowest_uncertified(rows)
+    if other is not None:
+        out.add(other)
     return sorted(out)
 
 
@@ -230,37 +231,26 @@ def slices(n_valid, size):
     return tasks
 
 
-def sharded_candidates(problem, pattern, p_max, *, workers=1, executor=None, scheduler=None, group=16,
-                       tie_rtol=1e-9, progress=False, unit_codes=UNIT_CODES, task_groups=TASK_GROUPS):
+def run_sharded(problem, pattern, p_max, how, run, unit_codes=UNIT_CODES, task_groups=TASK_GROUPS) -> Found:
     """Every valid PAG with p <= ``p_max`` solved: pass 1 counts the valid
     PAGs of every unit, pass 2 solves tasks of ``task_groups`` groups of
     ``group`` consecutive valid PAGs, so the groups are the in-process
     search's (:func:`paramopt.layout_search.dispatch.dispatch`: the same
     bits) and the tasks are of equal work.  The :class:`Candidate` list in
-    (p, id) order, each with its compact row, and the full Solution (with its
-    PAG) on the best (:func:`~paramopt.layout_search.candidates.best_of`) and
-    the best uncertified."""
-    b = problem.boundary.b
+    (p, id) order, each with its compact row, and the full Solutions (with
+    their PAG) that can be the best or the best uncertified, by index."""
+    b, group, tie_rtol = problem.b, how.group, how.options.tie_rtol
     flags = tuple(pattern.flags)
     units = all_units(b, p_max, unit_codes)
-    name = problem.boundary.name or "search"
-    with executor_for(workers, executor, scheduler) as (ex, window):
-        blas = blas_threads(1) if ex is None else None
-        try:
-            with tqdm(desc=f"{name}: counting", total=len(units), disable=not progress, unit=" unit",
-                      leave=False) as bar:
-                batches = [units[k:k + COUNT_UNITS] for k in range(0, len(units), COUNT_UNITS)]
-                counts = [c for r in run_tasks(count_units, [(b, u, flags) for u in batches], ex, window, bar, len)
-                          for c in r]
-            tasks = slices([v for _, v in counts], task_groups * group)
-            calls = [(b, [(units[i], skip, take) for i, skip, take in t], problem, flags, group, tie_rtol)
-                     for t in tasks]
-            with tqdm(desc=f"{name} (shards)", total=sum(v for _, v in counts), disable=not progress,
-                      unit=" PAG", leave=False) as bar:
-                results = run_tasks(solve_slice, calls, ex, window, bar, lambda r: len(r[1]))
-        finally:
-            if blas:
-                blas_threads(blas)
+    name, executor, window = problem.boundary.name or "search", run.executor, run.window
+    with progress_bar(run.progress, f"{name}: counting", len(units), " unit") as bar:
+        batches = [units[k:k + COUNT_UNITS] for k in range(0, len(units), COUNT_UNITS)]
+        counts = [c for r in run_tasks(count_units, [(b, u, flags) for u in batches], executor, window, bar, len)
+                  for c in r]
+    tasks = slices([v for _, v in counts], task_groups * group)
+    calls = [(b, [(units[i], skip, take) for i, skip, take in t], problem, flags, group, tie_rtol) for t in tasks]
+    with progress_bar(run.progress, f"{name} (shards)", sum(v for _, v in counts)) as bar:
+        results = run_tasks(solve_slice, calls, executor, window, bar, lambda r: len(r[1]))
     offsets = cell_offsets(units, [n for n, _ in counts])
     cands, full = [], {}
     for task, (positions, rows, sols) in zip(tasks, results):
@@ -271,12 +261,7 @@ def sharded_candidates(problem, pattern, p_max, *, workers=1, executor=None, sch
                 row, settings=problem.settings)))
             if k in sols:
                 full[len(cands) - 1] = sols[k]
-    chosen = [best_of(cands, tie_rtol)]
-    others = [c for c in cands if c.solution.certificate is not None and not c.regular and c.objective is not None]
-    chosen.append(min(others, key=lambda c: (c.objective, c.p, c.id), default=None))
-    for c in filter(None, chosen):
-        c.solution, c.pag = full[c.index], full[c.index].pag
-    return cands
+    return Found(cands, full=full)
 
 
 @dataclass
@@ -291,23 +276,18 @@ class MapResult:
         return len(self.id)
 
 
-def map_valid(problem, pattern, p_max, f, *, workers=1, executor=None, scheduler=None, progress=False,
-              unit_codes=UNIT_CODES) -> MapResult:
+def map_valid(problem, pattern, p_max, f, *, execution=None, progress=False, unit_codes=UNIT_CODES) -> MapResult:
     """``f(problem, pags) -> array`` over every valid PAG with p <= ``p_max``,
-    unit by unit, in one pass (a lower-bound pass: ``f = lower_bounds``); ``f``
-    must be picklable (a module-level function) when it runs in workers."""
+    unit by unit, in one pass (a lower-bound pass: ``f = lower_bounds``), where
+    ``execution`` says (an :class:`~paramopt.layout_search.options.Execution`;
+    default in this process); ``f`` must be picklable (a module-level function)
+    when it runs in workers."""
     b = problem.boundary.b
     units = all_units(b, p_max, unit_codes)
     calls = [(b, u, problem, tuple(pattern.flags), f) for u in units]
-    with executor_for(workers, executor, scheduler) as (ex, window):
-        blas = blas_threads(1) if ex is None else None
-        try:
-            with tqdm(desc=f"{problem.boundary.name or 'map'} (shards)", total=len(units), disable=not progress,
-                      unit=" unit", leave=False) as bar:
-                results = run_tasks(map_unit, calls, ex, window, bar, lambda r: 1)
-        finally:
-            if blas:
-                blas_threads(blas)
+    with executor_for(execution or Execution(workers=1)) as (ex, window), \
+            progress_bar(progress, f"{problem.boundary.name or 'map'} (shards)", len(units), " unit") as bar:
+        results = run_tasks(map_unit, calls, ex, window, bar, lambda r: 1)
     offsets = cell_offsets(units, [r[0] for r in results])
     p = np.concatenate([np.full(len(r[1]), u.p, dtype=np.int64) for u, r in zip(units, results)] or [np.zeros(0, int)])
     i = np.concatenate([o + np.asarray(r[1], dtype=np.int64) for o, r in zip(offsets, results)] or [np.zeros(0, int)])

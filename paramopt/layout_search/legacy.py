@@ -1,0 +1,92 @@
+"""The search's calls before its one entry point, deprecated for one release (a DeprecationWarning each).
+
+* ``search(boundary, settings, p_max=, corners=, catalog=, workers=,
+  executor=, screen=, prune=, group=, authors=, tie_rtol=, shards=,
+  scheduler=, **overrides)``: the keywords become ``method``,
+  :class:`~paramopt.layout_search.options.Execution`,
+  :class:`~paramopt.layout_search.options.Budget` and
+  :class:`~paramopt.layout_search.options.SearchOptions` (:func:`old_keywords`);
+* ``local_search(boundary, settings, p_max=, max_solves=, max_seconds=, ...)``
+  and its result type ``LocalSearchResult``: ``search(..., method="local",
+  budget=Budget(solves=, seconds=))`` and its
+  :class:`~paramopt.layout_search.result.SearchResult`.
+"""
+from __future__ import annotations
+
+import functools
+import warnings
+from collections.abc import Mapping
+
+from ..errors import SearchError
+from ..solver.problem import Problem
+from ..solver.settings import Settings
+from .options import Budget, Execution, SearchOptions
+from .result import SearchResult as LocalSearchResult
+
+NEW = ("method", "settings", "execution", "budget", "progress", "options")
+WHERE = ("workers", "executor", "scheduler", "shards")
+HOW = ("corners", "catalog", "authors", "tie_rtol", "group")
+
+
+def _warn(what):
+    warnings.warn(f"{what} is deprecated (one release): give method=, execution=Execution(...), "
+                  "budget=Budget(...), options=SearchOptions(...) and settings= (see paramopt.search)",
+                  DeprecationWarning, stacklevel=3)
+
+
+def _translated(boundary, p_max, new, old):
+    """The new arguments of an old call: ``(boundary or its Problem, p_max, new keywords)``."""
+    settings = None
+    if isinstance(p_max, Settings):  # search(boundary, settings, p_max=...): the settings were second
+        settings, p_max = p_max, old.pop("p_max", None)
+    for group, kind, key in ((WHERE, Execution, "execution"), (HOW, SearchOptions, "options")):
+        given = {k: old.pop(k) for k in group if k in old}
+        if given and key in new:
+            raise TypeError(f"search(): give {key}= or {', '.join(given)}=, not both")
+        if given:
+            new[key] = kind(**given)
+    prune, screen = old.pop("prune", False), old.pop("screen", None)
+    if prune and screen is not None:
+        raise SearchError("prune and screen exclude each other: pruning is exact, screening a heuristic")
+    if (prune or screen is not None) and "method" in new:
+        raise TypeError("search(): give method= or prune=/screen=, not both")
+    if prune:
+        new["method"] = "prune"
+    if screen is not None:
+        new["method"], new["budget"] = "screen", Budget(solves=screen)
+    if settings is not None or old:  # old: Settings fields and the space (steps=25, n_ctrl=, ...)
+        given = new.pop("settings", None)
+        if isinstance(given, Mapping):
+            old, given = {**given, **old}, None
+        boundary = Problem.of(boundary, settings or given, **old)
+    return boundary, p_max, new
+
+
+def old_keywords(search):
+    """``search`` also taking the keywords it had before ``method=`` (deprecated)."""
+    @functools.wraps(search)
+    def accepting(boundary, p_max=None, **keywords):
+        new = {k: keywords.pop(k) for k in NEW if k in keywords}
+        if not keywords and not isinstance(p_max, Settings):
+            return search(boundary, p_max, **new)
+        _warn(f"search(..., {', '.join(f'{k}=' for k in keywords) or 'settings'})")
+        boundary, p_max, new = _translated(boundary, p_max, new, keywords)
+        return search(boundary, p_max, **new)
+
+    return accepting
+
+
+def local_search(boundary, settings=None, *, p_max=None, corners="geometry", max_solves=None, max_seconds=None,
+                 order="parent", batch=8, start_cells=2, start_limit=5000, workers=None, executor=None,
+                 bound=None, pag_bound=None, progress=False, tie_rtol=1e-9, **overrides) -> LocalSearchResult:
+    """Deprecated: ``search(boundary, p_max, method="local", budget=Budget(solves=max_solves,
+    seconds=max_seconds), execution=Execution(workers, executor), options=SearchOptions(...))``."""
+    from .search import search
+
+    _warn("local_search()")
+    budget = None if max_solves is None and max_seconds is None else Budget(solves=max_solves, seconds=max_seconds)
+    options = SearchOptions(corners=corners, order=order, batch=batch, start_cells=start_cells,
+                            start_limit=start_limit, bound=bound, pag_bound=pag_bound, tie_rtol=tie_rtol)
+    return search(Problem.of(boundary, settings, **overrides), p_max, method="local",
+                  execution=Execution(workers=workers, executor=executor), budget=budget, progress=progress,
+                  options=options)

@@ -1,0 +1,128 @@
+"""Which method runs where, with what budget: every combination checked here, once, before any work.
+
+The methods of :func:`paramopt.layout_search.search.search`:
+
+* ``"exhaustive"`` (§3, exact): every valid PAG with p <= p_max solved;
+* ``"prune"`` (exact, beyond the paper): solved in increasing order of a
+  proven lower bound on (6), stopped when none left can be the choice
+  (:mod:`paramopt.layout_search.pruned`);
+* ``"screen"`` (a heuristic, beyond the paper): the linear start (5) of every
+  valid PAG, Gauss–Newton on the K lowest only, ``budget=Budget(solves=K)``
+  (K is a number of full solves, the unit of a solve budget);
+* ``"local"`` (a heuristic, beyond the paper): the anytime walk over layouts
+  of :mod:`paramopt.layout_search.local`, within ``budget``.
+
+:func:`plan` applies :data:`RULES` in order and raises one
+:class:`~paramopt.errors.SearchError` for the first that a request breaks;
+its messages name the options in the words of the caller (``words``: the
+Python names by default, the command line's from ``paramopt solve``).
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+
+from ..errors import SearchError
+from .options import Budget, Execution, SearchOptions
+
+METHODS = ("exhaustive", "prune", "screen", "local")
+EXACT = {"exhaustive": True, "prune": True, "screen": False, "local": False}
+"""Exact: the result is the exhaustive search's choice (bit for bit)."""
+
+API_WORDS = {
+    "exhaustive": "method='exhaustive'", "prune": "method='prune'", "screen": "method='screen'",
+    "local": "method='local'", "shards": "Execution(shards=True)", "scheduler": "Execution(scheduler=...)",
+    "catalog": "SearchOptions(catalog=...)", "budget": "a budget", "solves": "budget=Budget(solves=K)",
+    "seconds": "Budget(seconds=...)", "local_budget": "budget=Budget(solves=..., seconds=...)",
+}
+"""How the messages name the options (:func:`plan`'s ``words`` replace some)."""
+
+RULES = (
+    (lambda m, e, b, o: m in ("exhaustive", "prune") and b is not None,
+     "{method} is exact: it solves every valid PAG or rules it out by a proven bound, so it takes no {budget}; "
+     "{local} stops at a budget"),
+    (lambda m, e, b, o: m == "screen" and (b is None or b.solves is None),
+     "{screen} needs K, the number of PAGs that run Gauss-Newton: {solves}"),
+    (lambda m, e, b, o: m == "screen" and b.seconds is not None,
+     "{screen} solves K PAGs ({solves}); a time budget ({seconds}) belongs to {local}"),
+    (lambda m, e, b, o: m == "local" and b is None,
+     "{local} needs a budget: {local_budget} (at least one)"),
+    (lambda m, e, b, o: m == "prune" and e.shards,
+     "{prune} streams the valid PAGs from one process and does not take {shards}; give {scheduler} alone to "
+     "run its tasks on a dask cluster"),
+    (lambda m, e, b, o: m == "screen" and e.split,
+     "{screen} ranks all candidates at once: it does not combine with {shards} or {scheduler}"),
+    (lambda m, e, b, o: m == "local" and e.split,
+     "{shards} and {scheduler} split the full search; {local} runs on the local process pool"),
+    (lambda m, e, b, o: m == "exhaustive" and e.split and o.catalog is not None,
+     "{shards} and {scheduler} split the work of generator G: they do not take {catalog}"),
+    (lambda m, e, b, o: m == "local" and o.catalog is not None,
+     "{local} walks by the moves of generator G's PAGs: it does not take {catalog}"),
+    (lambda m, e, b, o: m != "local" and o.local_fields_set(),
+     "SearchOptions({fields}) belong to {local}, not to {method}"),
+)
+"""``(breaks(method, execution, budget, options), message)``, checked in this order."""
+
+
+@dataclass(frozen=True)
+class Plan:
+    """A checked request: the method and its execution, budget and options."""
+
+    method: str
+    execution: Execution
+    budget: Budget | None
+    options: SearchOptions
+
+    @property
+    def exact(self) -> bool:
+        return EXACT[self.method]
+
+    @property
+    def runner(self) -> str:
+        """What runs: the method, or ``"sharded"`` for the exhaustive search split by generator prefixes."""
+        return "sharded" if self.method == "exhaustive" and self.execution.split else self.method
+
+    @property
+    def group(self) -> int:
+        """PAGs per solve task: the options', else 16 (the local search: 4)."""
+        return self.options.group or (4 if self.method == "local" else 16)
+
+    def check(self, problem, p_max, pattern):
+        """The checks that need the problem: a proven bound exists (prune: B-spline patches; the local
+        search's ``order="bound"``), p_max can be generated, a valid PAG exists (local search)."""
+        if self.method == "prune":
+            from ..solver.bounds import check_polynomial
+
+            check_polynomial(problem)
+        if self.method == "local":
+            from pagenum.theory.fewest import fewest_patches
+
+            from .candidates import no_valid_pag
+            from .local import bounds_for
+
+            if fewest_patches(pattern.flags)[0] > p_max:
+                raise no_valid_pag(problem.b, p_max, pattern)
+            if self.options.order == "bound" and bounds_for(problem, self.options)[1] is None:
+                raise SearchError("SearchOptions(order='bound') needs a lower bound per layout (pag_bound, "
+                                  "paramopt.solver.bounds), and there is none for this boundary")
+        elif self.options.catalog is None:
+            from .candidates import check_generate
+
+            check_generate(p_max)
+
+
+def plan(method="exhaustive", execution=None, budget=None, options=None, *, words=None) -> Plan:
+    """The :class:`Plan` of a request, or one SearchError naming what does not combine (module docstring)."""
+    if method not in METHODS:
+        raise SearchError(f"method = {method!r}: one of {', '.join(map(repr, METHODS))}")
+    for name, value, kind in (("execution", execution, Execution), ("budget", budget, Budget),
+                              ("options", options, SearchOptions)):
+        if value is not None and not isinstance(value, kind):
+            raise SearchError(f"{name} = {value!r}: a {kind.__name__}(...) or None")
+    execution = Execution() if execution is None else execution
+    options = SearchOptions() if options is None else options
+    said = {**API_WORDS, **(words or {})}
+    for breaks, message in RULES:
+        if breaks(method, execution, budget, options):
+            raise SearchError(message.format_map({**said, "method": said[method],
+                                                  "fields": ", ".join(options.local_fields_set())}))
+    return Plan(method, execution, budget, options)
