@@ -4,4 +4,5 @@ with ``method=`` ("exhaustive", "prune", "screen", "local") and one
 (plan.py) from its values (options.py), the candidates (candidates.py) solved
 in groups over any executor (dispatch.py, cluster.py), pruned by proven bounds
 (pruned.py), split by generator prefixes (shards.py) or walked by moves
-(local.py)."""
+(local_walk.py); ``local.py`` and ``legacy.py`` keep the calls before
+``method=`` for one release (deprecated)."""

@@ -6,10 +6,7 @@
   :class:`~paramopt.layout_search.options.Execution`,
   :class:`~paramopt.layout_search.options.Budget` and
   :class:`~paramopt.layout_search.options.SearchOptions` (:func:`old_keywords`);
-* ``local_search(boundary, settings, p_max=, max_solves=, max_seconds=, ...)``
-  and its result type ``LocalSearchResult``: ``search(..., method="local",
-  budget=Budget(solves=, seconds=))`` and its
-  :class:`~paramopt.layout_search.result.SearchResult`.
+* ``local_search(...)`` and ``LocalSearchResult``: :mod:`paramopt.layout_search.local`.
 """
 from __future__ import annotations
 
@@ -21,14 +18,33 @@ from ..errors import SearchError
 from ..solver.problem import Problem
 from ..solver.settings import Settings
 from .options import Budget, Execution, SearchOptions
-from .result import SearchResult as LocalSearchResult
 
 NEW = ("method", "settings", "execution", "budget", "progress", "options")
 WHERE = ("workers", "executor", "scheduler", "shards")
 HOW = ("corners", "catalog", "authors", "tie_rtol", "group")
 
 
-def _warn(what):
+OLD_BUDGET = {"screen": ("solves", "the number of candidates kept is a whole number >= 1"),
+              "max_solves": ("solves", "the number of solves is a whole number >= 1"),
+              "max_seconds": ("seconds", "a number of seconds > 0")}
+
+
+def old_budget(**given):
+    """The :class:`Budget` of an old call's ``screen=``, ``max_solves=``, ``max_seconds=`` (None if
+    none is given), an error naming the old keyword."""
+    fields = {}
+    for name, value in given.items():
+        if value is not None:
+            field, expected = OLD_BUDGET[name]
+            try:
+                Budget(**{field: value})
+            except SearchError:
+                raise SearchError(f"{name} = {value!r}: {expected}") from None
+            fields[field] = value
+    return Budget(**fields) if fields else None
+
+
+def deprecated(what):
     warnings.warn(f"{what} is deprecated (one release): give method=, execution=Execution(...), "
                   "budget=Budget(...), options=SearchOptions(...) and settings= (see paramopt.search)",
                   DeprecationWarning, stacklevel=3)
@@ -53,7 +69,7 @@ def _translated(boundary, p_max, new, old):
     if prune:
         new["method"] = "prune"
     if screen is not None:
-        new["method"], new["budget"] = "screen", Budget(solves=screen)
+        new["method"], new["budget"] = "screen", old_budget(screen=screen)
     if settings is not None or old:  # old: Settings fields and the space (steps=25, n_ctrl=, ...)
         given = new.pop("settings", None)
         if isinstance(given, Mapping):
@@ -69,24 +85,8 @@ def old_keywords(search):
         new = {k: keywords.pop(k) for k in NEW if k in keywords}
         if not keywords and not isinstance(p_max, Settings):
             return search(boundary, p_max, **new)
-        _warn(f"search(..., {', '.join(f'{k}=' for k in keywords) or 'settings'})")
+        deprecated(f"search(..., {', '.join(f'{k}=' for k in keywords) or 'settings'})")
         boundary, p_max, new = _translated(boundary, p_max, new, keywords)
         return search(boundary, p_max, **new)
 
     return accepting
-
-
-def local_search(boundary, settings=None, *, p_max=None, corners="geometry", max_solves=None, max_seconds=None,
-                 order="parent", batch=8, start_cells=2, start_limit=5000, workers=None, executor=None,
-                 bound=None, pag_bound=None, progress=False, tie_rtol=1e-9, **overrides) -> LocalSearchResult:
-    """Deprecated: ``search(boundary, p_max, method="local", budget=Budget(solves=max_solves,
-    seconds=max_seconds), execution=Execution(workers, executor), options=SearchOptions(...))``."""
-    from .search import search
-
-    _warn("local_search()")
-    budget = None if max_solves is None and max_seconds is None else Budget(solves=max_solves, seconds=max_seconds)
-    options = SearchOptions(corners=corners, order=order, batch=batch, start_cells=start_cells,
-                            start_limit=start_limit, bound=bound, pag_bound=pag_bound, tie_rtol=tie_rtol)
-    return search(Problem.of(boundary, settings, **overrides), p_max, method="local",
-                  execution=Execution(workers=workers, executor=executor), budget=budget, progress=progress,
-                  options=options)

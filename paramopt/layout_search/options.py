@@ -23,6 +23,10 @@ from numbers import Real
 
 from ..errors import SearchError
 
+METHODS = ("exhaustive", "prune", "screen", "local")
+EXACT = {"exhaustive": True, "prune": True, "screen": False, "local": False}
+"""Exact: the result is the exhaustive search's choice (bit for bit)."""
+
 
 def _whole(value, low) -> bool:
     return isinstance(value, int) and not isinstance(value, bool) and value >= low
@@ -112,7 +116,7 @@ class SearchOptions:
     the smaller ``(p, id)`` (§3's choice).
     ``group``: PAGs per solve task (None: 16, the local search 4).
 
-    The local search's walk (:mod:`paramopt.layout_search.local`): ``order``
+    The local search's walk (:mod:`paramopt.layout_search.local_walk`): ``order``
     ("parent" or "bound"), ``batch`` (PAGs solved per round), ``start_cells``
     and ``start_limit`` (its start), ``bound`` (``f(problem, p)``, a proven
     lower bound of (6) for every PAG with p patches) and ``pag_bound``

@@ -10,7 +10,7 @@ The methods of :func:`paramopt.layout_search.search.search`:
   valid PAG, Gauss–Newton on the K lowest only, ``budget=Budget(solves=K)``
   (K is a number of full solves, the unit of a solve budget);
 * ``"local"`` (a heuristic, beyond the paper): the anytime walk over layouts
-  of :mod:`paramopt.layout_search.local`, within ``budget``.
+  of :mod:`paramopt.layout_search.local_walk`, within ``budget``.
 
 :func:`plan` applies :data:`RULES` in order and raises one
 :class:`~paramopt.errors.SearchError` for the first that a request breaks;
@@ -22,11 +22,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..errors import SearchError
-from .options import Budget, Execution, SearchOptions
+from .options import EXACT, METHODS, Budget, Execution, SearchOptions
 
-METHODS = ("exhaustive", "prune", "screen", "local")
-EXACT = {"exhaustive": True, "prune": True, "screen": False, "local": False}
-"""Exact: the result is the exhaustive search's choice (bit for bit)."""
 
 API_WORDS = {
     "exhaustive": "method='exhaustive'", "prune": "method='prune'", "screen": "method='screen'",
@@ -97,7 +94,7 @@ class Plan:
             from pagenum.theory.fewest import fewest_patches
 
             from .candidates import no_valid_pag
-            from .local import bounds_for
+            from .local_walk import bounds_for
 
             if fewest_patches(pattern.flags)[0] > p_max:
                 raise no_valid_pag(problem.b, p_max, pattern)

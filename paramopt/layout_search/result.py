@@ -23,7 +23,7 @@ from pagenum.model.corners import CornerPattern
 from ..solver.problem import Problem
 from ..solver.settings import Status
 from .candidates import Candidate, best_uncertified
-from .plan import EXACT
+from .options import EXACT
 
 
 class SearchStatus(str, Enum):

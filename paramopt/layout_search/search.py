@@ -14,7 +14,7 @@ solves; :mod:`paramopt.layout_search.pruned`); ``"screen"`` with
 ``budget=Budget(solves=K)`` (beyond the paper, which leaves it as future
 work; a heuristic: rank all candidates by (6) at the linear start, run
 Gauss–Newton on the K lowest only); ``"local"`` with a budget (the anytime
-local search of :mod:`paramopt.layout_search.local`, for domains too large
+local search of :mod:`paramopt.layout_search.local_walk`, for domains too large
 for the others).  The exhaustive search can be split by generator prefixes
 (``Execution(shards=True)`` or a dask scheduler; :mod:`paramopt.layout_search.shards`).
 """
@@ -32,7 +32,7 @@ from .candidates import Candidate, attach_authors_ids, best_of, no_valid_pag, so
 from .cluster import Run, executor_for, progress_bar
 from .dispatch import dispatch
 from .legacy import old_keywords
-from .local import run_local
+from .local_walk import run_local
 from .options import Budget, Execution, SearchOptions
 from .plan import plan
 from .pruned import run_pruned

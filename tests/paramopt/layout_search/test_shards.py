@@ -22,6 +22,7 @@ from paramopt.errors import SearchError
 from paramopt.geometry.corners import corner_flags
 from paramopt.layout_search import cluster
 from paramopt.layout_search.search import corner_pattern, search
+from paramopt.layout_search.options import Execution
 from paramopt.layout_search.shards import Unit, map_valid, plan_units, slices, valid_codes
 from paramopt.paper.valid_counts import valid_pags
 from paramopt.solver.problem import Problem
@@ -72,7 +73,7 @@ def test_map_pass_gives_each_valid_pag_its_value_and_catalog_id(jet, shared_dir)
     assert [(int(p), int(i)) for p, i in zip(res.p, res.id)] == [(v.p, v.id) for v in want] and len(res) == 100
     cells = {p: list(iter_codes(jet.boundary.b, p)) for p in set(res.p.tolist())}
     assert res.value.tolist() == [sum(cells[p][i - 1]) + 1000 * p for p, i in zip(res.p.tolist(), res.id.tolist())]
-    two = map_valid(jet, pattern, 7, code_sum, unit_codes=40, workers=2)
+    two = map_valid(jet, pattern, 7, code_sum, unit_codes=40, execution=Execution(workers=2))
     assert np.array_equal(two.id, res.id) and np.array_equal(two.value, res.value)
 
 

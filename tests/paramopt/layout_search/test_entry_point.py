@@ -1,0 +1,133 @@
+"""The one entry point paramopt.search(boundary, p_max, method=..., settings=, execution=, budget=, progress=,
+options=): every method gives one SearchResult; a request that does not combine is one SearchError before any
+work (one line, exit 2 at the command line); the calls before method= warn and give the same result."""
+import json
+
+import pytest
+
+import paramopt
+from paramopt import Budget, Execution, SearchOptions, SearchResult
+from paramopt.cli import main
+from paramopt.errors import ParamoptError, SearchError
+from paramopt.export.result import result_json
+from paramopt.layout_search.search import search
+from tests.helpers import run_main
+
+SETTINGS = {"steps": 25}  # the authors' scheme, the fastest solves
+HEX = "hexagon"  # 34 valid PAGs with p <= 6 (§4.1)
+
+
+def same_json(a, b):
+    return json.dumps(result_json(a, times=False), sort_keys=True) == json.dumps(result_json(b, times=False),
+                                                                               sort_keys=True)
+
+
+@pytest.fixture(scope="module")
+def exhaustive():
+    return search(HEX, method="exhaustive", settings=SETTINGS, execution=Execution(workers=1))
+
+
+def test_the_search_takes_at_most_eight_parameters():
+    import inspect
+
+    assert len(inspect.signature(search).parameters) <= 8
+    assert paramopt.search is search and paramopt.SearchResult is SearchResult
+
+
+@pytest.mark.parametrize("method, budget, exact", [
+    ("prune", None, True), ("screen", Budget(solves=5), False), ("local", Budget(solves=12), False)])
+def test_every_method_gives_one_search_result(exhaustive, method, budget, exact):
+    r = search(HEX, method=method, settings=SETTINGS, execution=Execution(workers=1), budget=budget)
+    assert type(r) is type(exhaustive) is SearchResult
+    assert (r.method, r.exact, exhaustive.method, exhaustive.exact) == (method, exact, "exhaustive", True)
+    assert exhaustive.gap is None and exhaustive.lower_bound is None  # no bound is computed there
+    low = min(c.objective for c in exhaustive.candidates if c.regular)
+    if exact:  # the exhaustive search's choice, bit for bit, and a proven bound below it
+        assert (r.best.p, r.best.id, r.best.objective) == (exhaustive.best.p, exhaustive.best.id, low)
+    else:  # a heuristic: a certified-regular layout among the valid ones, never below the optimum
+        assert r.best is not None and r.best.regular and r.best.objective >= low
+    if method in ("prune", "local"):
+        assert r.lower_bound is not None and r.gap == pytest.approx(r.best.objective - r.lower_bound)
+        assert 0 <= r.lower_bound <= low
+    assert r.solved <= len(r.candidates) <= exhaustive.valid_pags == 34
+    assert str(r).count("\n") == 0
+
+
+def test_the_exhaustive_search_split_by_prefixes_is_the_same_result(exhaustive):
+    r = search(HEX, settings=SETTINGS, execution=Execution(workers=1, shards=True))
+    assert r.method == "exhaustive" and r.exact
+    assert [(c.p, c.id, c.objective) for c in r.candidates] == [(c.p, c.id, c.objective)
+                                                                for c in exhaustive.candidates]
+    assert same_json(r, exhaustive)
+
+
+BAD = [
+    (dict(method="prune", budget=Budget(solves=3)), "takes no"),
+    (dict(method="exhaustive", budget=Budget(seconds=1.0)), "takes no"),
+    (dict(method="screen"), "needs K"),
+    (dict(method="screen", budget=Budget(solves=3, seconds=1.0)), "time budget"),
+    (dict(method="local"), "needs a budget"),
+    (dict(method="prune", execution=Execution(shards=True)), "does not take"),
+    (dict(method="screen", budget=Budget(solves=3), execution=Execution(shards=True)), "does not combine"),
+    (dict(method="local", budget=Budget(solves=3), execution=Execution(scheduler="tcp://127.0.0.1:1")),
+     "split the full search"),
+    (dict(method="local", budget=Budget(solves=3), options=SearchOptions(catalog="x.jsonl")), "catalog"),
+    (dict(execution=Execution(shards=True), options=SearchOptions(catalog="x.jsonl")), "catalog"),
+    (dict(options=SearchOptions(order="bound")), "belong to method='local'"),
+    (dict(method="best"), "one of"),
+    (dict(execution=4), "Execution"),
+]
+
+
+@pytest.mark.parametrize("request_, words", BAD)
+def test_a_request_that_does_not_combine_is_one_error_before_any_work(monkeypatch, request_, words):
+    from paramopt.layout_search import cluster
+
+    monkeypatch.setattr(cluster, "executor_for", lambda *a: pytest.fail("work started"))
+    with pytest.raises(SearchError, match=words) as e:
+        search(HEX, settings=SETTINGS, **request_)
+    assert "\n" not in str(e.value) and isinstance(e.value, ParamoptError)
+
+
+@pytest.mark.parametrize("value", [
+    lambda: Execution(workers=0), lambda: Execution(executor=object()), lambda: Budget(),
+    lambda: Budget(solves=1.5), lambda: Budget(seconds=float("nan")), lambda: SearchOptions(group=0),
+    lambda: SearchOptions(tie_rtol=-1), lambda: Execution(executor=object(), scheduler="tcp://h:1")])
+def test_each_value_checks_its_fields(value):
+    with pytest.raises(SearchError) as e:
+        value()
+    assert "\n" not in str(e.value)
+
+
+@pytest.mark.parametrize("args", [
+    ["--prune", "--shards"], ["--screen", "3", "--scheduler", "tcp://127.0.0.1:1"],
+    ["--local-search", "4", "--shards"], ["--anytime", "5", "--prune"]])
+def test_the_command_line_says_it_in_one_line_and_exits_2(tmp_path, args):
+    code, out, err = run_main(main, ["-q", "solve", HEX, *args, "-o", str(tmp_path / "o")])
+    lines = err.strip().splitlines()
+    assert code == 2 and len(lines) == 1 and args[0] in lines[0] and "Traceback" not in err, err
+    assert not (tmp_path / "o").exists()
+
+
+def test_the_old_keywords_warn_and_give_the_same_result(exhaustive):
+    with pytest.warns(DeprecationWarning, match="deprecated"):
+        old = search(HEX, steps=25, workers=1)
+    assert same_json(old, exhaustive)
+    with pytest.warns(DeprecationWarning):
+        old = search(HEX, steps=25, workers=1, screen=5)
+    new = search(HEX, method="screen", settings=SETTINGS, execution=Execution(workers=1), budget=Budget(solves=5))
+    assert old.method == "screen" and same_json(old, new)
+
+
+def test_the_old_local_search_warns_and_gives_the_same_result():
+    from paramopt.layout_search import local
+
+    with pytest.warns(DeprecationWarning):
+        old = local.local_search(HEX, steps=25, workers=1, max_solves=10, batch=4)
+    new = search(HEX, method="local", settings=SETTINGS, execution=Execution(workers=1), budget=Budget(solves=10),
+                 options=SearchOptions(batch=4))
+    assert same_json(old, new) and new.walk.start_solves >= 1
+    with pytest.warns(DeprecationWarning):
+        assert local.LocalSearchResult is SearchResult
+    with pytest.warns(DeprecationWarning, match="solved"):
+        assert old.solves == new.solved == 10
