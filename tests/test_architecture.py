@@ -94,3 +94,43 @@ def test_production_code_does_not_use_the_oracles():
            if (t.startswith("pagenum.oracles") and not m.startswith("pagenum.oracles"))
            or (t.startswith("paramopt.reference") and not m.startswith("paramopt.reference"))]
     assert not bad
+
+
+def calls(path):
+    """``(called name, line)`` of every call in a module (``f(...)`` and ``x.f(...)`` both give ``f``)."""
+    for node in ast.walk(ast.parse(path.read_text(encoding="utf-8"))):
+        if isinstance(node, ast.Call):
+            f = node.func
+            name = f.id if isinstance(f, ast.Name) else f.attr if isinstance(f, ast.Attribute) else None
+            if name:
+                yield name, node.lineno
+
+
+MAKERS = {"worker_pool", "ProcessPoolExecutor", "ThreadPoolExecutor", "Client", "get_executor", "LocalCluster"}
+SEARCH = "paramopt.layout_search"
+
+
+def test_only_the_cluster_module_makes_executors_and_search_progress_bars():
+    """The search's pools, dask clients and progress bars are made (and closed) in one place:
+    paramopt.layout_search.cluster (executor_for, progress_bar)."""
+    bad = [f"{MODULES[m].relative_to(ROOT)}:{line} calls {f}" for m in MODULES if m.startswith("paramopt")
+           and m != f"{SEARCH}.cluster" for f, line in calls(MODULES[m])
+           if f in MAKERS or (f == "tqdm" and m.startswith(SEARCH))]
+    assert not bad
+
+
+def test_one_search_entry_point():
+    """paramopt.search takes at most 8 parameters (the method and three values say the rest); the only
+    other module-level 'search' functions are the deprecated alias local_search; the command line tells
+    results apart by their method, never by hasattr."""
+    tree = ast.parse(MODULES[f"{SEARCH}.search"].read_text(encoding="utf-8"))
+    (fn,) = [n for n in tree.body if isinstance(n, ast.FunctionDef) and n.name == "search"]
+    a = fn.args
+    assert len(a.posonlyargs + a.args + a.kwonlyargs) <= 8 and a.vararg is None and a.kwarg is None
+    entry = [f"{m}.{n.name}" for m in MODULES if m.startswith("paramopt")
+             for n in ast.parse(MODULES[m].read_text(encoding="utf-8")).body
+             if isinstance(n, ast.FunctionDef) and n.name.endswith("search") and not n.name.startswith("_")]
+    assert sorted(entry) == [f"{SEARCH}.local.local_search", f"{SEARCH}.search.search"]
+    bad = [f"{m}:{line}" for m in MODULES if m.startswith("paramopt.cli") for f, line in calls(MODULES[m])
+           if f == "hasattr"]
+    assert not bad
