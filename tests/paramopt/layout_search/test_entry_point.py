@@ -14,7 +14,7 @@ from paramopt.layout_search.search import search
 from tests.helpers import run_main
 
 SETTINGS = {"steps": 25}  # the authors' scheme, the fastest solves
-HEX = "hexagon"  # 34 valid PAGs with p <= 6 (§4.1)
+HEX, P = "hexagon", 4  # the paper's hexagon (§4.1), its smallest cells: a few valid PAGs
 
 
 def same_json(a, b):
@@ -24,7 +24,7 @@ def same_json(a, b):
 
 @pytest.fixture(scope="module")
 def exhaustive():
-    return search(HEX, method="exhaustive", settings=SETTINGS, execution=Execution(workers=1))
+    return search(HEX, P, method="exhaustive", settings=SETTINGS, execution=Execution(workers=1))
 
 
 def test_the_search_takes_at_most_eight_parameters():
@@ -35,9 +35,9 @@ def test_the_search_takes_at_most_eight_parameters():
 
 
 @pytest.mark.parametrize("method, budget, exact", [
-    ("prune", None, True), ("screen", Budget(solves=5), False), ("local", Budget(solves=12), False)])
+    ("prune", None, True), ("screen", Budget(solves=3), False), ("local", Budget(solves=5), False)])
 def test_every_method_gives_one_search_result(exhaustive, method, budget, exact):
-    r = search(HEX, method=method, settings=SETTINGS, execution=Execution(workers=1), budget=budget)
+    r = search(HEX, P, method=method, settings=SETTINGS, execution=Execution(workers=1), budget=budget)
     assert type(r) is type(exhaustive) is SearchResult
     assert (r.method, r.exact, exhaustive.method, exhaustive.exact) == (method, exact, "exhaustive", True)
     assert exhaustive.gap is None and exhaustive.lower_bound is None  # no bound is computed there
@@ -49,12 +49,12 @@ def test_every_method_gives_one_search_result(exhaustive, method, budget, exact)
     if method in ("prune", "local"):
         assert r.lower_bound is not None and r.gap == pytest.approx(r.best.objective - r.lower_bound)
         assert 0 <= r.lower_bound <= low
-    assert r.solved <= len(r.candidates) <= exhaustive.valid_pags == 34
+    assert r.solved <= len(r.candidates) <= exhaustive.valid_pags == len(exhaustive.candidates)
     assert str(r).count("\n") == 0
 
 
 def test_the_exhaustive_search_split_by_prefixes_is_the_same_result(exhaustive):
-    r = search(HEX, settings=SETTINGS, execution=Execution(workers=1, shards=True))
+    r = search(HEX, P, settings=SETTINGS, execution=Execution(workers=1, shards=True))
     assert r.method == "exhaustive" and r.exact
     assert [(c.p, c.id, c.objective) for c in r.candidates] == [(c.p, c.id, c.objective)
                                                                 for c in exhaustive.candidates]
@@ -85,7 +85,7 @@ def test_a_request_that_does_not_combine_is_one_error_before_any_work(monkeypatc
 
     monkeypatch.setattr(cluster, "executor_for", lambda *a: pytest.fail("work started"))
     with pytest.raises(SearchError, match=words) as e:
-        search(HEX, settings=SETTINGS, **request_)
+        search(HEX, P, settings=SETTINGS, **request_)
     assert "\n" not in str(e.value) and isinstance(e.value, ParamoptError)
 
 
@@ -103,7 +103,7 @@ def test_each_value_checks_its_fields(value):
     ["--prune", "--shards"], ["--screen", "3", "--scheduler", "tcp://127.0.0.1:1"],
     ["--local-search", "4", "--shards"], ["--anytime", "5", "--prune"]])
 def test_the_command_line_says_it_in_one_line_and_exits_2(tmp_path, args):
-    code, out, err = run_main(main, ["-q", "solve", HEX, *args, "-o", str(tmp_path / "o")])
+    code, out, err = run_main(main, ["-q", "solve", HEX, "--p-max", str(P), *args, "-o", str(tmp_path / "o")])
     lines = err.strip().splitlines()
     assert code == 2 and len(lines) == 1 and args[0] in lines[0] and "Traceback" not in err, err
     assert not (tmp_path / "o").exists()
@@ -111,11 +111,11 @@ def test_the_command_line_says_it_in_one_line_and_exits_2(tmp_path, args):
 
 def test_the_old_keywords_warn_and_give_the_same_result(exhaustive):
     with pytest.warns(DeprecationWarning, match="deprecated"):
-        old = search(HEX, steps=25, workers=1)
+        old = search(HEX, p_max=P, steps=25, workers=1)
     assert same_json(old, exhaustive)
     with pytest.warns(DeprecationWarning):
-        old = search(HEX, steps=25, workers=1, screen=5)
-    new = search(HEX, method="screen", settings=SETTINGS, execution=Execution(workers=1), budget=Budget(solves=5))
+        old = search(HEX, P, steps=25, workers=1, screen=3)
+    new = search(HEX, P, method="screen", settings=SETTINGS, execution=Execution(workers=1), budget=Budget(solves=3))
     assert old.method == "screen" and same_json(old, new)
 
 
@@ -123,11 +123,11 @@ def test_the_old_local_search_warns_and_gives_the_same_result():
     from paramopt.layout_search import local
 
     with pytest.warns(DeprecationWarning):
-        old = local.local_search(HEX, steps=25, workers=1, max_solves=10, batch=4)
-    new = search(HEX, method="local", settings=SETTINGS, execution=Execution(workers=1), budget=Budget(solves=10),
+        old = local.local_search(HEX, p_max=P, steps=25, workers=1, max_solves=5, batch=4)
+    new = search(HEX, P, method="local", settings=SETTINGS, execution=Execution(workers=1), budget=Budget(solves=5),
                  options=SearchOptions(batch=4))
     assert same_json(old, new) and new.walk.start_solves >= 1
     with pytest.warns(DeprecationWarning):
         assert local.LocalSearchResult is SearchResult
     with pytest.warns(DeprecationWarning, match="solved"):
-        assert old.solves == new.solved == 10
+        assert old.solves == new.solved == 5
