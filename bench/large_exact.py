@@ -3,7 +3,7 @@
     python bench/large_exact.py [NAME[:P_MAX] ...] [--seconds 120]
 
 For each domain (default: blade_passage:10, gear_tooth:10, ship:11): the exact search with pruning by proven
-lower bounds (``search(..., prune=True)``; generator G builds only the PAGs valid for the geometry's corners),
+lower bounds (``search(..., method="prune")``; generator G builds only the PAGs valid for the geometry's corners),
 then the local search with the same p_max and a time budget, each in a fresh interpreter with 2 workers and
 the damped solver.  Prints a markdown table: valid PAGs, PAGs solved, wall time, the best PAG and its (6);
 the local search's best, whether it is the exact optimum, its solves and seconds to its best, and the gap to
@@ -23,18 +23,17 @@ DEFAULT = ["blade_passage:10", "gear_tooth:10", "ship:11"]
 
 def one(name, mode, p_max, seconds):
     """In the child: one run, one JSON line on stdout."""
-    from paramopt.layout_search.local import local_search
-    from paramopt.layout_search.search import search
+    from paramopt import Budget, Execution, SearchOptions, search
 
     t0 = time.perf_counter()
     if mode == "exact":
-        r = search(name, p_max=p_max, workers=2, prune=True, authors=False)
+        r = search(name, p_max, method="prune", execution=Execution(workers=2), options=SearchOptions(authors=False))
         out = {"b": r.problem.b, "valid": r.valid_pags, "solved": r.solved, "best": r.best and r.best.label,
                "objective": r.best and r.best.objective, "wall": time.perf_counter() - t0}
     else:
-        r = local_search(name, p_max=p_max, workers=2, max_seconds=seconds)
-        out = {"b": r.problem.b, "best": r.best and r.best.label, "objective": r.best and r.best.objective, "solves": r.solves,
-               "to_best": [r.solves_to_best, r.time_to_best_s], "first": [r.solves_to_first, r.time_to_first_s],
+        r = search(name, p_max, method="local", execution=Execution(workers=2), budget=Budget(seconds=seconds))
+        out = {"b": r.problem.b, "best": r.best and r.best.label, "objective": r.best and r.best.objective, "solves": r.solved,
+               "to_best": [r.walk.solves_to_best, r.walk.time_to_best_s], "first": [r.walk.solves_to_first, r.walk.time_to_first_s],
                "gap": r.gap_relative, "wall": time.perf_counter() - t0}
     print(json.dumps(out))
 

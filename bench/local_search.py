@@ -1,4 +1,4 @@
-"""The anytime local search (paramopt.layout_search.local) beside the exhaustive search, in fresh processes.
+"""The anytime local search (``search(..., method="local")``, paramopt.layout_search.local_walk) beside the exhaustive search, in fresh processes.
 
     python bench/local_search.py paper [NAME ...]        # does it find the exhaustive optimum, and how fast
     python bench/local_search.py large [--seconds 240]   # b = 14, 16, 20: first regular layout, best, gap
@@ -25,21 +25,21 @@ LARGE = {"blade_passage": 10, "gear_tooth": 10, "ship": 14}
 
 def one(args):
     """In the child: one run, one JSON line on stdout."""
-    from paramopt.layout_search.local import local_search
-    from paramopt.layout_search.search import search
+    from paramopt import Budget, Execution, SearchOptions, search
 
     t0 = time.perf_counter()
     if args.mode == "exhaustive":
-        r = search(args.name, workers=2, authors=False, corners=args.corners)
+        r = search(args.name, execution=Execution(workers=2), options=SearchOptions(authors=False, corners=args.corners))
         out = {"valid": r.valid_pags, "best": r.best.label, "objective": r.best.objective,
                "wall": time.perf_counter() - t0}
     else:
-        r = local_search(args.name, p_max=args.p_max, workers=2, max_solves=args.solves, max_seconds=args.seconds,
-                         corners=args.corners)
-        out = {"status": r.status, "solves": r.solves, "best": r.best and r.best.label,
-               "objective": r.best and r.best.objective, "bound": r.bound, "gap": r.gap_relative,
-               "first": [r.solves_to_first, r.time_to_first_s], "to_best": [r.solves_to_best, r.time_to_best_s],
-               "trace": r.trace, "start": r.start_solves, "p_min": r.p_min, "met": r.met,
+        r = search(args.name, args.p_max, method="local", execution=Execution(workers=2),
+                   budget=Budget(solves=args.solves, seconds=args.seconds), options=SearchOptions(corners=args.corners))
+        w = r.walk
+        out = {"status": r.status.value, "solves": r.solved, "best": r.best and r.best.label,
+               "objective": r.best and r.best.objective, "bound": r.lower_bound, "gap": r.gap_relative,
+               "first": [w.solves_to_first, w.time_to_first_s], "to_best": [w.solves_to_best, w.time_to_best_s],
+               "trace": w.trace, "start": w.start_solves, "p_min": w.p_min, "met": w.met,
                "wall": time.perf_counter() - t0, "bound_source": r.bound_source}
     print(json.dumps(out))
 

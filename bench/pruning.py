@@ -1,4 +1,4 @@
-"""Benchmark: exact pruning by lower bounds (search(prune=True)) beside the exhaustive search, same run.
+"""Benchmark: exact pruning by lower bounds (search(..., method="prune")) beside the exhaustive search, same run.
 
     python bench/pruning.py [NAME ...] [--workers 2] [--mode damped|25]
 
@@ -23,10 +23,11 @@ NAMES = ("hexagon", "tunnel", "yacht", "jet", "hammer", "muffin", "car", "puzzle
 
 SEARCH = r"""
 import json, sys, time
-from paramopt.layout_search.search import search
+from paramopt import Execution, SearchOptions, search
 name, mode, workers, prune = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4] == "1"
 t0 = time.perf_counter()
-r = search(name, corners="groups", steps=25 if mode == "25" else None, workers=workers, prune=prune)
+r = search(name, method="prune" if prune else "exhaustive", settings={"steps": 25} if mode == "25" else None,
+           execution=Execution(workers=workers), options=SearchOptions(corners="groups"))
 wall = time.perf_counter() - t0
 b = r.best
 print(json.dumps({"valid": r.valid_pags, "solved": r.solved, "wall": wall,

@@ -23,10 +23,10 @@ from common import ROOT, run_fresh
 MEASURE = r"""
 import json, sys
 import numpy as np
-from paramopt.layout_search.search import search
+from paramopt import Execution, search
 from paramopt.solver.rational_kernel import RationalPatchKernel, MixedKernel
 p_max, n_ctrl = int(sys.argv[1]), (int(sys.argv[2]) or None)
-r = search("plate_with_hole", p_max=p_max, workers=1, n_ctrl=n_ctrl)
+r = search("plate_with_hole", p_max, settings={"n_ctrl": n_ctrl}, execution=Execution(workers=1))
 space, w = r.problem.space, r.problem.settings.weights
 d = space.degree
 rules = [2 * d, 2 * d + 2, 2 * d + 4, 2 * d + 6, 24]
@@ -57,7 +57,7 @@ print(json.dumps({"rows": rows, "best": best, "label": r.best.label, "regular": 
 COST = r"""
 import json, sys, time
 from paramopt.geometry.boundary import Boundary
-from paramopt.layout_search.search import search
+from paramopt import Execution, search
 from paramopt import examples
 from importlib import resources
 mode, p_max = sys.argv[1], int(sys.argv[2])
@@ -65,7 +65,7 @@ with resources.as_file(examples.path("plate_with_hole")) as f:
     B = Boundary.from_gismo_xml(f, rel_tol_nurbs=None if mode == "exact" else 1e-4)
 B.meta.update(examples.meta("plate_with_hole"))
 t0 = time.perf_counter()
-r = search(B, p_max=p_max, workers=1)
+r = search(B, p_max, execution=Execution(workers=1))
 wall = time.perf_counter() - t0
 mp = r.best.solution.multipatch
 import numpy as np

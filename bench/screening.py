@@ -14,7 +14,7 @@ from __future__ import annotations
 import argparse
 import time
 
-from paramopt.layout_search.search import search
+from paramopt import Budget, Execution, SearchOptions, search
 
 NAMES = ("hexagon", "tunnel", "yacht", "jet", "muffin", "puzzle_piece_1", "hammer", "car", "puzzle_piece_2",
          "flow_passage")
@@ -33,7 +33,9 @@ def main():
     print("|---|---|---|---|---|---|---|---|---|")
     for name in args.names:
         t0 = time.perf_counter()
-        full = search(name, corners=args.corners, steps=25, workers=args.workers, progress=False)
+        how = {"settings": {"steps": 25}, "execution": Execution(workers=args.workers),
+               "options": SearchOptions(corners=args.corners)}
+        full = search(name, **how)
         t_full = time.perf_counter() - t0
         if full.best is None:
             print(f"| {name} | {full.valid_pags} | no regular candidate | | | | | {t_full:.1f} | |")
@@ -44,7 +46,7 @@ def main():
             if k >= full.valid_pags:
                 continue
             t0 = time.perf_counter()
-            scr = search(name, corners=args.corners, steps=25, workers=args.workers, screen=k, progress=False)
+            scr = search(name, method="screen", budget=Budget(solves=k), **how)
             t_scr = time.perf_counter() - t0
             same = scr.best is not None and (scr.best.p, scr.best.id) == (full.best.p, full.best.id)
             val = f"{scr.best.objective:.1f}" if scr.best else "none"

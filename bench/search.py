@@ -32,17 +32,25 @@ from common import ROOT, run_fresh, worktree
 NAMES = ("hexagon", "tunnel", "yacht", "jet", "hammer", "muffin", "car", "puzzle_piece_1", "puzzle_piece_2",
          "flow_passage")
 
-# Runs in a fresh interpreter against the code on PYTHONPATH; uses only the API that the
-# restructured code and the commit before it share: search(name, corners=, steps=, workers=, progress=).
+# Runs in a fresh interpreter against the code on PYTHONPATH: the one entry point search(name, settings=,
+# execution=, options=) where it exists, else the keywords of the commits before it.
 SEARCH = r"""
 import json, os, sys, time
 try:
-    from paramopt.layout_search.search import search
-except ImportError:  # before the restructuring
-    from paramopt.search import search
+    from paramopt import Execution, SearchOptions, search
+except ImportError:  # before the one search entry point
+    Execution = None
+    try:
+        from paramopt.layout_search.search import search
+    except ImportError:  # before the restructuring
+        from paramopt.search import search
 name, mode, workers = sys.argv[1], sys.argv[2], int(sys.argv[3])
 t = os.times(); c0 = t.user + t.system + t.children_user + t.children_system; t0 = time.perf_counter()
-r = search(name, corners="groups", steps=25 if mode == "25" else None, workers=workers, progress=False)
+if Execution is None:
+    r = search(name, corners="groups", steps=25 if mode == "25" else None, workers=workers, progress=False)
+else:
+    r = search(name, settings={"steps": 25} if mode == "25" else None, execution=Execution(workers=workers),
+               options=SearchOptions(corners="groups"))
 wall = time.perf_counter() - t0
 t = os.times(); cpu = t.user + t.system + t.children_user + t.children_system - c0
 iters = [c.iterations if hasattr(c, "iterations") else c.solution.iterations for c in r.candidates]

@@ -6,7 +6,7 @@ the peak RSS of parent + workers together (psutil, sampled every 0.2 s), and, wi
 parent, the peak of its Python objects and what the result keeps per valid PAG.
 
 * ``solve``: the Flow Passage (corner groups, the authors' 25 steps), p_max 7, 8, 9, 2 workers:
-  ``search(..., workers=2)`` against ``search(..., workers=2, shards=True)``.
+  ``search(..., execution=Execution(workers=2))`` against ``Execution(workers=2, shards=True)``.
 * ``map``: a regular 14-gon (all corners convex, so every PAG of every cell is valid), p_max 8, 9, 10, a cheap
   stand-in for a bound pass (``f(problem, pags)``: one number per PAG): the current way (the search's
   candidate list: every valid PAG built in the parent, then ``f``) against
@@ -71,8 +71,9 @@ class TreePeak:
 def child(spec):
     import tracemalloc
 
+    from paramopt import Execution, SearchOptions, search
     from paramopt.layout_search.candidates import generated
-    from paramopt.layout_search.search import corner_pattern, search
+    from paramopt.layout_search.search import corner_pattern
     from paramopt.layout_search.shards import map_valid
 
     traced = spec["kind"] == "solve"
@@ -81,14 +82,14 @@ def child(spec):
         tracemalloc.start()
     t0 = time.perf_counter()
     if spec["kind"] == "solve":
-        res = search("flow_passage", corners="groups", steps=25, p_max=spec["p_max"], workers=2, progress=False,
-                     shards=spec["mode"] == "sharded")
+        res = search("flow_passage", spec["p_max"], settings={"steps": 25}, options=SearchOptions(corners="groups"),
+                     execution=Execution(workers=2, shards=spec["mode"] == "sharded"))
         n, best = res.valid_pags, f"{res.best.label} {res.best.objective:.6f}"
     else:
         problem = polygon14()
         pattern = corner_pattern(problem.boundary, "geometry")
         if spec["mode"] == "sharded":
-            res = map_valid(problem, pattern, spec["p_max"], stand_in, workers=2)
+            res = map_valid(problem, pattern, spec["p_max"], stand_in, execution=Execution(workers=2))
             values = res.value
         else:
             res = [pag for _, _, pag in generated(problem.boundary.b, spec["p_max"], pattern)]

@@ -3,8 +3,8 @@
     python bench/search_shards.py [NAME ...] [--workers 2] [--repeat 2]
 
 Per example (the authors' corner groups and 25 steps, as in Table 2), interleaved in fresh interpreters:
-``search(..., workers=W)`` (the current search), ``search(..., workers=W, shards=True)`` (the prefix
-split on a process pool) and ``search(..., scheduler=ADDRESS)`` on a dask ``LocalCluster`` with W worker
+``search(..., execution=Execution(workers=W))`` (the current search), ``Execution(workers=W, shards=True)`` (the prefix
+split on a process pool) and ``Execution(scheduler=ADDRESS)`` on a dask ``LocalCluster`` with W worker
 processes of one thread (started once, outside the timing).  Beside the times: whether the best PAG and
 its (6) agree, and how many candidates' (6) differ from the current search's in the last bits (solve_group
 solves PAGs in lockstep groups, whose make-up changes the rounding; the sharded groups end at unit
@@ -22,11 +22,12 @@ import tempfile
 ROOT = os.path.dirname(os.path.dirname(os.path.abspath(__file__)))
 RUN = r"""
 import json, sys, time
-from paramopt.layout_search.search import search
+from paramopt import Execution, SearchOptions, search
 name, mode, workers, address, out = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4], sys.argv[5]
-extra = {"current": {}, "sharded": {"shards": True}, "dask": {"scheduler": address}}[mode]
+where = {"current": {}, "sharded": {"shards": True}, "dask": {"scheduler": address}}[mode]
 t0 = time.perf_counter()
-r = search(name, corners="groups", steps=25, workers=workers, progress=False, **extra)
+r = search(name, settings={"steps": 25}, execution=Execution(workers=workers, **where),
+           options=SearchOptions(corners="groups"))
 wall = time.perf_counter() - t0
 json.dump({"wall": wall, "best": r.best.label, "objective": r.best.objective,
            "rows": [[c.p, c.id, c.objective] for c in r.candidates]}, open(out, "w"))

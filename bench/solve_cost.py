@@ -25,10 +25,15 @@ repeat = int(sys.argv[1])
 try:
     from paramopt import Boundary, solve
     from paramopt.layout_search.search import search
+    try:
+        from paramopt import Execution
+    except ImportError:  # before the one search entry point
+        Execution = None
 except ImportError:  # before the restructuring
     from paramopt.boundary import Boundary
     from paramopt.search import search
     from paramopt.solve import solve
+    Execution = None
 try:
     from pagenum.io.gismo_xml import read_gismo_catalog
 except ImportError:
@@ -43,7 +48,12 @@ t0 = time.process_time()
 for _ in range(repeat):
     solve(B, pag, **kw)
 warm = (time.process_time() - t0) / repeat
-t0 = time.process_time(); r = search(B, steps=25, workers=1, progress=False); whole = time.process_time() - t0
+t0 = time.process_time()
+if Execution is None:
+    r = search(B, steps=25, workers=1, progress=False)
+else:
+    r = search(B, settings={"steps": 25}, execution=Execution(workers=1))
+whole = time.process_time() - t0
 print(json.dumps({"cold": cold, "warm": warm, "inside": whole / r.valid_pags, "objective": s.objective,
                   "valid": r.valid_pags}))
 """
