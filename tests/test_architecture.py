@@ -134,3 +134,10 @@ def test_one_search_entry_point():
     bad = [f"{m}:{line}" for m in MODULES if m.startswith("paramopt.cli") for f, line in calls(MODULES[m])
            if f == "hasattr"]
     assert not bad
+    new = {"method", "settings", "execution", "budget", "progress", "options"}
+    old = [f"{m}:{node.lineno} search({', '.join(sorted(str(k.arg) for k in node.keywords if k.arg not in new))})"
+           for m in MODULES if m.startswith("paramopt") and m not in (f"{SEARCH}.local", f"{SEARCH}.legacy")
+           for node in ast.walk(ast.parse(MODULES[m].read_text(encoding="utf-8")))
+           if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "search"
+           and ({k.arg for k in node.keywords} - new or len(node.args) > 2)]
+    assert not old, "production code calls search() with the deprecated keywords: " + "; ".join(old)

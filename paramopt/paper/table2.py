@@ -22,6 +22,7 @@ from pagenum.tables.kept import Kept, Needs
 
 from ..errors import ParamoptError
 from ..geometry.boundary import Boundary
+from ..layout_search.options import Execution, SearchOptions
 from ..layout_search.search import search
 from ..solver.settings import PAPER_STEPS
 from .valid_counts import valid_counts
@@ -49,8 +50,10 @@ def compute(examples=EXAMPLES, workers=1, quiet=True):
         B = Boundary.from_json(os.path.join(root, "geometries", f"{name}.json"))
         meta, b = B.meta, B.b
         counts = valid_counts(B)
-        grouped = search(B, corners="groups", steps=PAPER_STEPS, workers=workers, progress=not quiet)
-        geometric = search(B, corners="geometry", workers=workers, progress=not quiet)
+        where = Execution(workers=workers)
+        grouped = search(B, settings={"steps": PAPER_STEPS}, execution=where, progress=not quiet,
+                         options=SearchOptions(corners="groups"))
+        geometric = search(B, execution=where, progress=not quiet, options=SearchOptions(corners="geometry"))
         paper = meta["paper_result"]
         row = {
             "name": name, "paper_name": meta.get("paper_name", name), "b": b, "p_max": grouped.p_max,
