@@ -24,7 +24,6 @@ from dataclasses import dataclass
 from ..errors import SearchError
 from .options import EXACT, METHODS, Budget, Execution, SearchOptions
 
-
 API_WORDS = {
     "exhaustive": "method='exhaustive'", "prune": "method='prune'", "screen": "method='screen'",
     "local": "method='local'", "shards": "Execution(shards=True)", "scheduler": "Execution(scheduler=...)",
@@ -35,8 +34,8 @@ API_WORDS = {
 
 RULES = (
     (lambda m, e, b, o: m in ("exhaustive", "prune") and b is not None,
-     "{method} is exact: it solves every valid PAG or rules it out by a proven bound, so it takes no {budget}; "
-     "{local} stops at a budget"),
+     ("{method} is exact: it solves every valid PAG or rules it out by a proven bound, so it takes no {budget}; "
+      "{local} stops at a budget")),
     (lambda m, e, b, o: m == "screen" and (b is None or b.solves is None),
      "{screen} needs K, the number of PAGs that run Gauss-Newton: {solves}"),
     (lambda m, e, b, o: m == "screen" and b.seconds is not None,
@@ -44,8 +43,8 @@ RULES = (
     (lambda m, e, b, o: m == "local" and b is None,
      "{local} needs a budget: {local_budget} (at least one)"),
     (lambda m, e, b, o: m == "prune" and e.shards,
-     "{prune} streams the valid PAGs from one process and does not take {shards}; give {scheduler} alone to "
-     "run its tasks on a dask cluster"),
+     ("{prune} streams the valid PAGs from one process and does not take {shards}; give {scheduler} alone to "
+      "run its tasks on a dask cluster")),
     (lambda m, e, b, o: m == "screen" and e.split,
      "{screen} ranks all candidates at once: it does not combine with {shards} or {scheduler}"),
     (lambda m, e, b, o: m == "local" and e.split,

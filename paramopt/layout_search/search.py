@@ -40,7 +40,7 @@ from .result import Found, SearchResult, SearchStatus
 from .shards import run_sharded
 
 __all__ = [  # the entry point and the values it takes and gives
-    "search", "SearchResult", "SearchStatus", "Execution", "Budget", "SearchOptions", "corner_pattern"]
+    "Budget", "Execution", "SearchOptions", "SearchResult", "SearchStatus", "corner_pattern", "search"]
 
 
 def corner_pattern(boundary, corners) -> CornerPattern:

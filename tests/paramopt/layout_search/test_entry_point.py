@@ -62,20 +62,20 @@ def test_the_exhaustive_search_split_by_prefixes_is_the_same_result(exhaustive):
 
 
 BAD = [
-    (dict(method="prune", budget=Budget(solves=3)), "takes no"),
-    (dict(method="exhaustive", budget=Budget(seconds=1.0)), "takes no"),
-    (dict(method="screen"), "needs K"),
-    (dict(method="screen", budget=Budget(solves=3, seconds=1.0)), "time budget"),
-    (dict(method="local"), "needs a budget"),
-    (dict(method="prune", execution=Execution(shards=True)), "does not take"),
-    (dict(method="screen", budget=Budget(solves=3), execution=Execution(shards=True)), "does not combine"),
-    (dict(method="local", budget=Budget(solves=3), execution=Execution(scheduler="tcp://127.0.0.1:1")),
+    ({"method": "prune", "budget": Budget(solves=3)}, "takes no"),
+    ({"method": "exhaustive", "budget": Budget(seconds=1.0)}, "takes no"),
+    ({"method": "screen"}, "needs K"),
+    ({"method": "screen", "budget": Budget(solves=3, seconds=1.0)}, "time budget"),
+    ({"method": "local"}, "needs a budget"),
+    ({"method": "prune", "execution": Execution(shards=True)}, "does not take"),
+    ({"method": "screen", "budget": Budget(solves=3), "execution": Execution(shards=True)}, "does not combine"),
+    ({"method": "local", "budget": Budget(solves=3), "execution": Execution(scheduler="tcp://127.0.0.1:1")},
      "split the full search"),
-    (dict(method="local", budget=Budget(solves=3), options=SearchOptions(catalog="x.jsonl")), "catalog"),
-    (dict(execution=Execution(shards=True), options=SearchOptions(catalog="x.jsonl")), "catalog"),
-    (dict(options=SearchOptions(order="bound")), "belong to method='local'"),
-    (dict(method="best"), "one of"),
-    (dict(execution=4), "Execution"),
+    ({"method": "local", "budget": Budget(solves=3), "options": SearchOptions(catalog="x.jsonl")}, "catalog"),
+    ({"execution": Execution(shards=True), "options": SearchOptions(catalog="x.jsonl")}, "catalog"),
+    ({"options": SearchOptions(order="bound")}, "belong to method='local'"),
+    ({"method": "best"}, "one of"),
+    ({"execution": 4}, "Execution"),
 ]
 
 
@@ -103,7 +103,7 @@ def test_each_value_checks_its_fields(value):
     ["--prune", "--shards"], ["--screen", "3", "--scheduler", "tcp://127.0.0.1:1"],
     ["--local-search", "4", "--shards"], ["--anytime", "5", "--prune"]])
 def test_the_command_line_says_it_in_one_line_and_exits_2(tmp_path, args):
-    code, out, err = run_main(main, ["-q", "solve", HEX, "--p-max", str(P), *args, "-o", str(tmp_path / "o")])
+    code, _out, err = run_main(main, ["-q", "solve", HEX, "--p-max", str(P), *args, "-o", str(tmp_path / "o")])
     lines = err.strip().splitlines()
     assert code == 2 and len(lines) == 1 and args[0] in lines[0] and "Traceback" not in err, err
     assert not (tmp_path / "o").exists()
