@@ -131,3 +131,5 @@ def test_the_old_local_search_warns_and_gives_the_same_result():
         assert local.LocalSearchResult is SearchResult
     with pytest.warns(DeprecationWarning, match="solved"):
         assert old.solves == new.solved == 5
+    with pytest.warns(DeprecationWarning), pytest.raises(SearchError, match="max_seconds = -1"):
+        local.local_search(HEX, p_max=P, max_seconds=-1)

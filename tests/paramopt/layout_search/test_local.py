@@ -1,4 +1,5 @@
-"""The anytime local search (paramopt.layout_search.local): on the paper's small examples it finds the optimum
+"""The anytime local search (search(..., method="local"), paramopt.layout_search.local_walk): on the paper's
+small examples it finds the optimum
 of the exhaustive search (paramopt.layout_search.search, which lists every valid PAG with generator G), its
 bound is below the best, a solve budget gives the same result for any number of workers, and the command line
 writes the usual files with a "search" note."""
@@ -8,10 +9,9 @@ import pytest
 from jsonschema import Draft7Validator
 
 from pagenum.io.jsonio import schema
-from paramopt import Boundary
+from paramopt import Boundary, Budget, Execution, SearchOptions, SearchResult
 from paramopt.cli import main
 from paramopt.errors import SearchError
-from paramopt.layout_search.local import LocalSearchResult, local_search
 from paramopt.layout_search.search import search
 from tests.helpers import run_main
 
@@ -21,13 +21,24 @@ def zero_bound(problem, p):
     return 0.0
 
 
+def local_search(boundary, p_max=None, *, max_solves=None, max_seconds=None, workers=1, **walk):
+    """The local search by the one entry point (its old keywords spelled out once, here)."""
+    budget = None if max_solves is None and max_seconds is None else Budget(solves=max_solves, seconds=max_seconds)
+    return search(boundary, p_max, method="local", execution=Execution(workers=workers), budget=budget,
+                  options=SearchOptions(**walk))
+
+
+def exhaustive(boundary, p_max=None, workers=1):
+    return search(boundary, p_max, execution=Execution(workers=workers), options=SearchOptions(authors=False))
+
+
 L_SHAPE = Boundary.polygon([(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)], degree=2, n_ctrl=5)
 
 
 def agree(local, full):
     assert full.best is not None and local.best is not None
     assert local.best.objective == pytest.approx(full.best.objective, rel=1e-9)
-    assert local.bound <= local.best.objective
+    assert local.lower_bound <= local.best.objective
     assert 0 <= local.gap_relative <= 1
     solved = {c.pag: c.objective for c in full.candidates}
     for c in local.candidates:  # every layout it solved is a valid one of the full search, same (6)
@@ -37,29 +48,30 @@ def agree(local, full):
 
 @pytest.mark.slow
 def test_l_shape_finds_the_exhaustive_optimum():
-    full = search(L_SHAPE, p_max=4, workers=1, authors=False)
+    full = exhaustive(L_SHAPE, 4)
     local = local_search(L_SHAPE, p_max=4, max_solves=100, workers=1, bound=zero_bound)
-    assert isinstance(local, LocalSearchResult) and local.status in ("exhausted", "optimal")
+    assert isinstance(local, SearchResult) and local.method == "local" and local.status in ("exhausted", "optimal")
     agree(local, full)
-    assert local.solves_to_first <= local.solves_to_best <= local.solves
-    assert local.time_to_first_s <= local.time_to_best_s <= local.time_s
+    w = local.walk
+    assert w.solves_to_first <= w.solves_to_best <= local.solved
+    assert w.time_to_first_s <= w.time_to_best_s <= local.time_s
 
 
 @pytest.mark.slow
 def test_solve_budget_is_deterministic_for_any_number_of_workers():
     runs = [local_search("hexagon", max_solves=9, workers=w, bound=zero_bound, batch=4) for w in (1, 2)]
-    assert all(r.status == "solve-budget" and r.solves == 9 for r in runs)
+    assert all(r.status == "solve-budget" and r.solved == 9 for r in runs)
     a, b = runs
     assert [c.pag for c in a.candidates] == [c.pag for c in b.candidates]
     assert [c.objective for c in a.candidates] == [c.objective for c in b.candidates]
-    assert a.best.pag == b.best.pag and a.trace[-1][::2] == b.trace[-1][::2]
+    assert a.best.pag == b.best.pag and a.walk.trace[-1][::2] == b.walk.trace[-1][::2]
     assert a.deterministic
 
 
 def test_budget_and_order_are_checked():
     with pytest.raises(SearchError, match="budget"):
         local_search(L_SHAPE, p_max=4)
-    with pytest.raises(SearchError, match="max_seconds"):
+    with pytest.raises(SearchError, match="seconds"):
         local_search(L_SHAPE, p_max=4, max_seconds=-1)
     with pytest.raises(SearchError, match="order"):
         local_search(L_SHAPE, p_max=4, max_solves=3, order="random")
@@ -68,7 +80,7 @@ def test_budget_and_order_are_checked():
 
 
 def test_a_bound_that_meets_the_best_stops_the_search():
-    full = search(L_SHAPE, p_max=4, workers=1, authors=False)
+    full = exhaustive(L_SHAPE, 4)
     tight = full.best.objective  # a stand-in "bound" equal to the optimum: the search may stop there
     r = local_search(L_SHAPE, p_max=4, max_solves=100, workers=1, bound=lambda problem, p: tight)
     assert r.status == "optimal" and r.best.objective == pytest.approx(tight) and r.gap == pytest.approx(0, abs=1e-6)
@@ -77,7 +89,7 @@ def test_a_bound_that_meets_the_best_stops_the_search():
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["hexagon", "muffin", "puzzle_piece_1"])  # jet and the rest: bench/local_search.py
 def test_paper_example_local_search_finds_the_exhaustive_optimum(name):
-    full = search(name, workers=2, authors=False)
+    full = exhaustive(name, workers=2)
     local = local_search(name, max_solves=full.valid_pags, workers=2, bound=zero_bound)
     agree(local, full)
 
