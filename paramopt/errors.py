@@ -4,7 +4,7 @@ Every error a user can cause (a boundary that violates §2.1, a spline space
 that does not fit, weights that make no sense, a search that cannot run) is
 a :class:`ParamoptError`; the ``paramopt`` command turns exactly these (and
 :class:`pagenum.errors.PagError`) into a one-line message and exit code 2,
-anything else is a bug with a traceback (:mod:`pagenum.cli_support`).
+anything else is a bug with a traceback (:mod:`pagenum.cli.run`).
 ``ParamoptError`` is a ``ValueError``.
 """
 from __future__ import annotations
