@@ -122,6 +122,14 @@ def test_pagenum_has_a_cli_package():
     assert "pagenum.cli" in CLI_PACKAGES and "pagenum.cli.run" in MODULES
 
 
+def test_paramopt_has_a_cli_package():
+    """paramopt's command line is a package like pagenum's (one module per command group, the option
+    groups as modules); the old flat modules paramopt.cli_* are gone, nothing imported them."""
+    assert "paramopt.cli" in CLI_PACKAGES
+    assert {"paramopt.cli.solve", "paramopt.cli.inputs", "paramopt.cli.space", "paramopt.cli.search"} <= set(MODULES)
+    assert not [m for m in MODULES if m.startswith("paramopt.cli_")]
+
+
 @pytest.mark.parametrize("name", [m for m in CLI_MODULES if m != CLI_RUNNER])
 def test_no_namespace_below_the_dispatch_layer(name):
     """Commands take the parsed values as keyword arguments; only the runner unpacks the Namespace."""

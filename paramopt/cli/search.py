@@ -8,11 +8,9 @@ the work runs (``--workers``, ``--shards``, ``--scheduler``), mapped onto the
 command line's words."""
 from __future__ import annotations
 
-from pagenum.cli.options import bounded_int
+from pagenum.cli.options import POSITIVE
 
-from .errors import UsageError
-
-positive = bounded_int(1, what="a whole number >= 1")
+from ..errors import UsageError
 
 
 def positive_seconds(text):
@@ -35,13 +33,13 @@ def add_search_options(c):
     how.add_argument("--prune", action="store_true",
                      help="exact: solve the PAGs in increasing order of a proven lower bound on (6) and stop when "
                           "none left can win (proofs/lower_bounds.md); the same best PAG and (6) as solving all")
-    how.add_argument("--screen", type=positive, default=None, metavar="K",
+    how.add_argument("--screen", type=POSITIVE, default=None, metavar="K",
                      help="a heuristic, NOT exact (may miss the optimum): Gauss-Newton only on the K PAGs with "
                           "the best linear starts (5)")
     c.add_argument("--anytime", type=positive_seconds, default=None, metavar="SECONDS",
                    help="large domains: an anytime local search over layouts (moves that keep the PAG valid) for "
                         "at most SECONDS, reporting the best so far and the proven lower bound (gap)")
-    c.add_argument("--local-search", type=positive, default=None, metavar="SOLVES",
+    c.add_argument("--local-search", type=POSITIVE, default=None, metavar="SOLVES",
                    help="the same local search with a budget of SOLVES solves (deterministic); with --anytime "
                         "it stops at whichever comes first")
     c.add_argument("--shards", action="store_true",
@@ -59,7 +57,7 @@ CLI_WORDS = {"exhaustive": "the full search", "prune": "--prune", "screen": "--s
 
 def method_of(prune=False, screen=None, anytime=None, local_search=None):
     """``(method, budget)`` of the options; one line naming the two that choose different methods."""
-    from .layout_search.options import Budget
+    from ..layout_search.options import Budget
 
     local = anytime is not None or local_search is not None
     if local and (screen is not None or prune):
@@ -77,8 +75,8 @@ def search_request(*, prune=False, screen=None, anytime=None, local_search=None,
                    scheduler=None):
     """``(method, execution, budget)`` of the parsed options, checked as the search will check them
     (one line, exit 2) before any work; an empty ``--scheduler`` is none."""
-    from .layout_search.options import Execution
-    from .layout_search.plan import plan
+    from ..layout_search.options import Execution
+    from ..layout_search.plan import plan
 
     method, budget = method_of(prune, screen, anytime, local_search)
     execution = Execution(workers=workers, shards=shards, scheduler=scheduler or None)

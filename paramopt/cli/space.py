@@ -1,19 +1,21 @@
-"""The spline-space options of ``paramopt solve`` and ``check``: ``--degree``, ``--ctrl``, ``--knots``.
+"""The spline-space options of ``paramopt solve`` and ``check``: ``--degree``, ``--ctrl``, ``--knots``
+(and ``--join-smooth``), as one :class:`SpaceOptions` value (the patches' space, §3.1).
 
 Each is checked before any work and in both commands alike, against the
 limits of :mod:`paramopt.geometry.limits` (degree <= 6, the patch kernel's
 memory, at most :data:`MAX_KNOTS` finite knots), with the limit in the one-line
 message; the checks that need the geometry (its default space) follow when
-the problem is built (:func:`problem_of`).
+the problem is built (:func:`paramopt.cli.problem.problem_of`).
 """
 from __future__ import annotations
 
 import argparse
+from dataclasses import dataclass
 
 from pagenum.io.limits import excerpt
 
-from .errors import UsageError
-from .geometry.limits import DEGREE_WHY, KERNEL_BYTES, MAX_CONTROL_POINTS, MAX_DEGREE, gigabytes, max_control_points
+from ..errors import UsageError
+from ..geometry.limits import DEGREE_WHY, KERNEL_BYTES, MAX_CONTROL_POINTS, MAX_DEGREE, gigabytes, max_control_points
 
 MAX_KNOTS = MAX_CONTROL_POINTS + MAX_DEGREE + 1
 
@@ -42,7 +44,7 @@ def parse_knots(text):
     """``0,0,0,0.5,1,1,1`` (numbers or fractions such as 1/3) -> floats, each
     finite, at most :data:`MAX_KNOTS` of them (the order and the rest:
     :class:`~paramopt.geometry.spline.SplineSpace`)."""
-    from .geometry.segments import parse_knot
+    from ..geometry.segments import parse_knot
 
     parts = [t.strip() for t in text.split(",") if t.strip()]
     if len(parts) > MAX_KNOTS:
@@ -58,32 +60,42 @@ def parse_knots(text):
     return tuple(out)
 
 
-def given_space(args):
-    """The :class:`SplineSpace` of ``--knots`` (with ``--degree``, default 2),
-    or None: every check that needs no geometry, so ``check`` and ``solve``
-    refuse the same values, before any work."""
-    from .errors import SpaceError
-    from .geometry.limits import check_patch_space
-    from .geometry.spaces import choose_space
-    from .geometry.spline import SplineSpace
+@dataclass(frozen=True)
+class SpaceOptions:
+    """``--degree``, ``--ctrl``, ``--knots`` (the text given) and ``--join-smooth`` as parsed."""
 
-    if args.knots is None:
-        if args.degree is not None and args.ctrl is not None:
-            try:
-                check_patch_space(args.degree, args.ctrl)
-            except SpaceError as exc:
-                raise UsageError(f"--ctrl {args.ctrl} --degree {args.degree}: {exc}") from None
-        return None
-    if args.ctrl is not None:
-        raise UsageError("--knots and --ctrl both fix the number of control points; give one of them")
-    shown = repr(args.knots) if len(args.knots) <= 30 else f"({args.knots.count(',') + 1} knots)"
-    what = f"--knots {shown} with degree {args.degree or 2}"
-    try:
-        space = SplineSpace(args.degree or 2, parse_knots(args.knots))
-        choose_space(None, space)  # the closure under reversal, within the limits
-    except SpaceError as exc:
-        raise UsageError(f"{what}: {exc}") from None
-    return space
+    degree: int | None = None
+    ctrl: int | None = None
+    knots: str | None = None
+    join_smooth: bool = False
+
+    def given(self):
+        """The :class:`SplineSpace` of ``--knots`` (with ``--degree``, default 2),
+        or None: every check that needs no geometry, so ``check`` and ``solve``
+        refuse the same values, before any work."""
+        from ..errors import SpaceError
+        from ..geometry.limits import check_patch_space
+        from ..geometry.spaces import choose_space
+        from ..geometry.spline import SplineSpace
+
+        degree, ctrl, knots = self.degree, self.ctrl, self.knots
+        if knots is None:
+            if degree is not None and ctrl is not None:
+                try:
+                    check_patch_space(degree, ctrl)
+                except SpaceError as exc:
+                    raise UsageError(f"--ctrl {ctrl} --degree {degree}: {exc}") from None
+            return None
+        if ctrl is not None:
+            raise UsageError("--knots and --ctrl both fix the number of control points; give one of them")
+        shown = repr(knots) if len(knots) <= 30 else f"({knots.count(',') + 1} knots)"
+        what = f"--knots {shown} with degree {degree or 2}"
+        try:
+            space = SplineSpace(degree or 2, parse_knots(knots))
+            choose_space(None, space)  # the closure under reversal, within the limits
+        except SpaceError as exc:
+            raise UsageError(f"{what}: {exc}") from None
+        return space
 
 
 def add_space_options(c):
@@ -104,24 +116,3 @@ def add_space_options(c):
                         "each joint's knot (of full multiplicity) enters every patch in both directions (e.g. 17 "
                         "control points per side instead of 7, several times the solve time); 'check' prints the "
                         "space with and without. Not needed: a tangent joint is a non-convex corner (§2.1)")
-
-
-def problem_of(args, **settings):
-    """The :class:`Problem` of the command's geometry and space options."""
-    from .cli_inputs import load
-    from .errors import SpaceError
-    from .solver.problem import Problem
-
-    space = given_space(args)
-    B = load(args)
-    args.default_space = B.default_space()  # what the space would be without --degree/--ctrl/--knots (/--fit)
-    if getattr(args, "fit", None):
-        args.default_space = load(args, per_segment=False).default_space()
-    degree = None if space is not None else args.degree
-    try:
-        return Problem.of(B, space=space, degree=degree, n_ctrl=args.ctrl, **settings)
-    except SpaceError as exc:  # the space the segments need (or --ctrl with their degree) is out of range
-        if args.ctrl is not None:
-            raise SpaceError(f"--ctrl {args.ctrl}: {exc}") from None
-        hint = " (or leave out --join-smooth: it put its joints' knots into the space)" if args.join_smooth else ""
-        raise SpaceError(f"{B.meta.get('source') or args.geometry}: {exc}; give --degree and --ctrl{hint}") from None

@@ -1,0 +1,6 @@
+"""``python -m paramopt.cli``: the same as ``python -m paramopt``."""
+import sys
+
+from . import main
+
+sys.exit(main())
