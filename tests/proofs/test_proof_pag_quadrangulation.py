@@ -20,6 +20,7 @@ from math import factorial
 import networkx as nx
 import pytest
 import sympy as sp
+from networkx.utils import UnionFind
 
 from pagenum import PAG, from_code, iter_codes
 
@@ -98,7 +99,8 @@ def pag_to_quadrangulation(b, p, I, nbr, mate):
         eid[d] = eid[f] = e
     rotation = {("b", k): [eid[(k, 0)], eid[(k, 1)], eid[(k, 2)]] for k in range(1, b + 1)}
     rotation.update({("p", P): [eid[(P, s)] for s in range(4)] for P in range(b + 1, b + p + 1)})
-    name = lambda v: ("b", v) if v <= b else ("p", v)  # noqa: E731
+    def name(v):
+        return ("b", v) if v <= b else ("p", v)
     ends = {e: (name(d[0]), name(f[0])) for e, (d, f) in enumerate(pag_edges)}
     faces = faces_left(embed(rotation, ends))
     cycle = set(range(b))                        # edge ids 0..b-1 are the cycle edges
@@ -180,7 +182,7 @@ def quadrangulation_to_pag(b, faces, outer, segment_edge):
 # -------------------------------------------------------------------------------- tests
 def test_counts_of_the_construction_in_sympy():
     """Euler and degree counts of both constructions (proof, §2.3 and §4)."""
-    n, p, i = sp.symbols("n p i", integer=True, positive=True)
+    n, p = sp.symbols("n p", integer=True, positive=True)
     b = 2 * n
     V_pag, E_pag = b + p, (4 * p + 3 * b) / 2                    # (G1): degree sum 4p + 3b
     F_pag = 2 - V_pag + E_pag
@@ -249,7 +251,6 @@ def all_quadrangulations(b, p):
     rec([[(OUT, t) for t in range(b)]], [], 0)
     maps = []
     for alpha in out:
-        seg = lambda t: b - t  # noqa: E731
         I = [0] * b
         nbr = [[0] * 4 for _ in range(p)]
         mate = [[0] * 4 for _ in range(p)]
@@ -257,26 +258,19 @@ def all_quadrangulations(b, p):
             for s in range(4):
                 f, t = alpha[(j, s)]
                 if f == OUT:
-                    nbr[j][s], mate[j][s], I[seg(t) - 1] = seg(t), -1, b + 1 + j
+                    nbr[j][s], mate[j][s], I[b - t - 1] = b - t, -1, b + 1 + j   # side t = segment b - t
                 else:
                     nbr[j][s], mate[j][s] = b + 1 + f, t
         # vertices: the corner at the end of side x is the corner at the end of prev(alpha(x))
-        size = lambda f: b if f == OUT else 4  # noqa: E731
         corners = [(OUT, t) for t in range(b)] + [(j, s) for j in range(p) for s in range(4)]
-        uf = {c: c for c in corners}
-
-        def root(c):
-            while uf[c] != c:
-                uf[c] = uf[uf[c]]
-                c = uf[c]
-            return c
+        uf = UnionFind(corners)
         for x in corners:
             f, t = alpha[x]
-            uf[root(x)] = root((f, (t - 1) % size(f)))
-        classes = Counter(root(c) for c in corners)
+            uf.union(x, (f, (t - 1) % (b if f == OUT else 4)))
+        classes = Counter(uf[c] for c in corners)
         V, E, F = len(classes), (4 * p + b) // 2, p + 1
         assert V - E + F == 2                       # the peeling glues planar maps only
-        boundary = {root((OUT, t)) for t in range(b)}
+        boundary = {uf[(OUT, t)] for t in range(b)}
         interior = [d for c, d in classes.items() if c not in boundary]
         maps.append((tuple(I), tuple(map(tuple, nbr)), tuple(map(tuple, mate)),
                      len(boundary) == b, interior))
