@@ -17,7 +17,8 @@ accepted mass is compared with the sampler's exact acceptance rate.
 
 Imported: ``pagenum.random_pag`` (top-level) and, through ``random_pag.__module__``, its own
 module (today ``pagenum.theory.sampling``) for ``random_general_layout``, ``_draw``,
-``acceptance``; ``pagenum.Cell`` for ``random_element(method="unrank")``.
+``acceptance`` and ``general_count_closed`` (Brown's formula); ``pagenum.iter_codes`` (generator G,
+the support); ``pagenum.Cell`` for ``random_element(method="unrank")``.
 """
 import random
 import sys
@@ -157,7 +158,10 @@ def pag_law(monkeypatch, b, p, P):
         calls.clear()
         return random_pag(b, p, rng, P=P).code
 
-    return exact_law(run)
+    try:
+        return exact_law(run)
+    finally:
+        monkeypatch.setattr(SAMPLING, "random_general_layout", original)
 
 
 def uniformity_defect(law, support):
@@ -224,6 +228,8 @@ def test_a_55_45_bias_between_types_2_and_3_is_caught(monkeypatch, kind_from, ki
     monkeypatch.setattr(SAMPLING, "_draw", _biased_draw(SAMPLING._draw, kind_from, kind_to, 1))
     law = pag_law(monkeypatch, b, p, P)
     assert uniformity_defect(law, support) == Fraction(120, 2401)
+    with pytest.raises(AssertionError):              # so the exact test of this cell fails
+        _check_cell(monkeypatch, b, p, P)
     with pytest.raises(AssertionError):
         _check_cell(monkeypatch, b, p, P)
 
