@@ -51,7 +51,7 @@ import json, sys, time
 b, p = int(sys.argv[1]), int(sys.argv[2])
 t0 = time.perf_counter()
 import pagenum
-from pagenum.generators.g import iter_codes
+from pagenum.generators.canonical_growth import iter_codes
 t_import = time.perf_counter() - t0
 t0 = time.perf_counter(); c = pagenum.count(b, p); c_cold = time.perf_counter() - t0
 t0 = time.perf_counter(); pagenum.count(b, p); c_warm = time.perf_counter() - t0
@@ -63,7 +63,7 @@ print(json.dumps({"n": n, "import": t_import, "g_cold": g_cold, "g_warm": g_warm
 
 REGION = r"""
 import json, sys, time
-from pagenum.generators.g import iter_codes
+from pagenum.generators.canonical_growth import iter_codes
 out = {}
 for b in range(2, 13, 2):
     for p in range(1, 10):
@@ -74,7 +74,7 @@ print(json.dumps(out))
 ONE_CELL_G = r"""
 import json, sys, time
 b, p = int(sys.argv[1]), int(sys.argv[2])
-from pagenum.generators.g import iter_codes
+from pagenum.generators.canonical_growth import iter_codes
 t0 = time.perf_counter(); n = sum(1 for _ in iter_codes(b, p)); print(json.dumps([n, time.perf_counter() - t0]))
 """
 

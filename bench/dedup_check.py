@@ -17,7 +17,7 @@ import argparse
 import time
 
 import pagenum
-from pagenum.generators.t import iter_candidates
+from pagenum.generators.tree_gluing import iter_candidates
 from pagenum.model.canonical import canonical_code
 from pagenum.oracles.map_code import map_code
 from pagenum.shared import paper_table_a3

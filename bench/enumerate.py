@@ -16,8 +16,8 @@ import gc
 import time
 import tracemalloc
 
-from pagenum.generators.g import iter_codes
-from pagenum.generators.t import iter_codes_tree
+from pagenum.generators.canonical_growth import iter_codes
+from pagenum.generators.tree_gluing import iter_codes_tree
 
 
 def timed(gen):

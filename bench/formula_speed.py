@@ -8,7 +8,7 @@ the command uses the formula), :func:`pagenum.count` cold (first call in a fresh
 warm (second call), the whole table ``b <= 40, p <= 30`` cold, and a uniform random
 PAG: the first one (it builds the tables of (R) for the sample size) and the mean
 of ``--samples`` more.  Side by side, generator G's filling polynomial (the count
-before issue 12, :func:`pagenum.generators.g.count_filling`) on the cells it can do
+before issue 12, :func:`pagenum.generators.canonical_growth.count_filling`) on the cells it can do
 in reasonable time.  Prints Markdown and the load average.
 """
 from __future__ import annotations
@@ -46,7 +46,7 @@ print(json.dumps({"s": time.perf_counter() - t0, "cells": len(t)}))
 FILLING = r"""
 import json, sys, time
 b, p = int(sys.argv[1]), int(sys.argv[2])
-from pagenum.generators.g import count_filling
+from pagenum.generators.canonical_growth import count_filling
 t0 = time.perf_counter(); n = count_filling(b, p); print(json.dumps({"n": str(n), "s": time.perf_counter() - t0}))
 """
 

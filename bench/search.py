@@ -92,7 +92,7 @@ def profile(count=320):
     from paramopt.layout_search.candidates import generated
     from paramopt.layout_search.dispatch import blas_threads, run_group
     from paramopt.solver.problem import Problem
-    from pagenum.model.corners import CornerPattern
+    from pagenum.model.corner_pattern import CornerPattern
 
     problem = Problem.of("flow_passage", steps=25)
     B = problem.boundary

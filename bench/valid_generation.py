@@ -16,7 +16,7 @@ p <= p_max, in **fresh interpreters**, interleaved, one after the other in the s
 the three agree (same codes, same ids).  ``branches``: the branches G enters on the full
 cells, and the valid-only search (how many of them hold no valid code: dead).  ``--exact``
 adds, for the first example, the valid-only search with the oracle knowing the pattern for
-up to 0, 1, 2 new patches (``pagenum.generators.g.PATTERN_EXACT``, default 1).
+up to 0, 1, 2 new patches (``pagenum.generators.canonical_growth.PATTERN_EXACT``, default 1).
 Prints Markdown and the load average (the machine has 2 cores and is shared).
 """
 from __future__ import annotations
@@ -29,8 +29,8 @@ from common import ROOT, run_fresh
 RUN = r"""
 import hashlib, json, sys, time
 mode, pattern, p_max, exact = sys.argv[1], sys.argv[2], int(sys.argv[3]), int(sys.argv[4])
-import pagenum.generators.g as g
-from pagenum.model.corners import CornerPattern
+import pagenum.generators.canonical_growth as g
+from pagenum.model.corner_pattern import CornerPattern
 g.PATTERN_EXACT = exact
 pat = CornerPattern.parse(pattern)
 b = pat.b
@@ -64,7 +64,7 @@ PATTERN = r"""
 import json, sys
 from paramopt.geometry.corners import corner_flags
 from paramopt.geometry.resolve import load_boundary
-from pagenum.model.corners import CornerPattern
+from pagenum.model.corner_pattern import CornerPattern
 B = load_boundary(sys.argv[1])
 print(json.dumps({"b": B.b, "p_max": B.p_max, "pattern": str(CornerPattern(corner_flags(B, "geometry")))}))
 """

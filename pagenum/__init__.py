@@ -19,8 +19,9 @@ adjacency graphs*, §2.2 and Appendix A.  The subpackages read as the layers:
 See the README for the command line.
 """
 from .cell import Cell, ValidCell
-from .errors import CatalogError, CellError, PAGError, PagError, PatternError
-from .generators.g import iter_codes, iter_pags, iter_ranked_codes
+from .errors import CatalogError, CellError, InvalidPAGError, PagError, PatternError
+from .deprecation import renamed_names
+from .generators.canonical_growth import iter_codes, iter_pags, iter_ranked_codes
 from .model import PAG, SIDES, CornerPattern, DartMap, QuadLayout, canonical_code, quad_layout
 from .theory.counting import count_cell
 from .theory.sampling import random_pag
@@ -29,7 +30,7 @@ from .theory.sampling import random_pag
 def count(b: int, p: int) -> int:
     """Number of PAGs of ``(b, p)``, exact, without listing (the substitution
     (S) of :mod:`pagenum.theory.counting`, ``proofs/counting.md``).  Generator
-    G's own count is :func:`pagenum.generators.g.count_filling`."""
+    G's own count is :func:`pagenum.generators.canonical_growth.count_filling`."""
     return count_cell(b, p)
 
 
@@ -41,5 +42,7 @@ def from_code(b: int, code) -> PAG:
 __all__ = [
     "PAG", "SIDES", "Cell", "ValidCell", "CornerPattern", "DartMap", "QuadLayout", "quad_layout",
     "canonical_code", "from_code", "count", "iter_codes", "iter_pags", "iter_ranked_codes", "random_pag",
-    "PagError", "CellError", "PAGError", "PatternError", "CatalogError",
+    "PagError", "CellError", "InvalidPAGError", "PatternError", "CatalogError",
 ]
+
+__getattr__ = renamed_names(__name__, {"PAGError": "InvalidPAGError"})  # the old name, for one release

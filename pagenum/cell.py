@@ -22,11 +22,11 @@ from __future__ import annotations
 
 from dataclasses import dataclass
 
-from .errors import CellError, PAGError
-from .generators.g import iter_codes, iter_ranked_codes
+from .errors import CellError, InvalidPAGError
+from .generators.canonical_growth import iter_codes, iter_ranked_codes
 from .generators.ranking import random_code, rank_code, unrank_code
 from .model.cells import check_cell, interior_vertices
-from .model.corners import CornerPattern
+from .model.corner_pattern import CornerPattern
 from .model.pag import PAG
 from .theory.counting import count_cell
 from .theory.sampling import random_pag
@@ -69,7 +69,7 @@ class Cell:
         """0-based catalog position of ``pag`` (a PAG of this cell, or its code)."""
         if isinstance(pag, PAG):
             if pag not in self:
-                raise PAGError(f"the PAG has (b, p) = ({pag.b}, {pag.p}), not ({self.b}, {self.p})")
+                raise InvalidPAGError(f"the PAG has (b, p) = ({pag.b}, {pag.p}), not ({self.b}, {self.p})")
             pag = pag.code
         return rank_code(self.b, self.p, pag)
 
@@ -138,7 +138,7 @@ class ValidCell:
         """0-based position of a valid PAG (or its code) in the full cell."""
         code = pag.code if isinstance(pag, PAG) else tuple(pag)
         if not self.pattern.admits_code(code):
-            raise PAGError(f"the PAG breaks condition (2) for the corner pattern {self.pattern}")
+            raise InvalidPAGError(f"the PAG breaks condition (2) for the corner pattern {self.pattern}")
         return self.cell.rank(pag)
 
     def rank(self, pag) -> int:

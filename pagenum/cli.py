@@ -107,11 +107,11 @@ def cmd_count(args):
         total = announce([(args.b, args.p)], args.yes, f"'pagenum count {args.b} {args.p} --method {args.method}'",
                          args.method, args.workers)
         if args.method == "T":
-            from .generators.t import count_tree
+            from .generators.tree_gluing import count_tree
 
             n = count_tree(args.b, args.p)
         else:
-            from .generators.shards import iter_codes_sharded
+            from .generators.parallel_listing import iter_codes_sharded
 
             with _progress(f"G b={args.b} p={args.p}", args.quiet, total) as bar:
                 n = sum(1 for _ in iter_codes_sharded(args.b, args.p, args.workers, progress=bar.update))
@@ -124,7 +124,7 @@ def cmd_count(args):
 
 def cmd_catalog(args):
     from . import count
-    from .generators.shards import iter_codes_sharded
+    from .generators.parallel_listing import iter_codes_sharded
     from .io.catalog import write_catalog
     from .io.outputs import check_file
 

@@ -1,9 +1,9 @@
 """The ``--pattern`` option of ``pagenum count`` and ``pagenum catalog``: only the
 PAGs valid for a corner pattern (condition (2) of §3), listed by generator G
-under the pattern (:mod:`pagenum.generators.valid`), so no invalid PAG is built.
+under the pattern (:mod:`pagenum.generators.pattern_rules`), so no invalid PAG is built.
 
 A catalog of the valid PAGs keeps each one's id in the FULL cell (its 1-based
-catalog position, from :func:`pagenum.generators.g.iter_ranked_codes`) and
+catalog position, from :func:`pagenum.generators.canonical_growth.iter_ranked_codes`) and
 records the pattern in its header (:mod:`pagenum.io.catalog`).
 """
 from __future__ import annotations
@@ -24,7 +24,7 @@ def parse_pattern(args):
     """The ``--pattern`` of a command, checked for ``args.b`` corners (None if not given)."""
     if args.pattern is None:
         return None
-    from .model.corners import CornerPattern
+    from .model.corner_pattern import CornerPattern
 
     return CornerPattern.parse(args.pattern, args.b)
 
@@ -33,7 +33,7 @@ def count_valid(args, check_listing):
     """``pagenum count B P --pattern NC...``: the count is the last line (or one JSON object)."""
     from tqdm import tqdm
 
-    from .generators.shards import iter_codes_sharded
+    from .generators.parallel_listing import iter_codes_sharded
 
     pattern = parse_pattern(args)
     if args.method == "T":
@@ -53,7 +53,7 @@ def count_valid(args, check_listing):
 def valid_ids(b, p, pattern, workers, update):
     """``(full-cell id, code)`` of the PAGs of ``(b, p)`` valid for ``pattern``, in
     catalog order; ``update`` advances a bar by the full-cell positions passed."""
-    from .generators.shards import iter_codes_sharded
+    from .generators.parallel_listing import iter_codes_sharded
     from .theory.counting import count_cell
 
     done = 0

@@ -11,8 +11,13 @@ not know, ignored) is a :class:`PagWarning`, given with :func:`warnings.warn`; t
 commands print each one as one line ``prog: warning: ...`` on stderr
 (:mod:`pagenum.cli_warnings`), and in Python the ``warnings`` filters apply as to
 any warning.
+
+``PAGError`` is the old name of :class:`InvalidPAGError`, kept (with a
+:class:`DeprecationWarning`) for one release.
 """
 from __future__ import annotations
+
+from .deprecation import renamed_names
 
 
 class PagError(ValueError):
@@ -23,7 +28,7 @@ class CellError(PagError):
     """A cell ``(b, p)`` that holds no PAG by definition (odd ``b``, ``b < 2``, ``p < 1``)."""
 
 
-class PAGError(PagError):
+class InvalidPAGError(PagError):
     """A PAG description is inconsistent (the message names what and where)."""
 
 
@@ -35,7 +40,7 @@ class CatalogError(PagError):
     """A catalog file is missing, truncated, altered or not a catalog."""
 
 
-class GismoFormatError(PAGError):
+class GismoFormatError(InvalidPAGError):
     """A G+Smo catalog file or row is malformed; names file, line, matrix, row."""
 
     def __init__(self, path, reason, matrix=None, row=None, line=None):
@@ -53,7 +58,7 @@ class GismoFormatError(PAGError):
         err = cls.__new__(cls)
         err.path = err.reason = message
         err.matrix = err.row = err.line = None
-        PAGError.__init__(err, message)
+        InvalidPAGError.__init__(err, message)
         return err
 
 
@@ -75,3 +80,6 @@ class MissingInputError(PagError):
     """A table needs material outside the project (``../shared``: the paper's text,
     the authors' catalogs) that is not there, and cannot keep what it gave
     (:mod:`pagenum.tables.kept`)."""
+
+
+__getattr__ = renamed_names(__name__, {"PAGError": "InvalidPAGError"})

@@ -122,7 +122,7 @@ def solved(args, given, inputs, options):
     from .export.result import write_result_json
     from .export.vtk import write_vtu
     from .geometry.corners import describe
-    from pagenum.model.corners import CornerPattern
+    from pagenum.model.corner_pattern import CornerPattern
 
     from .layout_search.search import search
     from .solver.problem import Problem

@@ -18,7 +18,7 @@ import numpy as np
 import pytest
 
 from pagenum.cli import main as pagenum_main
-from pagenum.generators.g import iter_codes, iter_ranked_codes
+from pagenum.generators.canonical_growth import iter_codes, iter_ranked_codes
 from pagenum.io.catalog import iter_records, read_header
 from paramopt.cli import main as paramopt_main
 from paramopt.errors import ParamoptWarning

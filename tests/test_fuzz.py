@@ -17,7 +17,7 @@ from hypothesis import HealthCheck, given, settings
 from hypothesis import strategies as st
 
 from pagenum.cli import main as pagenum_main
-from pagenum.generators.g import iter_codes
+from pagenum.generators.canonical_growth import iter_codes
 from pagenum.io.catalog import write_catalog
 from paramopt.cli import main as paramopt_main
 from tests.helpers import reseal, run_main, snapshot

@@ -214,11 +214,11 @@ def test_a_cut_xml_file_says_truncated(tmp_path):
 
 
 def test_graphml_is_screened(tmp_path):
-    from pagenum.errors import PAGError
+    from pagenum.errors import InvalidPAGError
     from pagenum.io.exports import read_graph_file
 
     path = write(tmp_path, "g.graphml", LAUGHS)
-    with pytest.raises(PAGError, match="not a readable graphml file: line 2: a <!DOCTYPE xml>"):
+    with pytest.raises(InvalidPAGError, match="not a readable graphml file: line 2: a <!DOCTYPE xml>"):
         read_graph_file(path)
 
 

@@ -6,7 +6,7 @@ from importlib import resources
 import pytest
 from jsonschema import Draft7Validator
 
-from pagenum.generators.g import iter_codes
+from pagenum.generators.canonical_growth import iter_codes
 from pagenum.io.catalog import record, write_catalog
 from pagenum.model.pag import PAG
 

@@ -9,7 +9,7 @@ points such that every gap has even size.
 Both steps together are a left-to-right scan with a stack: a point opens a
 chord (push), closes the top chord (pop), or, on an empty stack, is a
 separator.  :func:`count_scans` counts the completions of such a scan; the
-pruned search of :mod:`pagenum.generators.t` uses it to count what it skips.
+pruned search of :mod:`pagenum.generators.tree_gluing` uses it to count what it skips.
 """
 from __future__ import annotations
 

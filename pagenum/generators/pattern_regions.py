@@ -17,16 +17,30 @@ forbidden patch classes ``c >= 1`` (``0`` for patch darts).  Classes absent
 from a region are dropped: no dart of theirs can ever be glued there.  The
 regions of a partial map stay independent under the pattern (both spokes of a
 non-convex corner that are still open lie in one region, and a forbidden patch
-is one already placed), so :func:`pattern_filling` counts a region's valid
-completions exactly, by the recursion of
-:func:`~pagenum.generators.regions.filling_polynomial` with the gluings that
-break condition (2) left out.  Proof: ``proofs/valid_generation.md``.
+is one already placed), so the filling polynomial of a pattern shape
+(:func:`~pagenum.generators.filling.pattern_filling`) counts a region's valid
+completions exactly: the recursion of the full cell with the gluings that break
+condition (2) left out (:func:`glue_constraints`, :func:`grow_constraints`).
+Proof: ``proofs/valid_generation.md``.
 """
 from __future__ import annotations
 
 from functools import lru_cache
 
-from .regions import capped, closes, closings, filling_polynomial, grow, lower_bound, patch_classes, split
+from .regions import capped, closings, patch_classes, relabel
+
+
+def classes_of(bits, lab):
+    """Bit ``lab[t]`` for every patch ``t`` of the bit mask ``bits`` that has a class in ``lab``."""
+    out = 0
+    t = 0
+    while bits:
+        if bits & 1 and t in lab:
+            out |= 1 << lab[t]
+        bits >>= 1
+        t += 1
+    return out
+
 
 def pattern_shape(items, gaps, forb, b, flags):
     """Memo key of a region under ``flags`` (non-convex corner ``k + 1`` at
@@ -40,45 +54,20 @@ def pattern_shape(items, gaps, forb, b, flags):
         if v >= b:
             cons.append(0)
             continue
-        c = 1 if flags[v] and items[(i + 1) % n] == (v + 1) % b else 0
-        f = forb[i]
-        t = 0
-        while f:
-            if f & 1 and t in lab:
-                c |= 1 << lab[t]
-            f >>= 1
-            t += 1
-        cons.append(c)
+        link = 1 if flags[v] and items[(i + 1) % n] == (v + 1) % b else 0
+        cons.append(link | classes_of(forb[i], lab))
     return labels, capped(gaps), tuple(cons)
 
 
-def _relabel(labels, gaps, cons):
-    lab = {0: 0}
-    new = tuple([lab.setdefault(v, len(lab)) for v in labels])
+def relabel_constraints(labels, gaps, cons):
+    """:func:`~pagenum.generators.regions.relabel` with the constraints renumbered
+    alike (None where none is left: the plain shape)."""
+    new, capped_gaps = relabel(labels, gaps)
     if not any(cons):
-        return new, capped(gaps), None
-    out = []
-    for v, c in zip(labels, cons):
-        if v or not c:
-            out.append(0)
-            continue
-        r = c & 1
-        c >>= 1
-        k = 1
-        while c:
-            if c & 1 and k in lab:
-                r |= 1 << lab[k]
-            c >>= 1
-            k += 1
-        out.append(r)
-    return new, capped(gaps), tuple(out) if any(out) else None
-
-
-def _filling(labels, gaps, cons, qmax):
-    """:func:`pattern_filling`, or the plain (shared) filling polynomial where no constraint is left."""
-    if cons is None:
-        return filling_polynomial(labels, gaps, qmax)
-    return pattern_filling(labels, gaps, cons, qmax)
+        return new, capped_gaps, None
+    lab = dict(zip(labels, new))
+    out = tuple(0 if v or not c else (c & 1) | classes_of(c & ~1, lab) for v, c in zip(labels, cons))
+    return new, capped_gaps, out if any(out) else None
 
 
 def glue_constraints(labels, cons, j):
@@ -115,52 +104,6 @@ def grow_constraints(labels, cons, fresh):
     return (0, 0, 0) + tuple(new[1:])
 
 
-@lru_cache(maxsize=None)
-def pattern_filling(labels, gaps, cons, qmax):
-    """Coefficients ``0..qmax`` of the filling polynomial of a pattern shape:
-    the completions with ``q`` new patches that keep condition (2)."""
-    n = len(labels)
-    res = [0] * (qmax + 1)
-    if lower_bound(n, sum(gaps)) > qmax or max(labels) == 0 or max(gaps) >> 8 > 1:
-        return tuple(res)
-    x = labels[0]
-    for j in range(1, n, 2):
-        if labels[j] == x:
-            continue  # a loop, or two spokes
-        new = glue_constraints(labels, cons, j)
-        if new is None:
-            continue  # condition (2)
-        polys = []
-        for (it, g), cs in zip(split(labels, gaps, j), (new[1:j], new[j + 1:])):
-            if it is None:
-                if not closes(g):
-                    break
-            else:
-                f = _filling(*_relabel(it, g, cs), qmax)
-                if not any(f):
-                    break
-                polys.append(f)
-        else:
-            if not polys:
-                res[0] += 1
-            elif len(polys) == 1:
-                for q, c in enumerate(polys[0]):
-                    res[q] += c
-            else:
-                p1, p2 = polys
-                for q1, c1 in enumerate(p1):
-                    if c1:
-                        for q2 in range(qmax + 1 - q1):
-                            res[q1 + q2] += c1 * p2[q2]
-    if qmax >= 1:
-        fresh = max(labels) + 1
-        it, gp = grow(labels, gaps, (fresh, fresh, fresh))
-        sub = _filling(*_relabel(it, gp, grow_constraints(labels, cons, fresh)), qmax - 1)
-        for q in range(qmax):
-            res[q + 1] += sub[q]
-    return tuple(res)
-
-
 def admissible(labels, cons, matching):
     """Whether a closing (index pairs into the walk) keeps condition (2)."""
     n = len(labels)
@@ -179,27 +122,3 @@ def pattern_closings(labels, gaps, cons):
     """The closings of :func:`~pagenum.generators.regions.closings` that keep
     condition (2), in the same order."""
     return tuple(m for m in closings(labels, gaps) if admissible(labels, cons, m))
-
-
-def pattern_mask(key, exact, qmax, plain=None):
-    """Feasibility mask of a pattern shape: bit ``q`` exact for ``q <= exact``
-    (:func:`pattern_filling`), from the plain filling polynomial for
-    ``exact < q <= plain`` (condition (2) ignored: an over-estimate), the Euler
-    bound above (an over-estimate)."""
-    labels, gaps, cons = key
-    plain = exact if plain is None else max(plain, exact)
-    lb = lower_bound(len(labels), sum(gaps))
-    mask = 0
-    if lb <= exact:
-        for q, c in enumerate(_filling(labels, gaps, cons if any(cons) else None, exact)):
-            if c:
-                mask |= 1 << q
-    if lb <= plain and plain > exact:
-        for q, c in enumerate(filling_polynomial(labels, gaps, plain)):
-            if c and q > exact:
-                mask |= 1 << q
-    if qmax > plain:
-        lb = max(lb, plain + 1)
-        if lb <= qmax:
-            mask |= ((2 << qmax) - 1) & ~((1 << lb) - 1)
-    return mask

@@ -1,11 +1,11 @@
 """Rank, unrank and uniform sampling in generator G's catalog order.
 
-Generator G (:mod:`pagenum.generators.g`) takes its decisions in the order of
+Generator G (:mod:`pagenum.generators.canonical_growth`) takes its decisions in the order of
 the canonical code: at the next open dart it tries the partners in increasing
 value, a new patch last.  The PAGs below a partial map are the ways to fill
 its regions with the patches still to place, counted exactly by the product
-of the regions' filling polynomials (:func:`~pagenum.generators.regions.filling_polynomial`,
-the same count :func:`~pagenum.generators.g.count_filling` uses for a whole cell).
+of the regions' filling polynomials (:func:`~pagenum.generators.filling.product_coefficient`;
+:func:`~pagenum.generators.canonical_growth.count_filling` counts a whole cell so).
 So the ``k``-th code (0-based) is found by walking the decisions once, at
 each choosing the option whose block of completions contains ``k``, and the
 rank of a code by adding up the blocks of the options it passes by; no PAG is
@@ -15,38 +15,24 @@ from __future__ import annotations
 
 import random as _random
 
-from ..errors import CellError, PAGError
+from ..errors import CellError, InvalidPAGError
 from ..model.cells import check_cell
-from .g import count_filling, gluing_moves, region_memo
-from .regions import filling_polynomial, grow, initial_region, shape
-
-
-def _product(polys, spare):
-    """``[z^spare]`` of the product of coefficient tuples (truncated)."""
-    acc = [1] + [0] * spare
-    for f in polys:
-        nxt = [0] * (spare + 1)
-        for i, a in enumerate(acc):
-            if a:
-                for j in range(spare + 1 - i):
-                    nxt[i + j] += a * f[j]
-        acc = nxt
-    return acc[spare]
+from .canonical_growth import count_filling, rules_for
+from .filling import product_coefficient
 
 
 def _walk(b, p, choose):
     """Walk G's decisions from the root; ``choose(pos, options)`` gets the
     code position decided and its options as ``[(partner value, completions),
     ...]`` in G's order, and returns the index taken.  Returns the code reached."""
-    Q, region_of = region_memo(b, p)
-    qmax = p - 1
+    rules = rules_for(b, p)
 
-    def poly(region):
-        return filling_polynomial(*shape(region[0], region[1], b), qmax)
+    def completions(regions, spare):
+        return product_coefficient(tuple(sorted(r.full_shape(b) for r in regions)), spare)
 
     code = [-1] * (4 * p)
     code[0] = 0
-    regions = [region_of(*initial_region(b))]
+    regions = [rules.initial()]
     placed, pos = 1, 1
     while True:
         while pos < 4 * placed and code[pos] >= 0:
@@ -56,18 +42,15 @@ def _walk(b, p, choose):
                 return tuple(code)
             raise AssertionError("the walk reached a dead end")  # the counts rule this out
         x = b + pos
-        ri = next(i for i, reg in enumerate(regions) if x in reg[0])
-        items, gaps = regions[ri][0], regions[ri][1]
-        i = items.index(x)
-        it, gp = items[i:] + items[:i], gaps[i:] + gaps[:i]
-        others = [poly(r) for j, r in enumerate(regions) if j != ri]
+        ri = next(i for i, reg in enumerate(regions) if x in reg.darts)
+        entry = rules.entry(regions[ri], x)
+        others = regions[:ri] + regions[ri + 1:]
         spare = p - placed
-        options = [(y, new, _product(others + [poly(r) for r in new], spare))
-                   for y, new, _ in gluing_moves(it, gp, b, Q, region_of)]
+        options = [(move.partner, move.regions, completions(others + move.regions, spare)) for move in entry.moves]
         v0 = b + 4 * placed
         if spare > 0:
-            succ = region_of(*grow(it, gp, (v0 + 3, v0 + 2, v0 + 1)))
-            options.append((v0, [succ], _product(others + [poly(succ)], spare - 1)))
+            succ = rules.grown(entry, v0)
+            options.append((v0, [succ], completions(others + [succ], spare - 1)))
         k = choose(pos, [(y, n) for y, _, n in options])
         y, new, _ = options[k]
         code[pos] = y
@@ -98,11 +81,11 @@ def unrank_code(b: int, p: int, k: int) -> tuple:
 
 def rank_code(b: int, p: int, code) -> int:
     """0-based position of ``code`` in the catalog of ``(b, p)``; raises
-    :class:`~pagenum.errors.PAGError` if it is not a canonical code of the cell."""
+    :class:`~pagenum.errors.InvalidPAGError` if it is not a canonical code of the cell."""
     check_cell(b, p)
     code = tuple(int(c) for c in code)
     if len(code) != 4 * p:
-        raise PAGError(f"a code of the cell ({b}, {p}) has {4 * p} entries, not {len(code)}")
+        raise InvalidPAGError(f"a code of the cell ({b}, {p}) has {4 * p} entries, not {len(code)}")
     before = [0]
 
     def choose(pos, options):
@@ -112,12 +95,12 @@ def rank_code(b: int, p: int, code) -> int:
                     break
                 return i
             before[0] += n
-        raise PAGError(f"entry {pos} ({code[pos]}) of the code is not a choice generator G can make there: "
+        raise InvalidPAGError(f"entry {pos} ({code[pos]}) of the code is not a choice generator G can make there: "
                        "not a canonical code of this cell")
 
     reached = _walk(b, p, choose)
     if reached != code:
-        raise PAGError("the code is not canonical for this cell")
+        raise InvalidPAGError("the code is not canonical for this cell")
     return before[0]
 
 

@@ -1,4 +1,4 @@
-"""Regions of a partial PAG and how many ways each can still be filled.
+"""Regions of a partial PAG: their walks, how they split, grow and close.
 
 A *region* is a face of a partial map, seen from inside: the cyclic list of
 the open darts on its boundary walk (in the order of the walk, face on the
@@ -8,16 +8,13 @@ written as in the canonical code (:mod:`pagenum.model.canonical`): ``k - 1`` for
 the spoke of boundary segment ``k``, ``b + 4 t + r`` for dart ``r`` of patch
 ``t``.
 
-:func:`filling_polynomial` counts the ways to complete a region by gluing its
-darts in pairs and by new patches, every new face of degree >= 3 with at most
-one boundary edge: the coefficient of ``z^q`` is the number of completions
-with ``q`` new patches.  The recursion takes the first open dart ``x`` of the
-walk; its partner is another open dart ``y`` (the edge ``xy`` splits the
-region into two independent ones: the product of their polynomials) or a new
-patch (``z`` times the polynomial of the grown region).  Memoised on the
-region's shape (which darts belong to the same patch, which are spokes, the
-gaps).  Generator G uses it as an exact oracle so that it never enters a dead
-branch; :func:`pagenum.generators.g.count_filling` uses it to count a cell without listing it.
+A gluing of two open darts of a region splits it in two (:func:`split`), a
+new patch hung on an open dart grows it (:func:`grow`), a region with no
+open dart left is a face (:func:`closes`); :func:`closings` lists the ways to
+close a region by gluings alone.  Memo keys forget the dart numbers and keep
+the region's *shape* (:func:`shape`: which darts belong to the same patch,
+which are spokes, the gaps capped).  How many ways a region can still be
+filled is :mod:`pagenum.generators.filling`.
 """
 from __future__ import annotations
 
@@ -118,55 +115,6 @@ def shape(items, gaps, b):
 
 
 @lru_cache(maxsize=None)
-def filling_polynomial(labels, gaps, qmax):
-    """Coefficients ``0..qmax`` of the filling polynomial of a region shape
-    (``labels`` from :func:`shape`; ``0`` marks a spoke)."""
-    n = len(labels)
-    res = [0] * (qmax + 1)
-    if lower_bound(n, sum(gaps)) > qmax or max(labels) == 0 or max(gaps) >> 8 > 1:
-        return tuple(res)
-    x = labels[0]
-    for j in range(1, n):
-        y = labels[j]
-        if y == x:
-            continue  # a loop (same patch), or two spokes (both 0)
-        if (j - 1) & 1:
-            continue  # an odd side never closes
-        (it1, g1), (it2, g2) = split(labels, gaps, j)
-        if it1 is None:
-            if not closes(g1):
-                continue
-            p1 = None
-        else:
-            p1 = filling_polynomial(*_relabel(it1, g1), qmax)
-            if not any(p1):
-                continue
-        if it2 is None:
-            if not closes(g2):
-                continue
-            p2 = None
-        else:
-            p2 = filling_polynomial(*_relabel(it2, g2), qmax)
-        if p1 is None and p2 is None:
-            res[0] += 1
-        elif p1 is None or p2 is None:
-            for q, c in enumerate(p1 or p2):
-                res[q] += c
-        else:
-            for q1, c1 in enumerate(p1):
-                if c1:
-                    for q2 in range(qmax + 1 - q1):
-                        res[q1 + q2] += c1 * p2[q2]
-    if qmax >= 1:
-        fresh = max(labels) + 1
-        it, gp = grow(labels, gaps, (fresh, fresh, fresh))
-        sub = filling_polynomial(*_relabel(it, gp), qmax - 1)
-        for q in range(qmax):
-            res[q + 1] += sub[q]
-    return tuple(res)
-
-
-@lru_cache(maxsize=None)
 def closings(labels, gaps):
     """Every way to close a region shape by gluing its open darts in pairs,
     with no new patch: a tuple of matchings, each a tuple of index pairs
@@ -186,42 +134,36 @@ def closings(labels, gaps):
                 sides.append(((),) if closes(g) else ())
             else:
                 sides.append(tuple(tuple((a + offset, c + offset) for a, c in m)
-                                   for m in closings(*_relabel(it, g))))
+                                   for m in closings(*relabel(it, g))))
         for m1 in sides[0]:
             for m2 in sides[1]:
                 out.append(((0, j),) + m1 + m2)
     return tuple(out)
 
 
-def _relabel(labels, gaps):
+def relabel(labels, gaps):
+    """A walk's patch classes renumbered by first appearance (0 stays the spoke) and its gaps capped."""
+    return _renumbered(labels), tuple(map(_CAP.__getitem__, gaps))
+
+
+@lru_cache(maxsize=1 << 18)
+def _renumbered(labels):
     lab = {0: 0}
-    return tuple([lab.setdefault(v, len(lab)) for v in labels]), tuple(map(_CAP.__getitem__, gaps))
-
-
-def feasible_mask(items, gaps, b, exact, qmax):
-    """Bit ``q`` (``q <= qmax``) set where the region might be completed with
-    exactly ``q`` new patches: decided exactly for ``q <= exact`` by the
-    filling polynomial, and by :func:`lower_bound` above (an over-estimate,
-    so nothing that can be completed is ever cut)."""
-    lb = lower_bound(len(items), sum(gaps))
-    mask = 0
-    if lb <= exact:
-        for q, c in enumerate(filling_polynomial(*shape(items, gaps, b), exact)):
-            if c:
-                mask |= 1 << q
-    if qmax > exact:
-        lb = max(lb, exact + 1)
-        if lb <= qmax:
-            mask |= ((2 << qmax) - 1) & ~((1 << lb) - 1)
-    return mask
+    return tuple([lab.setdefault(v, len(lab)) for v in labels])
 
 
 def sumset(a, b, qmax):
-    """Bit masks: ``{x + y : x in a, y in b}`` up to ``qmax``."""
+    """Bit masks: ``{x + y : x in a, y in b}`` up to ``qmax``.  Most masks are
+    runs ``l..qmax`` (the Euler bound's, :mod:`pagenum.generators.feasibility`),
+    and a run plus any set ``B`` is the run from ``l + min B``."""
     if a == 1:
         return b
     if b == 1:
         return a
+    full = (2 << qmax) - 1
+    low_a, low_b = a & -a, b & -b
+    if a == full & -low_a or b == full & -low_b:
+        return full & -(low_a * low_b)
     out = 0
     q = 0
     while a:
@@ -229,4 +171,4 @@ def sumset(a, b, qmax):
             out |= b << q
         a >>= 1
         q += 1
-    return out & ((2 << qmax) - 1)
+    return out & full

@@ -81,10 +81,10 @@ def write_catalog(path, b: int, cells, pattern=None) -> dict:
     """Write a catalog of boundary size ``b``.
 
     ``cells``: iterable of ``(p, codes)`` with the codes of each cell in
-    catalog order (e.g. from :func:`pagenum.generators.g.iter_codes`), streamed.
+    catalog order (e.g. from :func:`pagenum.generators.canonical_growth.iter_codes`), streamed.
     ``pattern``: a corner pattern; then ``codes`` are ``(id, code)`` pairs of
     the valid PAGs only, ``id`` the position in the full cell
-    (:func:`pagenum.generators.g.iter_ranked_codes` plus one), and the header
+    (:func:`pagenum.generators.canonical_growth.iter_ranked_codes` plus one), and the header
     records the pattern.  Returns the header.
     """
     if pattern is not None:
@@ -202,7 +202,7 @@ class _Order:
         self.authors = header.get("order") == "authors-rows"
         self.pattern = None
         if "pattern" in header:
-            from ..model.corners import CornerPattern
+            from ..model.corner_pattern import CornerPattern
 
             self.pattern = CornerPattern.parse(header["pattern"])
             if self.pattern.b != header["b"]:

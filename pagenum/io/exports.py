@@ -31,7 +31,7 @@ from __future__ import annotations
 import json
 import os
 
-from ..errors import CatalogError, PAGError, UsageError
+from ..errors import CatalogError, InvalidPAGError, UsageError
 from .limits import clip
 
 FORMATS = ("graphml", "gml", "planar_code", "layout-json")
@@ -143,22 +143,22 @@ def read_graph_file(path):
 
     ext = os.path.splitext(os.fspath(path))[1].lower()
     if ext not in (".graphml", ".gml"):
-        raise PAGError(f"{path}: cannot tell the format from the extension; use .graphml or .gml")
+        raise InvalidPAGError(f"{path}: cannot tell the format from the extension; use .graphml or .gml")
     if ext == ".graphml":
         from .xmldoc import screen_xml
 
         head = f"{path}: "  # no DTD, bounded depth, whatever the XML library allows
-        screen_xml(path, lambda m: PAGError(m.replace(head, f"{head}not a readable graphml file: ", 1)))
+        screen_xml(path, lambda m: InvalidPAGError(m.replace(head, f"{head}not a readable graphml file: ", 1)))
     try:
         if ext == ".graphml":
             graph = nx.read_graphml(path, force_multigraph=True)
         else:
             graph = nx.read_gml(path)
     except OSError as exc:
-        raise PAGError(f"{path}: cannot read: {exc.strerror or exc}") from None
+        raise InvalidPAGError(f"{path}: cannot read: {exc.strerror or exc}") from None
     except (nx.NetworkXError, ET.ParseError, ValueError, KeyError, TypeError, IndexError) as exc:
         detail = clip(" ".join(str(exc).split()) or type(exc).__name__, 100)
-        raise PAGError(f"{path}: not a readable {ext[1:]} file: {detail}") from None
+        raise InvalidPAGError(f"{path}: not a readable {ext[1:]} file: {detail}") from None
     return from_scalar_graph(graph, str(path))
 
 

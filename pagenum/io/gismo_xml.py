@@ -33,7 +33,7 @@ and rows always raise :class:`GismoFormatError`.
 """
 from __future__ import annotations
 
-from ..errors import GismoFormatError, PAGError, PagError
+from ..errors import GismoFormatError, InvalidPAGError, PagError
 from ..model.pag import BOUNDARY, PAG, SIDES
 from .files import atomic_output
 from .limits import MAX_INT_DIGITS, excerpt
@@ -116,7 +116,7 @@ def parse_row(values, b_expected=None, where=None):
         raise err(f"patch sides (0-based patch, side) not in any quadruple: {free[:6]}")
     try:
         return PAG(b, p, tuple(I), tuple(map(tuple, nbr)), tuple(map(tuple, mate)))
-    except PAGError as e:
+    except InvalidPAGError as e:
         raise err(f"inconsistent: {e}") from None
 
 

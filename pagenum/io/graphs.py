@@ -30,7 +30,7 @@ from __future__ import annotations
 
 import networkx as nx
 
-from ..errors import PAGError
+from ..errors import InvalidPAGError
 from ..model.pag import BOUNDARY, PAG
 
 
@@ -51,7 +51,7 @@ def pag_edges(pag):
 
 def to_networkx(pag):
     """``(multigraph, embedding)`` of ``pag``, see the module docstring.
-    Raises :class:`~pagenum.errors.PAGError` on a loop (no simple subdivision with one midpoint)."""
+    Raises :class:`~pagenum.errors.InvalidPAGError` on a loop (no simple subdivision with one midpoint)."""
     b = pag.b
     graph = nx.MultiGraph()
     for v in range(1, b + pag.p + 1):
@@ -60,7 +60,7 @@ def to_networkx(pag):
     for i, (d, e) in enumerate(pag_edges(pag)):
         (u, su), (v, sv) = d, e
         if u == v:
-            raise PAGError(f"loop at patch {u} (sides {su} and {sv}): G3 forbids loops")
+            raise InvalidPAGError(f"loop at patch {u} (sides {su} and {sv}): G3 forbids loops")
         kind = "boundary" if i < b else ("spoke" if u <= b else "inner")
         attrs = {"kind": kind, "darts": (d, e), "sides": {u: su, v: sv}, "midpoint": ("e", i)}
         if kind == "boundary":
@@ -85,26 +85,26 @@ def _set_cw_order(emb, v, cw):
 
 def from_networkx(multigraph, embedding, b):
     """The PAG of ``(multigraph, embedding)`` as made by :func:`to_networkx`
-    (nodes ``1..b+p``, boundary vertices ``1..b``).  Raises ``PAGError`` if
+    (nodes ``1..b+p``, boundary vertices ``1..b``).  Raises ``InvalidPAGError`` if
     the rotation at a boundary vertex is not ``k+1, I(k), k-1``
     counter-clockwise (e.g. a mirrored embedding)."""
     n = multigraph.number_of_nodes()
     if set(multigraph.nodes) != set(range(1, n + 1)) or not 1 <= b < n:
-        raise PAGError(f"need nodes 1..b+p with 1 <= b < b+p, got b={b} and {n} nodes")
+        raise InvalidPAGError(f"need nodes 1..b+p with 1 <= b < b+p, got b={b} and {n} nodes")
     p = n - b
     ccw = {v: list(embedding.neighbors_cw_order(v))[::-1] for v in multigraph.nodes}
 
     def across(v, mid):
         ends = list(embedding[mid])
         if len(ends) != 2 or v not in ends:
-            raise PAGError(f"midpoint {mid} must join {v} to exactly one other vertex")
+            raise InvalidPAGError(f"midpoint {mid} must join {v} to exactly one other vertex")
         return ends[1] if ends[0] == v else ends[0]
 
     nbr, mate = [], []
     I = [0] * b
     for P in range(b + 1, n + 1):
         if len(ccw[P]) != 4:
-            raise PAGError(f"patch {P} has {len(ccw[P])} sides, not 4")
+            raise InvalidPAGError(f"patch {P} has {len(ccw[P])} sides, not 4")
         row_n, row_m = [], []
         for s, mid in enumerate(ccw[P]):
             w = across(P, mid)
@@ -120,17 +120,17 @@ def from_networkx(multigraph, embedding, b):
             tail = data.get("tail")
             if tail is None:
                 if b < 3:
-                    raise PAGError("for b < 3 boundary edges need a 'tail' attribute")
+                    raise InvalidPAGError("for b < 3 boundary edges need a 'tail' attribute")
                 tail = u if v == u % b + 1 else v
             tails[tail] = data.get("midpoint")
     for k in range(1, b + 1):
         out, back = tails.get(k), tails.get((k - 2) % b + 1)
         rot = ccw[k]
         if len(rot) != 3 or out not in rot:
-            raise PAGError(f"boundary vertex {k} needs three neighbours, one the edge {k} -> {k % b + 1}")
+            raise InvalidPAGError(f"boundary vertex {k} needs three neighbours, one the edge {k} -> {k % b + 1}")
         i = rot.index(out)
         if rot[(i + 2) % 3] != back or across(k, rot[(i + 1) % 3]) <= b:
-            raise PAGError(f"rotation at boundary vertex {k} is not ({k % b + 1}, I({k}), {(k - 2) % b + 1}) "
+            raise InvalidPAGError(f"rotation at boundary vertex {k} is not ({k % b + 1}, I({k}), {(k - 2) % b + 1}) "
                            "counter-clockwise: mirrored embedding?")
     return PAG(b, p, tuple(I), tuple(nbr), tuple(mate))
 
@@ -165,7 +165,7 @@ def to_scalar_graph(pag, ident=None):
         graph.add_node(v, kind="boundary" if v <= b else "patch")
     for i, ((u, su), (v, sv)) in enumerate(pag_edges(pag)):
         if u == v:
-            raise PAGError(f"loop at patch {u} (sides {su} and {sv}): G3 forbids loops")
+            raise InvalidPAGError(f"loop at patch {u} (sides {su} and {sv}): G3 forbids loops")
         kind = EDGE_KINDS[0] if i < b else EDGE_KINDS[1 if u <= b else 2]
         graph.add_edge(u, v, key=i, kind=kind, u=u, su=su, v=v, sv=sv)
     return graph
@@ -188,7 +188,7 @@ def checked_pag(b, p, I, nbr, mate, err):
     planar layout); a failure is ``err(message)`` (the readers' error)."""
     try:
         pag = PAG(b, p, tuple(I), tuple(map(tuple, nbr)), tuple(map(tuple, mate)))
-    except PAGError as exc:
+    except InvalidPAGError as exc:
         raise err(str(exc)) from None
     problem = pag.layout_problem()
     if problem:
@@ -201,9 +201,9 @@ def from_scalar_graph(graph, where="graph"):
     its GraphML/GML file: node ids may come back as strings).  Checks that
     the edges' darts cover every slot once, that they make a planar PAG
     layout, and that the ``code`` attribute, where present, is its code; a
-    failure is a :class:`~pagenum.errors.PAGError` naming ``where``."""
+    failure is a :class:`~pagenum.errors.InvalidPAGError` naming ``where``."""
     def err(msg):
-        return PAGError(f"{where}: {msg}")
+        return InvalidPAGError(f"{where}: {msg}")
 
     attrs = graph.graph
     if attrs.get("format", GRAPH_FORMAT) != GRAPH_FORMAT:

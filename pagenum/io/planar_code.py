@@ -43,7 +43,7 @@ import os
 import struct
 import tempfile
 
-from ..errors import PAGError
+from ..errors import InvalidPAGError
 from ..model.pag import BOUNDARY
 from .claims import user_name
 from .files import atomic_output, naming
@@ -54,7 +54,7 @@ HEADER_LE = b">>planar_code le<<"
 HEADER_BE = b">>planar_code be<<"
 
 
-class PlanarCodeError(PAGError):
+class PlanarCodeError(InvalidPAGError):
     """A planar_code file or graph that is damaged or is not a PAG; names the file and the byte."""
 
 
@@ -112,7 +112,7 @@ def _two_sat(n, forbidden):
         if i not in value:
             trial = propagate((i, 0)) or propagate((i, 1))
             if trial is None:
-                raise PAGError("no choice of section starts meets the planar_code convention")
+                raise InvalidPAGError("no choice of section starts meets the planar_code convention")
             value.update(trial)
     return [value[i] for i in range(n)]
 
@@ -128,7 +128,7 @@ def sections(pag):
         for d in rot[v]:
             w = heads[d]
             if w == v:
-                raise PAGError(f"loop at vertex {v}: G3 forbids loops, planar_code cannot say which ends pair")
+                raise InvalidPAGError(f"loop at vertex {v}: G3 forbids loops, planar_code cannot say which ends pair")
             if v < w:
                 pairs.setdefault((v, w), []).append(d)
     pairs = {key: ds for key, ds in pairs.items() if len(ds) > 1}
@@ -136,13 +136,13 @@ def sections(pag):
     at = {v: [] for v in range(1, n + 1)}  # vertex -> [(pair index, (its dart if x=0, if x=1))]
     for (v, w), ds in pairs.items():
         if len(ds) > 2:
-            raise PAGError(f"vertices {v} and {w} are joined by {len(ds)} edges; a PAG has at most two")
+            raise InvalidPAGError(f"vertices {v} and {w} are joined by {len(ds)} edges; a PAG has at most two")
         at[v].append((index[(v, w)], tuple(ds)))
         at[w].append((index[(v, w)], tuple(darts.twin[d] for d in ds)))
     forbidden = []
     for v, items in at.items():
         if len(items) > 2:
-            raise PAGError(f"vertex {v} has parallel edges to {len(items)} vertices; a PAG vertex has at most two")
+            raise InvalidPAGError(f"vertex {v} has parallel edges to {len(items)} vertices; a PAG vertex has at most two")
         if len(items) == 2:
             (i, di), (j, dj) = items
             forbidden += [((i, a), (j, c)) for a in (0, 1) for c in (0, 1)
@@ -166,7 +166,7 @@ def encode(secs):
     if n < 256:
         return bytes(entries)
     if n > 0xFFFF:
-        raise PAGError(f"{n} vertices: planar_code holds at most 65535")
+        raise InvalidPAGError(f"{n} vertices: planar_code holds at most 65535")
     return b"\0" + struct.pack(f"<{len(entries)}H", *entries)
 
 

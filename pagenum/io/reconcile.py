@@ -14,7 +14,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 
 from ..errors import PagError
-from ..generators.g import iter_codes
+from ..generators.canonical_growth import iter_codes
 from ..model.canonical import canonical_code
 from .gismo_xml import read_gismo_catalog
 

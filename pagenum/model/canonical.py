@@ -21,7 +21,7 @@ so generator T can code its candidates without building checked PAGs.
 """
 from __future__ import annotations
 
-from ..errors import PAGError
+from ..errors import InvalidPAGError
 
 
 def canonical_code(pag) -> tuple:
@@ -51,7 +51,7 @@ def canonical_code(pag) -> tuple:
             code.append(b + 4 * tq + (m - entry[tq]) % 4)
         t += 1
     if len(order) != p:
-        raise PAGError(f"the patches are not connected: {p - len(order)} of {p} are not reached from I(1)")
+        raise InvalidPAGError(f"the patches are not connected: {p - len(order)} of {p} are not reached from I(1)")
     return tuple(code)
 
 

@@ -36,7 +36,7 @@ the spoke at boundary vertex ``k`` is ``("B", k)``; a map is the involution
 """
 from __future__ import annotations
 
-from ..errors import PAGError
+from ..errors import InvalidPAGError
 from .pag import BOUNDARY, PAG
 
 MOVES = ("flip", "collapse", "split")
@@ -72,7 +72,7 @@ def _build(b, p, partner):
             return None
     try:
         pag = PAG(b, p, tuple(I), tuple(map(tuple, nbr)), tuple(map(tuple, mate)))
-    except PAGError:
+    except InvalidPAGError:
         return None
     if pag.layout_problem() is not None:
         return None
@@ -166,7 +166,7 @@ def neighbours(pag, moves=MOVES, pattern=None, p_max=None):
     only those valid for a corner pattern (condition (2)); ``p_max``: keep p <= p_max."""
     unknown = set(moves) - set(MOVES)
     if unknown:
-        raise PAGError(f"unknown moves {sorted(unknown)}: choose from {', '.join(MOVES)}")
+        raise InvalidPAGError(f"unknown moves {sorted(unknown)}: choose from {', '.join(MOVES)}")
     found = set()
     if "flip" in moves:
         found.update(flips(pag))

@@ -18,9 +18,9 @@ from __future__ import annotations
 from dataclasses import dataclass
 from functools import cached_property
 
-from ..errors import PAGError
+from ..errors import InvalidPAGError
 from .canonical import canonical_code
-from .corners import CornerPattern, single_patch_mask
+from .corner_pattern import CornerPattern, single_patch_mask
 from .darts import DartMap
 
 SIDES = "SENW"
@@ -72,9 +72,9 @@ class PAG:
         p = len(E)
         for name, f in (("N", N), ("W", W), ("S", S)):
             if len(f) != p:
-                raise PAGError(f"E names {p} patches but {name} names {len(f)}: each function has one entry per patch")
+                raise InvalidPAGError(f"E names {p} patches but {name} names {len(f)}: each function has one entry per patch")
         if mates is not None and len(mates) != p:
-            raise PAGError(f"the functions name {p} patches but the mates {len(mates)}")
+            raise InvalidPAGError(f"the functions name {p} patches but the mates {len(mates)}")
         nbr = tuple(zip(S, E, N, W))
         if mates is None:
             mate = _infer_mates(b, p, nbr)
@@ -92,7 +92,7 @@ class PAG:
         is the ``t``-th patch of the breadth-first order and its entry side is S."""
         code = tuple(int(c) for c in code)
         if len(code) % 4:
-            raise PAGError(f"a code has 4p entries, got {len(code)}")
+            raise InvalidPAGError(f"a code has 4p entries, got {len(code)}")
         p = len(code) // 4
         I = [0] * b
         nbr, mate = [], []
@@ -101,7 +101,7 @@ class PAG:
             for r in range(4):
                 c = code[4 * t + r]
                 if c < 0 or c >= b + 4 * p:
-                    raise PAGError(f"code entry {c} at position {4 * t + r} is out of range")
+                    raise InvalidPAGError(f"code entry {c} at position {4 * t + r} is out of range")
                 if c < b:
                     rn.append(c + 1)
                     rm.append(BOUNDARY)
@@ -112,7 +112,7 @@ class PAG:
             nbr.append(tuple(rn))
             mate.append(tuple(rm))
         if 0 in I:
-            raise PAGError(f"code leaves boundary segments {[k + 1 for k, v in enumerate(I) if v == 0]} unmatched")
+            raise InvalidPAGError(f"code leaves boundary segments {[k + 1 for k, v in enumerate(I) if v == 0]} unmatched")
         return cls(b, p, tuple(I), tuple(nbr), tuple(mate))
 
     # ------------------------------------------------------- the five functions
@@ -187,12 +187,12 @@ class PAG:
     @property
     def single_patch_corners(self) -> int:
         """Bit ``k - 1`` set where ``I(k) = I(k+1)``: one patch holds both
-        segments of corner ``k`` (:func:`pagenum.model.corners.single_patch_mask`)."""
+        segments of corner ``k`` (:func:`pagenum.model.corner_pattern.single_patch_mask`)."""
         return single_patch_mask(self.I)
 
     def is_valid_for(self, pattern):
         """Condition (2) of §3 for a corner pattern: an N/C string, a
-        :class:`~pagenum.model.corners.CornerPattern`, or b flags (True where
+        :class:`~pagenum.model.corner_pattern.CornerPattern`, or b flags (True where
         the corner between segments ``k`` and ``k+1`` is non-convex)."""
         return CornerPattern.parse(pattern, self.b).admits(self.single_patch_corners)
 
@@ -243,38 +243,38 @@ class PAG:
     def _check_consistency(self):
         b, p = self.b, self.p
         if b < 1 or p < 1:
-            raise PAGError(f"need b >= 1 and p >= 1, got b={b}, p={p}")
+            raise InvalidPAGError(f"need b >= 1 and p >= 1, got b={b}, p={p}")
         if len(self.I) != b or len(self.nbr) != p or len(self.mate) != p:
-            raise PAGError(f"I must have b={b} entries and nbr, mate p={p} rows each")
+            raise InvalidPAGError(f"I must have b={b} entries and nbr, mate p={p} rows each")
         seen_boundary = {}
         for j in range(p):
             P = b + 1 + j
             if len(self.nbr[j]) != 4 or len(self.mate[j]) != 4:
-                raise PAGError(f"patch {P} needs four sides S, E, N, W")
+                raise InvalidPAGError(f"patch {P} needs four sides S, E, N, W")
             for s in range(4):
                 v, m = self.nbr[j][s], self.mate[j][s]
                 where = f"side {SIDES[s]} of patch {P}"
                 if not 1 <= v <= b + p:
-                    raise PAGError(f"{where} names vertex {v}, outside 1..{b + p}")
+                    raise InvalidPAGError(f"{where} names vertex {v}, outside 1..{b + p}")
                 if v <= b:
                     if m != BOUNDARY:
-                        raise PAGError(f"{where} meets boundary segment {v}: its mate must be B")
+                        raise InvalidPAGError(f"{where} meets boundary segment {v}: its mate must be B")
                     if v in seen_boundary:
-                        raise PAGError(f"boundary segment {v} is met twice ({seen_boundary[v]} and {where})")
+                        raise InvalidPAGError(f"boundary segment {v} is met twice ({seen_boundary[v]} and {where})")
                     seen_boundary[v] = where
                     if self.I[v - 1] != P:
-                        raise PAGError(f"{where} meets segment {v} but I({v}) = {self.I[v - 1]}")
+                        raise InvalidPAGError(f"{where} meets segment {v} but I({v}) = {self.I[v - 1]}")
                 else:
                     if not 0 <= m <= 3:
-                        raise PAGError(f"{where} meets patch {v}: its mate must be a side S/E/N/W")
+                        raise InvalidPAGError(f"{where} meets patch {v}: its mate must be a side S/E/N/W")
                     q = v - b - 1
                     if (v, m) == (P, s):
-                        raise PAGError(f"{where} is glued to itself")
+                        raise InvalidPAGError(f"{where} is glued to itself")
                     if self.nbr[q][m] != P or self.mate[q][m] != s:
-                        raise PAGError(f"{where} meets side {SIDES[m]} of patch {v}, which does not meet it back")
+                        raise InvalidPAGError(f"{where} meets side {SIDES[m]} of patch {v}, which does not meet it back")
         missing = [k for k in range(1, b + 1) if k not in seen_boundary]
         if missing:
-            raise PAGError(f"boundary segments {missing} are not met by any patch side")
+            raise InvalidPAGError(f"boundary segments {missing} are not met by any patch side")
 
     def _repr_png_(self):
         """PNG bytes of the PAG beside its quad layout, for Jupyter (:func:`pagenum.io.draw.png_bytes`)."""
@@ -323,7 +323,7 @@ def _infer_mates(b, p, nbr):
                 continue
             back = [m for m, w in enumerate(nbr[v - b - 1]) if w == P]
             if len(back) != 1:
-                raise PAGError(
+                raise InvalidPAGError(
                     f"patches {P} and {v} share {len(back)} sides: the five functions alone do not say "
                     "which side meets which; pass mates"
                 )

@@ -13,7 +13,7 @@ depends only on the map and the root: equal codes <=> the same rooted map
 (the standard labelling of rooted combinatorial maps).
 
 :func:`count_tree_by_map_code` runs generator T's raw candidates
-(:func:`pagenum.generators.t.iter_candidates`, every PAG once per spanning
+(:func:`pagenum.generators.tree_gluing.iter_candidates`, every PAG once per spanning
 tree) and de-duplicates them with this code instead of G's.  Tests and
 ``bench/dedup_check.py`` only.
 """
@@ -21,7 +21,7 @@ from __future__ import annotations
 
 from collections import deque
 
-from ..generators.t import iter_candidates
+from ..generators.tree_gluing import iter_candidates
 
 
 def darts(b, p, I, nbr, mate):

@@ -8,7 +8,7 @@ tests only.
 """
 from __future__ import annotations
 
-from ..generators.g import iter_pags
+from ..generators.canonical_growth import iter_pags
 
 
 def orbits(b: int, p: int, dihedral: bool = False, pags=None) -> list:

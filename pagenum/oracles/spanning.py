@@ -2,7 +2,7 @@
 
 The *inner multigraph* of a PAG has the ``p`` patches as vertices and one edge
 per pair of glued patch sides (parallel edges kept, Fig. 3; a PAG has no
-loops, G3).  Generator T (App. A.2, :mod:`pagenum.generators.t`) produces a PAG once
+loops, G3).  Generator T (App. A.2, :mod:`pagenum.generators.tree_gluing`) produces a PAG once
 per spanning tree of this multigraph (``proofs/appendix_a_completeness.md``),
 so :func:`spanning_tree_count` is the multiplicity of a PAG in T's raw output.
 

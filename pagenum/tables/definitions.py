@@ -16,7 +16,7 @@ import os
 
 from tqdm import tqdm
 
-from ..generators.g import iter_pags
+from ..generators.canonical_growth import iter_pags
 from ..io.files import atomic_output, csv_text
 from ..io.gismo_xml import read_gismo_catalog
 from ..io.reconcile import reconcile

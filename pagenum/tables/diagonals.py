@@ -24,7 +24,7 @@ COLUMNS = ["i", "n", "b", "p", "closed_form", "generator_G", "cores", "agree"]
 
 def enumerated_count(b: int, p: int, workers: int = 1, progress=None) -> int:
     """Number of PAGs of ``(b, p)`` by listing them all with generator G."""
-    from ..generators.shards import iter_codes_sharded
+    from ..generators.parallel_listing import iter_codes_sharded
 
     return sum(1 for _ in iter_codes_sharded(b, p, workers, progress=progress))
 

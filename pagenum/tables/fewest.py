@@ -4,10 +4,10 @@ from __future__ import annotations
 
 import os
 
-from ..generators.g import iter_codes
+from ..generators.canonical_growth import iter_codes
 from ..io.files import atomic_output
 from ..io.outputs import GENERATED, check_table_files
-from ..model.corners import CornerPattern, code_mask
+from ..model.corner_pattern import CornerPattern, code_mask
 from ..theory.fewest import INF, fewest_bounds, fewest_patches, parse_pattern, patterns_up_to_rotation
 
 

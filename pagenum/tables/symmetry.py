@@ -12,7 +12,7 @@ import os
 
 from tqdm import tqdm
 
-from ..generators.g import iter_pags
+from ..generators.canonical_growth import iter_pags
 from ..io.files import atomic_output, csv_text
 from ..theory.symmetry import burnside
 from ..theory.variants import abstract_classes

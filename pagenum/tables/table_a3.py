@@ -17,7 +17,7 @@ import os
 from tqdm import tqdm
 
 from ..theory.counting import count_cell as count
-from ..generators.shards import iter_codes_sharded
+from ..generators.parallel_listing import iter_codes_sharded
 from ..io.files import atomic_output, csv_text
 from ..io.outputs import GENERATED, check_table_files
 from ..io.gismo_xml import read_gismo_catalog
@@ -42,7 +42,7 @@ def compute(b_range, p_range, t_limit=T_LIMIT, workers=1, quiet=True, t_p_max=T_
     """Rows of the table (dicts keyed by :data:`COLUMNS`) and the
     reconciliations of the cells the authors have; generator T confirms the
     cells with at most ``t_limit`` PAGs and ``t_p_max`` patches."""
-    from ..generators.t import count_tree
+    from ..generators.tree_gluing import count_tree
 
     paper = paper_table_a3()
     rows, recs = [], {}

@@ -125,7 +125,7 @@ def interior_degrees(layout) -> dict:
 
 def layout_to_pag(layout) -> PAG:
     """The PAG of a 3-layout (module docstring); raises
-    :class:`~pagenum.errors.PAGError` if the layout is not one."""
+    :class:`~pagenum.errors.InvalidPAGError` if the layout is not one."""
     layout = _flat(layout)
     b, p = len(layout.boundary), len(layout.faces)
     segment = {e: k + 1 for k, (_, e) in enumerate(layout.boundary)}

@@ -28,7 +28,7 @@ the time is about ``2.1e-9 p^3.55 (n + p)^0.94`` seconds on one core
 within a factor 1.7; ``python bench/limits.py`` measures it again): (400, 240)
 takes about 4 minutes, and the command line asks for ``--yes`` above a minute.  This is the production count
 (:func:`pagenum.count`); generator G's filling polynomial
-(:func:`pagenum.generators.g.count`) and the listings are its independent checks.
+(:func:`pagenum.generators.canonical_growth.count`) and the listings are its independent checks.
 """
 from __future__ import annotations
 

@@ -41,9 +41,9 @@ import math
 from dataclasses import dataclass
 
 from ..errors import PagError
-from ..generators.g import iter_codes
+from ..generators.canonical_growth import iter_codes
 from ..model.cells import check_cell
-from ..model.corners import CornerPattern, code_mask
+from ..model.corner_pattern import CornerPattern, code_mask
 from ..model.pag import BOUNDARY, PAG
 from .lemma1 import lemma1
 
@@ -60,7 +60,7 @@ def _flags(nonconvex):
 
 def pattern_string(nonconvex) -> str:
     """``'c'``/``'n'`` per corner, corner 1 first (the notation of
-    ``tables/fewest_patches.md``; :class:`~pagenum.model.corners.CornerPattern`
+    ``tables/fewest_patches.md``; :class:`~pagenum.model.corner_pattern.CornerPattern`
     writes the same in capitals)."""
     return str(CornerPattern.parse(nonconvex)).lower()
 
@@ -303,7 +303,7 @@ def _bounds(nc, s):
 # ----------------------------------------------------------------- search
 def cell_masks(b: int, p: int):
     """``{mask: first code}`` over the cell ``(b, p)`` in catalog order, mask
-    as in :func:`pagenum.model.corners.code_mask`: the whole cell, by generator G."""
+    as in :func:`pagenum.model.corner_pattern.code_mask`: the whole cell, by generator G."""
     out = {}
     for code in iter_codes(b, p):
         out.setdefault(code_mask(b, code), code)

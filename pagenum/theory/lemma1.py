@@ -5,7 +5,7 @@ non-convex: ``I(k) != I(k+1)`` for every ``k``.  :func:`lemma1` builds one:
 
 * ``b = 2`` and ``b = 4`` (the paper's Fig. A.11, not available to us): the
   smallest such PAGs, found by enumeration with
-  :func:`pagenum.generators.g.iter_pags` and checked in the tests.  ``b = 2``
+  :func:`pagenum.generators.canonical_growth.iter_pags` and checked in the tests.  ``b = 2``
   needs ``p = 6`` (the cells ``(2, p)``, ``p <= 5``, hold no PAG at all, so
   the ``b + b/2 = 3`` patches of the general count cannot be reached);
   ``b = 4`` needs ``p = 5``: four patches on the sides around a centre patch.
@@ -30,7 +30,7 @@ from ..errors import CellError
 from ..model.pag import PAG
 
 # the smallest p with a PAG satisfying I(k) != I(k+1) for all k, by enumeration
-# (pagenum.generators.g.iter_pags); re-derived in tests/test_lemma1.py.
+# (pagenum.generators.canonical_growth.iter_pags); re-derived in tests/test_lemma1.py.
 MIN_P_ALL_NONCONVEX = {2: 6, 4: 5, 6: 8, 8: 10}
 
 # b = 2, p = 6: the only PAG of the cell (2, 6).  Rows: patch, S, E, N, W.
@@ -82,7 +82,7 @@ def smallest_valid(b: int, nonconvex=None, p_max: int = 12):
     """``(p, pag)`` for the least ``p <= p_max`` with a PAG valid for the
     corner flags ``nonconvex`` (default: all non-convex), by enumeration; the
     first such PAG in catalog order.  ``None`` if there is none."""
-    from ..generators.g import iter_pags
+    from ..generators.canonical_growth import iter_pags
 
     _check_b(b)
     flags = [True] * b if nonconvex is None else list(nonconvex)

@@ -21,7 +21,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from fractions import Fraction
 
-from ..generators.g import iter_pags
+from ..generators.canonical_growth import iter_pags
 from ..model.cells import check_cell
 
 

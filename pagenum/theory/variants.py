@@ -21,7 +21,7 @@ from collections import Counter, defaultdict
 
 import networkx as nx
 
-from ..generators.g import iter_pags
+from ..generators.canonical_growth import iter_pags
 
 
 def abstract_graph(pag, labelled: bool = True) -> nx.Graph:

@@ -11,7 +11,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
-from pagenum.generators.g import iter_ranked_codes
+from pagenum.generators.canonical_growth import iter_ranked_codes
 from pagenum.io.catalog import iter_records, pag_from_record, read_header
 from pagenum.model.pag import PAG
 from pagenum.shared import authors_catalog_path

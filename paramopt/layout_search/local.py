@@ -38,7 +38,7 @@ from dataclasses import dataclass, field
 
 from tqdm import tqdm
 
-from pagenum.generators.g import iter_codes
+from pagenum.generators.canonical_growth import iter_codes
 from pagenum.theory.counting import count_cell
 from pagenum.model.moves import neighbours
 from pagenum.model.pag import PAG

@@ -25,7 +25,7 @@ from dataclasses import dataclass
 
 from tqdm import tqdm
 
-from pagenum.model.corners import CornerPattern
+from pagenum.model.corner_pattern import CornerPattern
 
 from ..errors import SearchError
 from ..geometry.corners import corner_flags

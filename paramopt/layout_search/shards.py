@@ -31,8 +31,8 @@ from dataclasses import dataclass
 import numpy as np
 from tqdm import tqdm
 
-from pagenum.generators.g import iter_codes
-from pagenum.model.corners import CornerPattern
+from pagenum.generators.canonical_growth import iter_codes
+from pagenum.model.corner_pattern import CornerPattern
 from pagenum.model.pag import PAG
 from pagenum.theory.counting import count_cell
 

@@ -21,7 +21,7 @@ import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
-from pagenum.generators.g import iter_pags
+from pagenum.generators.canonical_growth import iter_pags
 from pagenum.io.gismo_xml import read_gismo_catalog
 from pagenum.model.pag import PAG
 from pagenum.shared import authors_catalog_path

@@ -9,7 +9,7 @@ import pytest
 from pagenum.cli import main
 from pagenum.errors import CatalogError
 from pagenum.io.catalog import read_catalog, write_catalog
-from pagenum.generators.g import iter_codes
+from pagenum.generators.canonical_growth import iter_codes
 from tests.helpers import reseal, run_main, snapshot
 
 

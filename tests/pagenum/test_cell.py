@@ -6,8 +6,8 @@ from collections import Counter
 import pytest
 from scipy.stats import chisquare
 
-from pagenum import Cell, CellError, PAGError, PagError
-from pagenum.generators.t import iter_codes_tree
+from pagenum import Cell, CellError, InvalidPAGError, PagError
+from pagenum.generators.tree_gluing import iter_codes_tree
 
 SMALL = [(4, 1), (6, 3), (6, 4), (8, 5), (2, 7), (10, 6), (12, 6)]
 
@@ -29,7 +29,7 @@ def test_rank_of_a_pag_and_membership():
     cell = Cell(8, 6)
     pag = cell.unrank(41)
     assert pag in cell and cell.rank(pag) == 41 and pag not in Cell(8, 5)
-    with pytest.raises(PAGError):
+    with pytest.raises(InvalidPAGError):
         Cell(8, 5).rank(pag)
 
 
@@ -42,7 +42,7 @@ def test_unrank_outside_the_cell_is_an_error(k):
 def test_rank_of_a_code_that_is_not_canonical():
     code = list(Cell(8, 6).unrank(3).code)
     code[1], code[2] = code[2], code[1]
-    with pytest.raises(PAGError):
+    with pytest.raises(InvalidPAGError):
         Cell(8, 6).rank(code)
 
 

@@ -15,7 +15,7 @@ def test_count_last_line():
     out = run("count", "8", "5")
     assert out.returncode == 0
     # b = 8, p = 5: one interior vertex; check against a listing by generator T
-    from pagenum.generators.t import count_tree
+    from pagenum.generators.tree_gluing import count_tree
 
     assert int(out.stdout.strip().splitlines()[-1]) == count_tree(8, 5)
 

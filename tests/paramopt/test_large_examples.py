@@ -8,9 +8,9 @@ from pathlib import Path
 import pytest
 from jsonschema import Draft7Validator
 
-from pagenum.generators.g import iter_codes
+from pagenum.generators.canonical_growth import iter_codes
 from pagenum.io.jsonio import schema
-from pagenum.model.corners import CornerPattern
+from pagenum.model.corner_pattern import CornerPattern
 from pagenum.theory.fewest import fewest_patches
 from paramopt import examples
 from paramopt.geometry.boundary import Boundary

@@ -11,8 +11,8 @@ import sympy as sp
 
 from pagenum import count, iter_codes, iter_pags
 from pagenum.oracles.spanning import inner_edges, integer_determinant, laplacian, spanning_tree_count
-from pagenum.generators.ternary import count_ternary_trees
-from pagenum.generators.t import iter_candidates, iter_codes_tree, tree_stats
+from pagenum.generators.ternary_trees import count_ternary_trees
+from pagenum.generators.tree_gluing import iter_candidates, iter_codes_tree, tree_stats
 
 EVEN_B = range(2, 13, 2)
 SMALL = [(b, p) for b in EVEN_B for p in range(1, 7)]

@@ -8,8 +8,8 @@ from math import comb, factorial, prod
 import pytest
 import sympy as sp
 
-from pagenum.generators.ternary import count_ternary_trees
-from pagenum.generators.t import iter_candidates, paper_bounds, tree_stats
+from pagenum.generators.ternary_trees import count_ternary_trees
+from pagenum.generators.tree_gluing import iter_candidates, paper_bounds, tree_stats
 from tests.helpers import even_gap_sequences as sequences
 
 CELLS = [(b, p) for b in range(2, 13, 2) for p in range(1, 8)]

@@ -4,9 +4,9 @@ import pytest
 import sympy as sp
 
 from pagenum import count, iter_codes, iter_pags, quad_layout
-from pagenum.generators.g import count_filling
+from pagenum.generators.canonical_growth import count_filling
 from pagenum.oracles.check import check_pag
-from pagenum.generators.t import iter_candidates
+from pagenum.generators.tree_gluing import iter_candidates
 
 CELLS = [(b, p) for b in range(2, 13, 2) for p in range(1, 8)]
 

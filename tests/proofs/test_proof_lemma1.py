@@ -6,7 +6,7 @@ import sympy as sp
 from pagenum import PAG, canonical_code
 from pagenum.oracles.check import check_pag
 from pagenum.theory.lemma1 import lemma1
-from pagenum.generators.t import iter_pags_tree
+from pagenum.generators.tree_gluing import iter_pags_tree
 
 EVEN_B = range(2, 201, 2)
 

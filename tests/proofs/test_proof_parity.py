@@ -7,7 +7,7 @@ from pagenum import count, iter_codes, iter_pags
 from pagenum.oracles.check import check_pag
 from pagenum.theory.lemma1 import lemma1
 from pagenum.generators.matchings import iter_gapped
-from pagenum.generators.t import count_tree, iter_codes_tree, iter_pags_tree, tree_stats
+from pagenum.generators.tree_gluing import count_tree, iter_codes_tree, iter_pags_tree, tree_stats
 from tests.helpers import even_gap_sequences as _even_gap_sequences
 
 ODD_B = range(1, 16, 2)

@@ -6,7 +6,7 @@ from functools import lru_cache
 import pytest
 import sympy as sp
 
-from pagenum.generators.ternary import (
+from pagenum.generators.ternary_trees import (
     count_by_recursion, count_ternary_trees, iter_ternary_trees, paper_recursion, parse,
 )
 

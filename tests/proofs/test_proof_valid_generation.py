@@ -10,11 +10,11 @@ import random
 import pytest
 import sympy as sp
 
-from pagenum.generators.g import EXACT, MASK_BITS, PATTERN_EXACT, iter_codes, iter_ranked_codes
+from pagenum.generators.canonical_growth import EXACT, MASK_BITS, PATTERN_EXACT, iter_codes, iter_ranked_codes
 from pagenum.generators.pattern_regions import pattern_filling, pattern_shape
 from pagenum.generators.regions import filling_polynomial, shape
-from pagenum.generators.valid import PatternRules, product_coefficient
-from pagenum.model.corners import CornerPattern
+from pagenum.generators.pattern_rules import PatternRules, product_coefficient
+from pagenum.model.corner_pattern import CornerPattern
 from pagenum.model.pag import PAG
 
 

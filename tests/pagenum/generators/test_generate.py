@@ -4,8 +4,8 @@ from math import comb
 import pytest
 
 from pagenum import canonical_code, count, from_code, iter_codes, iter_pags
-from pagenum.generators.g import count_filling
-from pagenum.generators.shards import iter_codes_sharded
+from pagenum.generators.canonical_growth import count_filling
+from pagenum.generators.parallel_listing import iter_codes_sharded
 
 CELLS = [(b, p) for b in range(2, 13, 2) for p in range(1, 7)]
 

@@ -14,10 +14,10 @@ from pagenum.generators.matchings import (
     count_gapped, count_matchings, count_separators, iter_gapped, iter_matchings, iter_separators,
 )
 from pagenum.model.pag import PAG
-from pagenum.generators.ternary import (
+from pagenum.generators.ternary_trees import (
     count_by_recursion, count_ternary_trees, iter_ternary_trees, paper_recursion, parse,
 )
-from pagenum.generators.t import (
+from pagenum.generators.tree_gluing import (
     _assemble, iter_candidates, _tree_info, count_tree, iter_codes_tree, iter_pags_tree, paper_bounds,
     tree_stats,
 )
@@ -96,7 +96,7 @@ def test_separators_and_gapped(n, k):
 @pytest.mark.parametrize("b", EVEN_B)
 @pytest.mark.parametrize("p", range(1, 8))
 def test_T_equals_G(b, p):
-    from pagenum.generators.g import iter_codes
+    from pagenum.generators.canonical_growth import iter_codes
 
     T = list(iter_codes_tree(b, p))
     assert len(T) == len(set(T))
@@ -106,7 +106,7 @@ def test_T_equals_G(b, p):
 @pytest.mark.slow
 @pytest.mark.parametrize("b,p,expected", [(2, 8, 15), (8, 8, 810), (12, 8, 8190)])
 def test_T_equals_G_p8(b, p, expected):
-    from pagenum.generators.g import iter_codes
+    from pagenum.generators.canonical_growth import iter_codes
 
     T = set(iter_codes_tree(b, p, mode="canonical-tree" if b == 8 else "dedup"))
     assert len(T) == expected

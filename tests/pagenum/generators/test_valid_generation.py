@@ -3,7 +3,7 @@ the codes of the full catalog that satisfy condition (2), in the same order, and
 full-cell rank is its position in the full catalog.
 
 The oracle is the full catalog of G without a pattern, filtered by
-:meth:`pagenum.model.corners.CornerPattern.admits_code` (condition (2) read off the finished
+:meth:`pagenum.model.corner_pattern.CornerPattern.admits_code` (condition (2) read off the finished
 code), and its positions.  Cells covered: every cell b <= 10, p <= 8 and (2|4|6, 9) with five patterns each
 (all-convex, all-non-convex, three seeded random ones; all-non-convex and one random one on the cells
 of 500 PAGs or more), (12, 5..7) with the Flow Passage pattern and a random one, (8, p = 4..7) with 40 random
@@ -15,9 +15,9 @@ import random
 import pytest
 from hypothesis import given, settings, strategies as st
 
-from pagenum.generators.g import iter_codes, iter_ranked_codes, search_stats
-from pagenum.generators.shards import iter_codes_sharded
-from pagenum.model.corners import CornerPattern
+from pagenum.generators.canonical_growth import iter_codes, iter_ranked_codes, search_stats
+from pagenum.generators.parallel_listing import iter_codes_sharded
+from pagenum.model.corner_pattern import CornerPattern
 
 FLOW_PASSAGE = "CNNCCCCNNCCC"  # paramopt's corner_flags of the Flow Passage, corners="geometry"
 _FULL = {}

@@ -13,7 +13,7 @@ import pytest
 from jsonschema import Draft7Validator
 
 from pagenum.cli import main
-from pagenum.errors import PAGError
+from pagenum.errors import InvalidPAGError
 from pagenum.io.catalog import pag_from_record, read_catalog
 from pagenum.io.draw import layout_positions
 from pagenum.io.exports import pag_file_name, read_graph_file
@@ -200,15 +200,15 @@ def test_damaged_graph_files_are_refused(tmp_path, catalogs):
     text = path.read_text()
     cut = tmp_path / "cut.graphml"
     cut.write_text(text[: len(text) // 2])
-    with pytest.raises(PAGError, match="not a readable graphml file") as info:
+    with pytest.raises(InvalidPAGError, match="not a readable graphml file") as info:
         read_graph_file(cut)
     assert "\n" not in str(info.value)
     graph = nx.read_graphml(path, force_multigraph=True)
     graph.graph["code"] = "0,1,2"
-    with pytest.raises(PAGError, match="code attribute does not match"):
+    with pytest.raises(InvalidPAGError, match="code attribute does not match"):
         from_scalar_graph(graph)
     graph = nx.read_graphml(path, force_multigraph=True)
     u, v, k = next(iter(graph.edges(keys=True)))
     graph.remove_edge(u, v, k)
-    with pytest.raises(PAGError, match="darts"):
+    with pytest.raises(InvalidPAGError, match="darts"):
         from_scalar_graph(graph)

@@ -5,11 +5,11 @@ import xml.etree.ElementTree as ET
 import pytest
 
 from pagenum.model.canonical import canonical_code
-from pagenum.generators.g import iter_codes, iter_pags
+from pagenum.generators.canonical_growth import iter_codes, iter_pags
 from pagenum.errors import GismoFormatError
 from pagenum.io.gismo_xml import parse_row, read_gismo_catalog, row_values, write_gismo_catalog
 from pagenum.model.pag import PAG
-from pagenum.errors import PAGError
+from pagenum.errors import InvalidPAGError
 from pagenum.io.reconcile import AuthorsIndex, reconcile
 
 SMALL = (  # one authors' Matrix for (b, p) = (4, 1) and one for (4, 5)
@@ -165,7 +165,7 @@ def test_inconsistent_row_in_file_names_location(tmp_path):
     text = SMALL.replace("4 2 5 1 4 1 7 4", "4 2 5 1 4 2 7 4")
     with pytest.raises(GismoFormatError, match=r"cat.xml:5, Matrix id=1, row 1: .*side E of patch 4"):
         read_gismo_catalog(write(tmp_path, text))
-    assert issubclass(GismoFormatError, PAGError) and issubclass(GismoFormatError, ValueError)
+    assert issubclass(GismoFormatError, InvalidPAGError) and issubclass(GismoFormatError, ValueError)
 
 
 def test_nonplanar_row_is_reported_not_fatal(tmp_path):

@@ -6,7 +6,7 @@ import random
 import pytest
 
 from pagenum import iter_pags
-from pagenum.errors import PAGError
+from pagenum.errors import InvalidPAGError
 from pagenum.io.graphs import to_networkx
 from pagenum.io.planar_code import (
     HEADER, PlanarCodeError, decode, encode, pag_from_sections, pair_darts, read_planar_code, sections,
@@ -203,12 +203,12 @@ def test_damaged_files_are_refused_with_one_line(tmp_path, data, words):
         read_planar_code(path)
     message = str(info.value)
     assert words in message and str(path) in message and "\n" not in message
-    assert isinstance(info.value, PAGError)
+    assert isinstance(info.value, InvalidPAGError)
 
 
 def test_a_loop_cannot_be_written():
     looped = PAG(4, 2, (5, 5, 5, 6), ((1, 2, 3, 6), (4, 5, 6, 6)), ((-1, -1, -1, 1), (-1, 3, 3, 2)))
-    with pytest.raises(PAGError, match="loop"):
+    with pytest.raises(InvalidPAGError, match="loop"):
         sections(looped)
 
 

@@ -6,10 +6,10 @@ import random
 import networkx as nx
 import pytest
 
-from pagenum.errors import PAGError
-from pagenum.generators.g import iter_codes
+from pagenum.errors import InvalidPAGError
+from pagenum.generators.canonical_growth import iter_codes
 from pagenum.generators.ranking import rank_code
-from pagenum.model.corners import CornerPattern
+from pagenum.model.corner_pattern import CornerPattern
 from pagenum.model.moves import collapses, flips, neighbours, splits
 from pagenum.model.pag import PAG
 
@@ -97,5 +97,5 @@ def test_valid_layouts_connected_with_room_for_one_more_patch():
 
 
 def test_unknown_move_is_refused():
-    with pytest.raises(PAGError, match="unknown moves"):
+    with pytest.raises(InvalidPAGError, match="unknown moves"):
         neighbours(PAG.from_code(6, next(iter(iter_codes(6, 2)))), moves=("twist",))

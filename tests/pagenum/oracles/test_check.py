@@ -7,7 +7,7 @@ from types import SimpleNamespace
 import networkx as nx
 import pytest
 
-from pagenum import PAG, PAGError, canonical_code, count, iter_pags
+from pagenum import PAG, InvalidPAGError, canonical_code, count, iter_pags
 from pagenum.oracles.check import CheckReport, PAGCheckError, check_pag, is_pag
 from pagenum.theory.lemma1 import lemma1
 from pagenum.io.graphs import from_networkx, to_networkx
@@ -269,7 +269,7 @@ def test_mirrored_embedding_is_refused(pag):
         for prev, w in zip(order, order[1:]):
             mirror.add_half_edge(v, w, ccw=prev)
     mirror.check_structure()
-    with pytest.raises(PAGError, match="mirrored"):
+    with pytest.raises(InvalidPAGError, match="mirrored"):
         from_networkx(graph, mirror, pag.b)
 
 

@@ -6,7 +6,7 @@ import pytest
 
 import pagenum
 from pagenum import PAG, iter_pags
-from pagenum.generators.t import count_tree
+from pagenum.generators.tree_gluing import count_tree
 from pagenum.oracles.map_code import count_tree_by_map_code, pag_map_code
 
 

@@ -7,7 +7,7 @@ import pathlib
 import pytest
 
 from pagenum import iter_pags
-from pagenum.generators.g import count_filling
+from pagenum.generators.canonical_growth import count_filling
 from pagenum.oracles.orbits import orbits
 from pagenum.tables.asymptotics import write_asymptotics_table
 from pagenum.tables.counts_large import write_counts_large

@@ -3,7 +3,7 @@ with independent sources (T, the paper's text, the authors' rows)."""
 import pytest
 
 from pagenum.tables.table_a3 import compute, to_csv, to_markdown
-from pagenum.generators.t import count_tree
+from pagenum.generators.tree_gluing import count_tree
 
 
 @pytest.mark.slow

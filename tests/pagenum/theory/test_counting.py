@@ -7,8 +7,8 @@ import pytest
 
 import pagenum
 from pagenum import CellError, PagError, iter_codes
-from pagenum.generators.g import count_filling
-from pagenum.generators.t import count_tree
+from pagenum.generators.canonical_growth import count_filling
+from pagenum.generators.tree_gluing import count_tree
 from pagenum.theory import counting, fillers, general_layouts
 from pagenum.theory.diagonals import closed_form
 

@@ -4,7 +4,7 @@ import json
 import numpy as np
 import pytest
 
-from pagenum.generators.g import iter_pags
+from pagenum.generators.canonical_growth import iter_pags
 from pagenum.io.gismo_xml import read_gismo_catalog
 from paramopt.geometry.boundary import Boundary
 from paramopt.errors import BoundaryError

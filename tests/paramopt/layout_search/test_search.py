@@ -7,7 +7,7 @@ import numpy as np
 import pytest
 
 from pagenum.io.catalog import write_catalog
-from pagenum.generators.g import iter_codes
+from pagenum.generators.canonical_growth import iter_codes
 from paramopt.geometry.boundary import Boundary
 from paramopt.geometry.corners import corner_flags
 from paramopt.solver.settings import Status

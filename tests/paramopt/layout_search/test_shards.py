@@ -14,8 +14,8 @@ from concurrent.futures import Executor, Future
 import numpy as np
 import pytest
 
-from pagenum.generators.g import iter_codes
-from pagenum.model.corners import CornerPattern
+from pagenum.generators.canonical_growth import iter_codes
+from pagenum.model.corner_pattern import CornerPattern
 from pagenum.model.pag import PAG
 from paramopt.cli import main
 from paramopt.errors import SearchError

@@ -5,7 +5,7 @@ import numpy as np
 import pytest
 
 from pagenum.model.darts import quad_layout
-from pagenum.generators.g import iter_pags
+from pagenum.generators.canonical_growth import iter_pags
 from paramopt.geometry.spline import SplineSpace, side_indices
 from paramopt.solver.structure import ControlStructure
 from paramopt.errors import StructureError

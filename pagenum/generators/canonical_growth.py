@@ -1,0 +1,296 @@
+"""Generator G: every PAG of a cell ``(b, p)`` exactly once, in catalog order.
+
+Orderly generation along the canonical code (:mod:`pagenum.model.canonical`).  The
+map is built in exactly the order in which the canonical breadth-first search
+reads it: patch ``t``'s darts ``r = 0..3`` for ``t = 0, 1, ...``.  At each open
+dart ``x`` the choice is its partner, in increasing code value:
+
+* an open boundary spoke or an open dart of a patch already placed, which must
+  point into the same *region* (face of the partial map, :mod:`pagenum.generators.regions`)
+  as ``x``; gluing them splits the region in two; or
+* a new patch, which gets the next breadth-first number and enters by dart 0.
+
+Every partial map is connected (patches are only created from patch darts,
+patch 0 hangs at segment 1), so its faces are discs bounded by one closed walk
+and planarity holds by construction; a region that closes is a face and must
+have degree >= 3 and at most one boundary edge.  Because each decision writes
+the next position of the code and the options are tried in increasing value,
+the PAGs come out sorted by code, each once, with no table of codes seen
+(canonical construction, as in plantri).  A branch is entered only if its
+regions can still be filled with the patches left, as the filling oracle
+tells (:mod:`pagenum.generators.feasibility`).  When no patch is left, the
+regions are closed at once by their cached non-crossing matchings.  Proof:
+``proofs/generator_g.md``.
+
+:class:`CanonicalGrowth` is the search; what it may do in a region is asked of
+its rules (:class:`~pagenum.generators.growth_rules.GrowthRules`): those of the
+full cell (:class:`~pagenum.generators.growth_rules.FullRules`) or, with a
+corner pattern, :class:`~pagenum.generators.pattern_rules.PatternRules`:
+condition (2) of §3 cuts a gluing the moment it is made, the oracle knows the
+pattern, and only valid PAGs come out, in the same order;
+:func:`iter_ranked_codes` adds each one's position in the full cell.  Proof:
+``proofs/valid_generation.md``.
+"""
+from __future__ import annotations
+
+from ..model.cells import check_cell
+from ..model.pag import PAG
+from .feasibility import EXACT, MASK_BITS, PATTERN_EXACT, BoundedOracle, PatternOracle, mask_bits
+from .filling import filling_polynomial, product_coefficient
+from .growth_rules import FullRules, GrowthRules
+from .pattern_rules import PatternRules
+from .regions import initial_region, shape, sumset
+
+__all__ = ["CanonicalGrowth", "EXACT", "MASK_BITS", "PATTERN_EXACT", "STREAM_DEPTH", "count_filling", "iter_codes",
+           "iter_pags", "iter_ranked_codes", "rules_for", "search_stats"]
+
+STREAM_DEPTH = 4  # codes are produced shard by shard, prefixes this deep
+
+
+def count_filling(b: int, p: int) -> int:
+    """Number of PAGs of ``(b, p)`` from G's region filling polynomial: the
+    same memoised search as the listing, without emitting the PAGs (about as
+    slow as listing on large cells).  Kept as G's own count, for rank/unrank
+    and as an independent check of :func:`pagenum.count` (the substitution
+    of :mod:`pagenum.theory.counting`)."""
+    check_cell(b, p)
+    items, gaps = initial_region(b)
+    return filling_polynomial(*shape(items, gaps, b), p - 1)[p - 1]
+
+
+def rules_for(b: int, p: int, pattern=None) -> GrowthRules:
+    """G's rules for the cell ``(b, p)``: the full cell's, or those of a corner
+    ``pattern`` (a :class:`~pagenum.model.corner_pattern.CornerPattern` or its
+    N/C string), with the default filling oracle (the pattern known up to
+    ``PATTERN_EXACT`` new patches)."""
+    bits = mask_bits(p)
+    if pattern is None:
+        return FullRules(b, BoundedOracle(b, bits, EXACT))
+    from ..model.corner_pattern import CornerPattern
+
+    pattern = CornerPattern.parse(pattern, b)
+    return PatternRules(b, pattern, PatternOracle(b, bits, pattern.flags, PATTERN_EXACT, EXACT))
+
+
+class CanonicalGrowth:
+    """Generator G's depth-first search on the cell ``(b, p)`` under ``rules``.
+
+    The state is the partial map: its ``code`` (``-1`` where undecided), its
+    ``regions`` (:class:`~pagenum.generators.growth_rules.Region`, one per face),
+    the number of patches ``placed`` and the ``path`` of decisions taken.
+    ``ranked``: codes come with their 0-based position in the FULL cell,
+    ``rank`` being the number of full-cell codes before the next one (a branch
+    not entered adds its full completions, the product of its regions' plain
+    filling polynomials).  ``stats``: a dict that gets the numbers of branches
+    ``entered`` and ``dead`` (no code below).
+    """
+
+    def __init__(self, b: int, p: int, rules: GrowthRules, ranked=False, stats=None):
+        self.b, self.p, self.rules, self.ranked, self.stats = b, p, rules, ranked, stats
+        self.bits = rules.bits
+        self._enter = self._step if stats is None else self._counted_step
+
+    def run(self, prefix=(), split_depth=None, start=None) -> list:
+        """The codes below ``prefix`` (decisions, in order) in catalog order
+        (``(rank, code)`` when ranked), or, with ``split_depth``, the items
+        ``("prefix", decisions[, rank of its first code])`` at that depth and
+        ``("code", code)`` for the codes complete before it.  ``start``: the rank
+        at ``prefix`` (None: the branches before it are counted)."""
+        p = self.p
+        self.out = []
+        self.code = [-1] * (4 * p)
+        self.code[0] = 0
+        self.regions = [self.rules.initial()]
+        if not self.regions[0].mask >> (p - 1) & 1:
+            return self.out
+        self.placed = 1
+        self.path = []
+        self.prefix, self.split_depth = tuple(prefix), split_depth
+        self.n_prefix = len(self.prefix)
+        self.rank = start or 0
+        self.count_before = start is None
+        self._step(1, 0)
+        return self.out
+
+    def stream(self, prefix=(), split_depth=None, start=None):
+        """:meth:`run`, produced shard by shard (prefixes ``STREAM_DEPTH`` deeper than
+        ``prefix``) unless ``split_depth`` is given."""
+        if split_depth is not None:
+            yield from self.run(prefix, split_depth, start)
+            return
+        for item in self.run(prefix, len(prefix) + STREAM_DEPTH, start):
+            if item[0] == "code":
+                yield item[1]
+            else:
+                yield from self.run(item[1], None, item[2] if self.ranked else None)
+
+    def _emit(self, code):
+        if self.ranked:
+            code = (self.rank, code)
+            self.rank += 1
+        self.out.append(code if self.split_depth is None else ("code", code))
+
+    @staticmethod
+    def _full_count(shapes, q):
+        """The full-cell completions of regions of these plain ``shapes`` with ``q`` new patches."""
+        return product_coefficient(tuple(sorted(shapes)), q)
+
+    def _close_all(self):
+        """No patch left: every region closes by gluing alone."""
+        b = self.b
+        combos = [((), True)]
+        for reg in self.regions:
+            opts = self.rules.closings(reg, self.ranked)
+            combos = [(c + m, ok and w) for c, ok in combos for m, w in opts]
+        found = []
+        for combo, ok in combos:
+            c = self.code[:]
+            for u, v in combo:
+                if u >= b:
+                    c[u - b] = v
+                if v >= b:
+                    c[v - b] = u
+            found.append((tuple(c), ok))
+        found.sort()
+        for c, ok in found:
+            if ok:
+                self._emit(c)
+            else:
+                self.rank += 1
+
+    def _counted_step(self, pos, depth):
+        out = self.out
+        before = len(out)
+        self._step(pos, depth)
+        self.stats["entered"] += 1
+        self.stats["dead"] += len(out) == before
+
+    def _step(self, pos, depth):
+        """Decide the first open dart at or after code position ``pos``, ``depth``
+        decisions deep, and go on below each option that the oracle lets pass."""
+        b, p, rules, code, regions = self.b, self.p, self.rules, self.code, self.regions
+        if depth == self.split_depth:
+            if self.ranked:
+                self.out.append(("prefix", tuple(self.path), self.rank))
+                self.rank += self._full_count([r.full_shape(b) for r in regions], p - self.placed)
+            else:
+                self.out.append(("prefix", tuple(self.path)))
+            return
+        placed = self.placed
+        n_prefix = self.n_prefix
+        if placed == p and depth >= n_prefix:
+            if regions:
+                self._close_all()
+            else:
+                self._emit(tuple(code))
+            return
+        limit = 4 * placed
+        while pos < limit and code[pos] >= 0:
+            pos += 1
+        if pos == limit:
+            if placed == p and not regions:
+                self._emit(tuple(code))
+            return
+        x = b + pos
+        for ri, reg in enumerate(regions):
+            if x in reg.darts:
+                break
+        entry = reg.entries.get(x)
+        if entry is None:
+            entry = rules.entry(reg, x)
+        spare = p - placed
+        bits = self.bits
+        others = 1  # the summed masks of the other regions
+        for rj, other in enumerate(regions):
+            if rj != ri:
+                others = other.mask if others == 1 else sumset(others, other.mask, bits)
+        want = self.prefix[depth] if depth < n_prefix else None
+        counting = self.ranked and (want is None or self.count_before)
+        if counting:
+            rest = [other.full_shape(b) for rj, other in enumerate(regions) if rj != ri]
+        path, enter = self.path, self._enter
+        for k, (y, new, combined) in enumerate(entry.moves):
+            if want is not None and y != want or not (
+                    combined if others == 1 else sumset(others, combined, bits)) >> spare & 1:
+                if counting and (want is None or y < want):
+                    self.rank += self._full_count(rest + rules.side_shapes(entry, k), spare)
+                continue
+            code[pos] = y
+            if y >= b:
+                code[y - b] = x
+            regions[ri:ri + 1] = new
+            path.append(y)
+            enter(pos + 1, depth + 1)
+            path.pop()
+            regions[ri:ri + len(new)] = [reg]
+            code[pos] = -1
+            if y >= b:
+                code[y - b] = -1
+        v0 = b + 4 * placed
+        if spare > 0 and (want is None or want == v0):
+            succ = entry.grown.get(placed)
+            if succ is None:
+                succ = entry.grown[placed] = rules.grown(entry, v0)
+            if (succ.mask if others == 1 else sumset(others, succ.mask, bits)) >> (spare - 1) & 1:
+                code[pos] = v0
+                code[limit] = x
+                regions[ri] = succ
+                self.placed = placed + 1
+                path.append(v0)
+                enter(pos + 1, depth + 1)
+                path.pop()
+                self.placed = placed
+                regions[ri] = reg
+                code[pos] = -1
+                code[limit] = -1
+            elif counting:
+                self.rank += self._full_count(rest + [succ.full_shape(b)], spare - 1)
+
+
+def iter_codes(b: int, p: int, prefix=(), split_depth=None, pattern=None):
+    """Yield the canonical codes of all PAGs of ``(b, p)`` in increasing order.
+
+    ``prefix``: only the codes whose first decisions (the partner values
+    chosen, in order) are these.  ``split_depth``: instead of going deeper,
+    yield ``("prefix", decisions)`` at that depth (and ``("code", code)`` for
+    codes complete before it), in the same order; see :mod:`pagenum.generators.parallel_listing`.
+    ``pattern``: a :class:`~pagenum.model.corner_pattern.CornerPattern` (or its N/C
+    string): only the PAGs valid for it (condition (2)), never building another.
+
+    The search itself is a plain recursion collecting into a list; streaming
+    comes from running it shard by shard (prefixes ``STREAM_DEPTH`` deep).
+    """
+    check_cell(b, p)
+    yield from CanonicalGrowth(b, p, rules_for(b, p, pattern)).stream(tuple(prefix), split_depth)
+
+
+def iter_ranked_codes(b: int, p: int, pattern, prefix=(), split_depth=None, start=None, stats=None):
+    """Yield ``(rank, code)`` for the PAGs of ``(b, p)`` valid for ``pattern``,
+    in catalog order; ``rank`` is the 0-based position of ``code`` in the FULL
+    cell (its catalog id minus 1), kept by adding up the full completion
+    counts of every branch the valid-only search leaves out.  ``prefix``,
+    ``split_depth`` as :func:`iter_codes` (a "prefix" item carries the rank of
+    its first code as a third entry, ``("code", (rank, code))`` the codes
+    finished earlier); ``start``: that rank, if known (else the branches
+    before ``prefix`` are counted); ``stats``: a dict that gets the numbers of
+    branches ``entered`` and ``dead`` (no code below).  ``pattern`` None: every
+    PAG of the cell."""
+    check_cell(b, p)
+    search = CanonicalGrowth(b, p, rules_for(b, p, pattern), True, stats)
+    yield from search.stream(tuple(prefix), split_depth, start)
+
+
+def search_stats(b, p, pattern=None, ranked=False):
+    """``{"codes", "entered", "dead"}``: the codes G emits on ``(b, p)`` (valid
+    ones under ``pattern``) and how many branches it entered, and how many of
+    them held no code."""
+    stats = {"entered": 0, "dead": 0}
+    codes = CanonicalGrowth(b, p, rules_for(b, p, pattern), ranked, stats).run()
+    return {"codes": len(codes), **stats}
+
+
+def iter_pags(b: int, p: int, pattern=None):
+    """Yield the PAGs of ``(b, p)`` (canonical labelling) in catalog order
+    (only those valid for ``pattern``, if given)."""
+    for code in iter_codes(b, p, pattern=pattern):
+        yield PAG.from_code(b, code)

@@ -1,0 +1,129 @@
+"""Generator G's filling oracle: with how many new patches a region might still be filled.
+
+Generator G (:mod:`pagenum.generators.canonical_growth`) enters a branch only if
+every region of the partial map can still be filled with the patches left
+(``proofs/generator_g.md``).  It asks a :class:`FillingOracle` for each new
+region's *feasibility mask*: bit ``q`` set where the region might be completed
+with exactly ``q`` new patches.  A mask may over-estimate (a branch is then
+entered and found dead) but never under-estimate (nothing that can be completed
+is cut), so the output does not depend on the oracle, only the time does.
+
+* :class:`BoundedOracle` (no corner pattern): exact up to ``EXACT`` new patches
+  by the filling polynomial, the Euler bound beyond (:func:`feasible_mask`);
+* :class:`PatternOracle` (under a corner pattern): exact under condition (2) up
+  to ``PATTERN_EXACT`` new patches, the plain filling polynomial up to ``EXACT``,
+  the Euler bound beyond (:func:`pattern_mask`).
+
+An exact oracle replaces these by another class with the same two members.
+"""
+from __future__ import annotations
+
+from dataclasses import dataclass
+from typing import Protocol
+
+from .filling import filling_polynomial, pattern_filling
+from .pattern_regions import pattern_shape
+from .regions import lower_bound, shape
+
+EXACT = 2  # the oracle is exact for regions that get at most this many patches
+PATTERN_EXACT = 1  # ... and knows the corner pattern up to this many (bench/valid_generation.py)
+MASK_BITS = 15  # feasibility masks cover 0..MASK_BITS new patches
+
+
+def mask_bits(p: int) -> int:
+    """The masks' width for the cell ``(b, p)``: ``MASK_BITS`` whatever ``p`` is (only bits
+    ``<= p - 1`` are read), so the regions met serve every cell of this ``b``."""
+    return max(p - 1, MASK_BITS)
+
+
+def _coefficient_bits(poly, above=-1) -> int:
+    """Bit ``q`` for every non-zero coefficient ``q > above`` of ``poly``."""
+    mask = 0
+    for q, c in enumerate(poly):
+        if c and q > above:
+            mask |= 1 << q
+    return mask
+
+
+def _bound_bits(lb, lo, qmax) -> int:
+    """Bits ``max(lb, lo)..qmax``: what the Euler bound ``lb`` leaves open above ``lo - 1``."""
+    lb = max(lb, lo)
+    return ((2 << qmax) - 1) & ~((1 << lb) - 1) if lb <= qmax else 0
+
+
+def feasible_mask(items, gaps, b, exact, qmax):
+    """Bit ``q`` (``q <= qmax``) set where the region might be completed with
+    exactly ``q`` new patches: decided exactly for ``q <= exact`` by the
+    filling polynomial, and by the Euler bound above
+    (:func:`~pagenum.generators.regions.lower_bound`; an over-estimate, so
+    nothing that can be completed is ever cut)."""
+    lb = lower_bound(len(items), sum(gaps))
+    mask = _coefficient_bits(filling_polynomial(*shape(items, gaps, b), exact)) if lb <= exact else 0
+    return mask | _bound_bits(lb, exact + 1, qmax) if qmax > exact else mask
+
+
+def pattern_mask(key, exact, qmax, plain=None):
+    """Feasibility mask of a pattern shape ``key``: bit ``q`` exact for ``q <= exact``
+    (:func:`~pagenum.generators.filling.pattern_filling`), from the plain filling
+    polynomial for ``exact < q <= plain`` (condition (2) ignored: an over-estimate),
+    the Euler bound above (an over-estimate)."""
+    labels, gaps, cons = key
+    plain = exact if plain is None else max(plain, exact)
+    lb = lower_bound(len(labels), sum(gaps))
+    mask = 0
+    if lb <= exact:
+        mask = _coefficient_bits(pattern_filling(labels, gaps, cons if any(cons) else None, exact))
+    if lb <= plain and plain > exact:
+        mask |= _coefficient_bits(filling_polynomial(labels, gaps, plain), exact)
+    return mask | _bound_bits(lb, plain + 1, qmax) if qmax > plain else mask
+
+
+class FillingOracle(Protocol):
+    """What generator G asks about a region it has not met before."""
+
+    bits: int  # masks cover 0..bits new patches
+
+    @property
+    def key(self) -> tuple:
+        """What the masks depend on: regions are shared between searches with the same key."""
+
+    def mask(self, darts: tuple, gaps: tuple, forbidden: tuple | None) -> int:
+        """Bit ``q`` set where the region (its open darts, gaps and, under a
+        pattern, forbidden patches per dart) might be filled with ``q`` new patches."""
+
+
+@dataclass(frozen=True)
+class BoundedOracle:
+    """Exact by the filling polynomial up to ``exact`` new patches, the Euler bound beyond."""
+
+    b: int
+    bits: int
+    exact: int = EXACT
+
+    @property
+    def key(self) -> tuple:
+        return ("bounded", self.b, self.exact, self.bits)
+
+    def mask(self, darts, gaps, forbidden=None) -> int:
+        return feasible_mask(darts, gaps, self.b, self.exact, self.bits)
+
+
+@dataclass(frozen=True)
+class PatternOracle:
+    """Exact under condition (2) up to ``pattern_exact`` new patches (``flags``: the
+    corner pattern's), the plain filling polynomial up to ``exact``, the Euler bound beyond."""
+
+    b: int
+    bits: int
+    flags: tuple
+    pattern_exact: int = PATTERN_EXACT
+    exact: int = EXACT
+
+    @property
+    def key(self) -> tuple:
+        mask = sum(1 << k for k, f in enumerate(self.flags) if f)
+        return ("pattern", self.b, self.exact, self.bits, mask, min(self.pattern_exact, self.exact))
+
+    def mask(self, darts, gaps, forbidden) -> int:
+        shape = pattern_shape(darts, gaps, forbidden, self.b, self.flags)
+        return pattern_mask(shape, min(self.pattern_exact, self.exact), self.bits, self.exact)
