@@ -18,7 +18,7 @@ adjacency graphs*, §2.2 and Appendix A.  The subpackages read as the layers:
 
 See the README for the command line.
 """
-from .cell import Cell, ValidCell
+from .cell import Cell, PAGSet, ValidCell
 from .errors import CatalogError, CellError, InvalidPAGError, PagError, PatternError
 from .deprecation import renamed_names
 from .generators.canonical_growth import iter_codes, iter_pags, iter_ranked_codes
@@ -40,7 +40,7 @@ def from_code(b: int, code) -> PAG:
 
 
 __all__ = [
-    "PAG", "SIDES", "Cell", "ValidCell", "CornerPattern", "DartMap", "QuadLayout", "quad_layout",
+    "PAG", "SIDES", "Cell", "PAGSet", "ValidCell", "CornerPattern", "DartMap", "QuadLayout", "quad_layout",
     "canonical_code", "from_code", "count", "iter_codes", "iter_pags", "iter_ranked_codes", "random_pag",
     "PagError", "CellError", "InvalidPAGError", "PatternError", "CatalogError",
 ]

@@ -17,9 +17,14 @@ True
 41
 >>> Cell(6, 4).valid_for("NCNCNC").cardinality() == sum(1 for _ in Cell(6, 4).valid_for("NCNCNC"))
 True
+
+Both are a :class:`PAGSet`, the one protocol of a finite set of PAGs listed in
+catalog order (SageMath's enumerated sets); the tests run one axiom suite on
+every kind of it (``tests/pagenum/pagset_axioms.py``).
 """
 from __future__ import annotations
 
+from abc import ABC, abstractmethod
 from dataclasses import dataclass
 
 from .errors import CellError, InvalidPAGError
@@ -34,8 +39,49 @@ from .theory.sampling import random_pag
 SAMPLERS = ("counting", "unrank")
 
 
+class PAGSet(ABC):
+    """A finite set of PAGs of one cell ``(b, p)``, listed in catalog order.
+
+    The axioms (checked on every kind by the tests): iterating gives
+    :meth:`cardinality` PAGs, each once, in the same order every time, sorted by
+    canonical code; :meth:`rank` inverts :meth:`unrank` on ``0..cardinality-1``;
+    :meth:`random_element` is a member.  A subclass has the attributes ``b``
+    and ``p`` and gives :meth:`codes`; the PAGs are built from the codes."""
+
+    b: int
+    p: int
+
+    @abstractmethod
+    def codes(self):
+        """The canonical codes of the members, in catalog order."""
+
+    @abstractmethod
+    def cardinality(self) -> int:
+        """The number of members."""
+
+    @abstractmethod
+    def __contains__(self, pag) -> bool:
+        """Whether ``pag`` (a :class:`~pagenum.model.pag.PAG`) is a member."""
+
+    @abstractmethod
+    def rank(self, pag) -> int:
+        """0-based position of a member (a PAG or its canonical code) in the listing."""
+
+    @abstractmethod
+    def unrank(self, k: int) -> PAG:
+        """The member at 0-based position ``k`` of the listing."""
+
+    @abstractmethod
+    def random_element(self, rng=None) -> PAG:
+        """A uniformly random member (``rng``: a :class:`random.Random`, a seed or None)."""
+
+    def __iter__(self):
+        for code in self.codes():
+            yield PAG.from_code(self.b, code)
+
+
 @dataclass(frozen=True)
-class Cell:
+class Cell(PAGSet):
     """The PAGs with ``b`` boundary segments and ``p`` patches (§2.2), in
     catalog order (by canonical code, :mod:`pagenum.model.canonical`)."""
 
@@ -53,10 +99,6 @@ class Cell:
     def codes(self):
         """The canonical codes, in catalog order (generator G)."""
         return iter_codes(self.b, self.p)
-
-    def __iter__(self):
-        for code in self.codes():
-            yield PAG.from_code(self.b, code)
 
     def cardinality(self) -> int:
         """The number of PAGs, exact and without listing (``proofs/counting.md``)."""
@@ -99,7 +141,7 @@ class Cell:
 
 
 @dataclass(frozen=True)
-class ValidCell:
+class ValidCell(PAGSet):
     """The PAGs of ``cell`` valid for ``pattern``, in catalog order, generated
     by G under the pattern (condition (2) during the construction,
     ``proofs/valid_generation.md``): no invalid PAG is ever built.
@@ -114,6 +156,14 @@ class ValidCell:
     cell: Cell
     pattern: CornerPattern
 
+    @property
+    def b(self) -> int:
+        return self.cell.b
+
+    @property
+    def p(self) -> int:
+        return self.cell.p
+
     def codes(self):
         """The valid canonical codes, in catalog order."""
         return iter_codes(self.cell.b, self.cell.p, pattern=self.pattern)
@@ -122,10 +172,6 @@ class ValidCell:
         """``(rank, code)`` pairs: ``rank`` is the 0-based position in the FULL
         cell (the catalog id is ``rank + 1``), kept without listing the invalid PAGs."""
         return iter_ranked_codes(self.cell.b, self.cell.p, self.pattern)
-
-    def __iter__(self):
-        for code in self.codes():
-            yield PAG.from_code(self.cell.b, code)
 
     def cardinality(self) -> int:
         """The number of valid PAGs: the valid-only search, counted without building a PAG."""

@@ -64,11 +64,6 @@ def paper_recursion(p: int) -> int:
     return triple + 3 * double + 3 * t(n)
 
 
-def paper_recursion_table(p_max: int = 7):
-    """``[(p, printed recursion, closed form), ...]`` for ``p = 1..p_max``."""
-    return [(p, paper_recursion(p), count_ternary_trees(p)) for p in range(1, p_max + 1)]
-
-
 @lru_cache(maxsize=None)
 def _words(p: int) -> tuple:
     """Slot words of all subtrees with ``p`` nodes *in a slot*: ``(0,)`` is

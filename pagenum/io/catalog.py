@@ -36,7 +36,7 @@ from ..model.canonical import canonical_code
 from ..model.pag import PAG
 from .claims import user_name
 from .files import atomic_output, naming
-from .jsonio import loads, validate
+from .jsonio import loads, read_head, validate
 from .limits import MAX_LINE_BYTES, size_text
 
 FORMAT = "pagenum-catalog"
@@ -139,11 +139,7 @@ def _lines(fh, path, lineno=2):
 
 def read_header(path) -> dict:
     """The header of a catalog file, checked against its schema."""
-    try:
-        with open(path, "rb") as fh:
-            first = fh.readline(MAX_LINE_BYTES + 1)
-    except OSError as exc:
-        raise CatalogError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    first = read_head(path, MAX_LINE_BYTES, CatalogError, line=True)
     if len(first) > MAX_LINE_BYTES:
         raise CatalogError(f"{path} is not a pagenum catalog: its first line is longer than "
                            f"{size_text(MAX_LINE_BYTES)} (a header is one short line)")

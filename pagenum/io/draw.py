@@ -63,16 +63,6 @@ def quad_outline(pag, layout, xy, j):
     return np.array(pts)
 
 
-def side_midpoint(pag, layout, xy, j, s):
-    """Midpoint of side ``s`` of patch ``b+1+j`` (on the arc for a segment),
-    straight sides through ``xy``."""
-    k = pag.nbr[j][s]
-    if k <= pag.b:
-        return segment_arc(pag.b, k, 3)[1]
-    u, v = side_ends(layout.quads[j], s)
-    return (xy[u] + xy[v]) / 2
-
-
 def _colours(p):
     from matplotlib import colormaps
 

@@ -122,13 +122,6 @@ def atomic_output(path, mode="w", mark_beside=False):
             owner.release(remove_made=not ok)
 
 
-def write_text_atomic(path, text: str):
-    """Write ``text`` to ``path`` through :func:`atomic_output`; returns the path."""
-    with atomic_output(path) as fh:
-        fh.write(text)
-    return path
-
-
 def csv_text(rows, columns) -> str:
     """Rows (dicts) as CSV text with a header, ``\\n`` line ends (for the tables/ files)."""
     out = io.StringIO()

@@ -76,14 +76,20 @@ def loads(text, where="<input>", error=PagError):
         raise error(f"{where}: nested too deeply to be a file of this kind") from None
 
 
+def read_head(path, limit, error=PagError, line=False) -> bytes:
+    """The first ``limit + 1`` bytes of the file ``path`` (of its first line if ``line``):
+    more than ``limit`` of them says the file is too large for its kind; ``error`` if unreadable."""
+    try:
+        with open(path, "rb") as fh:
+            return fh.readline(limit + 1) if line else fh.read(limit + 1)
+    except OSError as exc:
+        raise error(f"{path}: cannot read: {exc.strerror or exc}") from None
+
+
 def read_json(path, schema_ref=None, error=PagError):
     """The object in the JSON file ``path``, checked against ``schema_ref``
     (``(package, name)``, see :func:`schema`) if given."""
-    try:
-        with open(path, "rb") as fh:
-            raw = fh.read(MAX_JSON_BYTES + 1)
-    except OSError as exc:
-        raise error(f"{path}: cannot read: {exc.strerror or exc}") from None
+    raw = read_head(path, MAX_JSON_BYTES, error)
     if len(raw) > MAX_JSON_BYTES:
         raise error(f"{path}: larger than {size_text(MAX_JSON_BYTES)}, the limit for a JSON file read whole; "
                     "is this the right file?")

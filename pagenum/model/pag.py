@@ -130,10 +130,6 @@ class PAG:
     def patches(self):
         return range(self.b + 1, self.b + self.p + 1)
 
-    def side_facing(self, patch, vertex):
-        """Sides of ``patch`` whose neighbour is ``vertex``."""
-        return [s for s, v in enumerate(self.nbr[patch - self.b - 1]) if v == vertex]
-
     # ------------------------------------------------------------ derived data
     @cached_property
     def code(self):

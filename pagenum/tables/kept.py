@@ -1,4 +1,4 @@
-"""Generated tables never degrade: what an absent input gave is kept from the table itself (issue 16).
+"""Generated tables never degrade: what an absent input gave is kept from the table itself.
 
 Some parts of the tables come from material that is not part of the project and is
 read where it is present (:mod:`pagenum.shared`, ``$PAG_SHARED`` or ``../shared``):

@@ -1,4 +1,4 @@
-"""Closed forms along the diagonals ``i = p - b/2 + 1`` (issue 3, statement 8).
+"""Closed forms along the diagonals ``i = p - b/2 + 1`` (App. A).
 
 Write ``b = 2n``, so a PAG of the diagonal ``i`` has ``p = n - 1 + i`` patches
 and ``i`` interior layout vertices.  With ``X(n) = C(3n-3, n-2)``:

@@ -1,4 +1,4 @@
-"""Fewest patches for a corner pattern (issue 3, statement 9).
+"""Fewest patches for a corner pattern (§3).
 
 Given a boundary of ``b`` segments whose corners are convex (``c``) or
 non-convex (``n``), find the least ``p`` such that some PAG of the cell

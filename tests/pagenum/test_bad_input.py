@@ -1,4 +1,4 @@
-"""Bad input to pagenum, tried as a user would (issue 9): every case ends in one
+"""Bad input to pagenum, tried as a user would: every case ends in one
 line naming the file or option, exit code 2, and no file left behind; catalogs are
 checked beyond their digest (order, ids, cells, derived fields)."""
 import json

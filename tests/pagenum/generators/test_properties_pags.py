@@ -1,4 +1,4 @@
-"""Property test (issue 3): random members of random cells satisfy G1-G3 by
+"""Property test: random members of random cells satisfy G1-G3 by
 the independent checker, and their dual layout is a quadrangulation of the
 b-gon with the Euler numbers of proofs/euler.md."""
 from functools import lru_cache

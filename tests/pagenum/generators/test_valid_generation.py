@@ -1,4 +1,4 @@
-"""Generator G under a corner pattern (issue 11, part 1): the valid-only search emits exactly
+"""Generator G under a corner pattern: the valid-only search emits exactly
 the codes of the full catalog that satisfy condition (2), in the same order, and each one's
 full-cell rank is its position in the full catalog.
 

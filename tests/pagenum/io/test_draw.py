@@ -34,7 +34,7 @@ def test_quads_tile_the_disc_without_folds(b, p):
     quad is drawn counter-clockwise, matching the corner order of the layout.
     The outlines are the drawing's own (its sides bend where a layout is not
     3-connected; straight sides through ``layout_positions`` would fold there,
-    and before issue 17 zero areas were let through here)."""
+    and zero areas were once let through here)."""
     for pag in iter_pags(b, p):
         drawing = layout_drawing(pag)
         areas = [_area(drawing.outline(j)) for j in range(p)]
@@ -136,7 +136,7 @@ def test_drawing_never_loads_pyplot(tmp_path):
     assert (tmp_path / "x.png").read_bytes()[:8] == PNG_MAGIC
 
 
-# ----------------------------------------------------------- readable labels (issue 10, item 7)
+# ----------------------------------------------------------- readable labels
 from itertools import combinations  # noqa: E402
 
 from matplotlib.text import Text  # noqa: E402

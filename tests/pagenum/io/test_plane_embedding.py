@@ -1,4 +1,4 @@
-"""Crossing-free drawings for every PAG (issue 17, item 8): the quad layout and the PAG drawn without
+"""Crossing-free drawings for every PAG: the quad layout and the PAG drawn without
 crossings, no two vertices on one point, every quad of positive signed area, the rotation at every vertex
 that of the PAG.  The checks here are geometric and independent of the drawing code: a segment-intersection
 test on every piece of every polyline, signed areas by the shoelace formula, the cyclic order of the edges

@@ -1,4 +1,4 @@
-"""Generated tables never degrade (issue 16, item 6; pagenum.tables.kept).
+"""Generated tables never degrade (pagenum.tables.kept).
 
 Every table command run without ``../shared`` (``$PAG_SHARED`` pointing at an
 empty folder, as on a fresh clone) into a folder holding the table it wrote with

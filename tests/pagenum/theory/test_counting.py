@@ -98,7 +98,7 @@ def test_empty_and_bad_cells():
 
 
 def test_targets_cold():
-    # issue 12: (12, 10) in < 1 s; (30, 25) and (40, 30) exact in seconds (caches emptied first)
+    # targets: (12, 10) in < 1 s; (30, 25) and (40, 30) exact in seconds (caches emptied first)
     for cached in (general_layouts.general_tables, fillers.filler_series, counting.core_row):
         cached.cache_clear()
     t0 = time.perf_counter()

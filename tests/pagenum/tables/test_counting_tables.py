@@ -1,4 +1,4 @@
-"""The tables of issue 12 are written by their commands: counts_large (regenerated and
+"""The tables of counting without listing are written by their commands: counts_large (regenerated and
 compared byte for byte with the committed file), asymptotics, symmetry and definitions
 (small ranges into a temporary folder, checked against independent computations)."""
 import csv
