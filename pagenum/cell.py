@@ -132,7 +132,7 @@ class Cell(PAGSet):
             return PAG.from_code(self.b, random_code(self.b, self.p, rng))
         raise CellError(f"unknown sampler {method!r}: use one of {', '.join(SAMPLERS)}")
 
-    def valid_for(self, pattern) -> "ValidCell":
+    def valid_for(self, pattern) -> ValidCell:
         """The PAGs of the cell valid for a corner pattern (condition (2))."""
         return ValidCell(self, CornerPattern.parse(pattern, self.b))
 

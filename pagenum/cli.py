@@ -253,14 +253,14 @@ def cmd_table(args):
 
 
 def cmd_fewest(args):
-    from .tables.fewest import write_fewest_table
+    from .tables.fewest_table import write_fewest_table
 
     check_cell(args.b_max, 1)
     print(f"wrote {write_fewest_table(args.out_dir, b_max=args.b_max, force=args.force, quiet=args.quiet)}")
 
 
 def cmd_diagonals(args):
-    from .tables.diagonals import write_diagonal_table
+    from .tables.diagonals_table import write_diagonal_table
 
     kw = {} if args.n_max is None else {"n_max": args.n_max}
     out = write_diagonal_table(args.out_dir, workers=args.workers, quiet=args.quiet, force=args.force, **kw)

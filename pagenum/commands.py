@@ -66,14 +66,14 @@ def cmd_counts(args):
 
 def cmd_asymptotics(args):
     from .io.outputs import check_table_files
-    from .tables.asymptotics import write_asymptotics_table
+    from .tables.asymptotics_table import write_asymptotics_table
 
     check_table_files(args.out_dir, TABLES["asymptotics"], args.force)
     print(f"wrote {write_asymptotics_table(args.out_dir, i_max=args.i_max, p_max=args.p_max)}")
 
 
 def cmd_symmetry(args):
-    from .tables.symmetry import write_symmetry_table
+    from .tables.symmetry_table import write_symmetry_table
 
     _checked(args, "symmetry")
     for path in write_symmetry_table(args.out_dir, b_max=args.b_max, p_max=args.p_max, quiet=args.quiet):

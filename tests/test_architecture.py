@@ -3,6 +3,7 @@ paramopt; no import circles (imports inside functions included); no private name
 imported from another module; no module over 400 lines; the oracles and the
 reference are not used by the production code."""
 import ast
+import re
 import pathlib
 
 import networkx as nx
@@ -94,3 +95,70 @@ def test_production_code_does_not_use_the_oracles():
            if (t.startswith("pagenum.oracles") and not m.startswith("pagenum.oracles"))
            or (t.startswith("paramopt.reference") and not m.startswith("paramopt.reference"))]
     assert not bad
+
+
+def _moved_module_shim(path):
+    """Whether a module is only the deprecated old name of a moved one (:mod:`pagenum.deprecation`)."""
+    body = ast.parse(path.read_text(encoding="utf-8")).body
+    if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant):
+        body = body[1:]
+    return (len(body) == 2 and isinstance(body[0], ast.ImportFrom) and body[0].module == "deprecation"
+            and isinstance(body[1], ast.Assign) and ast.unparse(body[1].value).startswith("moved_module("))
+
+
+def test_no_two_modules_of_pagenum_share_a_name():
+    """A module's name says what it is, once in the package tree (a traceback's ``fewest.py``
+    must not leave open which); the deprecated old names of moved modules do not count."""
+    by_name = {}
+    for name, path in MODULES.items():
+        if name.startswith("pagenum") and path.name not in ("__init__.py", "__main__.py") \
+                and not _moved_module_shim(path):
+            by_name.setdefault(path.name, []).append(name)
+    assert not {k: v for k, v in by_name.items() if len(v) > 1}
+
+
+def test_moved_module_shims_point_at_a_module():
+    shims = {name: path for name, path in MODULES.items() if _moved_module_shim(path)}
+    assert "pagenum.generators.g" in shims  # the check sees the shims
+    for name, path in shims.items():
+        target = ast.parse(path.read_text(encoding="utf-8")).body[-1].value.args[1].value
+        assert target in MODULES and not _moved_module_shim(MODULES[target]), (name, target)
+
+
+ISSUE_NUMBER = re.compile(r"\bissues?\s*#?\s*\d+|#\d{2,}\b", re.IGNORECASE)
+# the command line's modules, until their rewrite as a package: a docstring that says "issue 12"
+ISSUE_NUMBER_PENDING = {"pagenum/commands.py"}
+
+
+def test_no_issue_numbers_in_pagenum():
+    """Comments and docstrings say what a thing is, not which issue brought it."""
+    bad = []
+    for name, path in MODULES.items():
+        rel = path.relative_to(ROOT).as_posix()
+        if name.startswith("pagenum") and rel not in ISSUE_NUMBER_PENDING:
+            bad += [f"{rel}:{k}" for k, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1)
+                    if ISSUE_NUMBER.search(line)]
+    assert not bad
+
+
+def test_generator_rules_and_oracles_follow_their_protocol():
+    """Generator G asks its rules and oracles only what one declared protocol names, and
+    every implementation gives all of it, methods with the same parameters."""
+    import inspect
+
+    from pagenum.generators.canonical_growth import rules_for
+    from pagenum.generators.feasibility import FillingOracle
+    from pagenum.generators.growth_rules import GrowthRules
+
+    rules = [rules_for(6, 4), rules_for(6, 4, "NCNCNC")]
+    assert {type(r).__name__ for r in rules} == {"FullRules", "PatternRules"}
+    for protocol, instances in ((GrowthRules, rules), (FillingOracle, [r.oracle for r in rules])):
+        members = {m for m in [*vars(protocol), *protocol.__annotations__] if not m.startswith("_")}
+        assert {"bits"} < members
+        for obj in instances:
+            for m in members:
+                assert hasattr(obj, m), (type(obj), m)
+                want = vars(protocol).get(m)
+                if inspect.isfunction(want):
+                    assert list(inspect.signature(getattr(type(obj), m)).parameters) == \
+                        list(inspect.signature(want).parameters), (type(obj), m)

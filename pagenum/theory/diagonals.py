@@ -37,7 +37,7 @@ generator G (:mod:`pagenum.theory.kernels`):
    edges, which gives ``Omega_j(s) = sum_k c(k,j) s^k / k`` as an exact
    rational function (:func:`omega_terms`).
 
-:mod:`pagenum.tables.diagonals` puts the closed forms beside the counts of
+:mod:`pagenum.tables.diagonals_table` puts the closed forms beside the counts of
 generator G (listing every PAG) and of the core decomposition and writes
 ``tables/diagonals.{md,csv}`` (``pagenum diagonals``).
 """

@@ -33,7 +33,7 @@ shown), so this is an exact algorithm:
 
 For ``b <= 10`` the dissection bound ``b/2 - 1 + s*`` turned out exact
 whenever finite; where it is infinite (long runs of non-convex corners) the
-search decides.  :func:`pagenum.tables.fewest.write_fewest_table` writes ``tables/fewest_patches.md``.
+search decides.  :func:`pagenum.tables.fewest_table.write_fewest_table` writes ``tables/fewest_patches.md``.
 """
 from __future__ import annotations
 

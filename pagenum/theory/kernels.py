@@ -6,7 +6,7 @@ and 4.  This module lists the rooted kernels (canonical construction over all
 genera, then Euler's formula), counts the cores ``c(k, j)`` from them, and from
 those the PAGs of every diagonal ``i`` (:func:`independent_counts`) and the
 closed forms symbolically (:func:`derived_ratio`).  It shares nothing with
-generator G; :mod:`pagenum.tables.diagonals` compares the two.  Proof:
+generator G; :mod:`pagenum.tables.diagonals_table` compares the two.  Proof:
 ``proofs/diagonals.md``.
 """
 from __future__ import annotations

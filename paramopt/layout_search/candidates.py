@@ -58,7 +58,7 @@ def generated(b, p_max, pattern):
             yield p, rank + 1, PAG.from_code(b, code)
 
 
-def count_valid(b, p_max, pattern) -> int:
+def count_candidates(b, p_max, pattern) -> int:
     """How many candidates :func:`generated` yields (a counting pass, for the progress bar's total)."""
     from pagenum.cell import Cell
 

@@ -32,7 +32,7 @@ from ..geometry.corners import corner_flags
 from ..solver.blas import blas_threads
 from ..solver.problem import Problem
 from ..solver.settings import Status
-from .candidates import (Candidate, attach_authors_ids, best_of, check_generate, count_valid, from_catalogs,
+from .candidates import (Candidate, attach_authors_ids, best_of, check_generate, count_candidates, from_catalogs,
                          generated, no_valid_pag)
 from .dispatch import dispatch
 from .cluster import executor_for
@@ -164,7 +164,7 @@ def search(boundary, settings=None, *, p_max=None, corners="geometry", catalog=N
 
     total = None
     if progress:  # the bar's total: a counting pass over the candidates first
-        total = count_valid(b, p_max, pattern) if catalog is None else len(source)
+        total = count_candidates(b, p_max, pattern) if catalog is None else len(source)
     # the pool (or the given executor; None: in-process) is shut down on every exit, its workers ended on an error
     with executor_for(workers or os.cpu_count() or 1, executor) as (executor, _):
         pruning, results = _solved(problem, source, executor, numbered, cands, group, tie_rtol, prune, screen,

@@ -21,6 +21,7 @@ import time
 from collections.abc import Mapping
 from dataclasses import dataclass, field
 
+from pagenum.deprecation import renamed_names
 from pagenum.generators.canonical_growth import iter_pags
 from pagenum.io.gismo_xml import read_gismo_catalog
 from pagenum.model.pag import PAG
@@ -73,7 +74,7 @@ def valid_pags(nonconvex, p_max, catalog="ours", p_min=1):
             for i, g in enumerate(cell(b, p, catalog), 1) if g.is_valid_for(nonconvex)]
 
 
-def count_valid(nonconvex, p_max, catalog="ours", p_min=1):
+def count_valid_in_catalog(nonconvex, p_max, catalog="ours", p_min=1):
     """``{p: number of valid PAGs}`` (rows for the authors' catalog)."""
     b = len(nonconvex)
     return {p: sum(1 for g in cell(b, p, catalog) if g.is_valid_for(nonconvex))
@@ -134,7 +135,10 @@ def valid_counts(geometry, p_max=None, tol=ANGLE_TOL, authors=True):
     out.seconds["ours"] = time.perf_counter() - t0
     if authors and authors_catalog_path(b) is not None:
         t0 = time.perf_counter()
-        out.authors_groups = count_valid(grp, p_max, "authors")
-        out.authors_geometry = count_valid(geo, p_max, "authors")
+        out.authors_groups = count_valid_in_catalog(grp, p_max, "authors")
+        out.authors_geometry = count_valid_in_catalog(geo, p_max, "authors")
         out.seconds["authors"] = time.perf_counter() - t0
     return out
+
+
+__getattr__ = renamed_names(__name__, {"count_valid": "count_valid_in_catalog"})  # the old name, for one release

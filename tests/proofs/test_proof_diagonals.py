@@ -7,7 +7,7 @@ import pytest
 import sympy as sp
 
 from pagenum import iter_codes, iter_pags
-from pagenum.tables import diagonals as T
+from pagenum.tables import diagonals_table as T
 from pagenum.theory import diagonals as D
 from pagenum.theory import kernels as kernels_mod
 

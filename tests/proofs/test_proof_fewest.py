@@ -20,7 +20,7 @@ from pagenum.theory.fewest import (
     Piece, canonical_rotation, fewest_bounds, fewest_patches, pag_from_dissection, parse_pattern,
     pattern_string, patterns_up_to_rotation, star_dissection,
 )
-from pagenum.tables.fewest import write_fewest_table
+from pagenum.tables.fewest_table import write_fewest_table
 
 TABLE = pathlib.Path(__file__).resolve().parents[2] / "tables" / "fewest_patches.md"
 P_MAX = {2: 7, 4: 7, 6: 9, 8: 10, 10: 9}  # brute force lists the cells (b, 1..P_MAX[b])

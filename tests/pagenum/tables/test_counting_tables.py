@@ -9,10 +9,10 @@ import pytest
 from pagenum import iter_pags
 from pagenum.generators.canonical_growth import count_filling
 from pagenum.oracles.orbits import orbits
-from pagenum.tables.asymptotics import write_asymptotics_table
+from pagenum.tables.asymptotics_table import write_asymptotics_table
 from pagenum.tables.counts_large import write_counts_large
 from pagenum.tables.definitions import write_definitions_table
-from pagenum.tables.symmetry import write_symmetry_table
+from pagenum.tables.symmetry_table import write_symmetry_table
 
 ROOT = pathlib.Path(__file__).resolve().parents[3]
 

@@ -12,7 +12,7 @@ from paramopt.geometry.corners import (
     ANGLE_TOL, classify_corners, corner_flags, describe, disagreements, nonconvex_from_geometry,
     nonconvex_from_groups,
 )
-from paramopt.paper.valid_counts import count_valid, valid_counts, valid_pags
+from paramopt.paper.valid_counts import count_valid_in_catalog, valid_counts, valid_pags
 
 # shared/geometries/README.md: where corner_groups disagree with the geometry
 # (1-based corner k between segments k and k+1): {corner: (interior angle, group flag)}
@@ -88,7 +88,7 @@ def test_paper_counts_from_the_authors_rows(shared_dir, reference_catalogs):
         data = json.loads((shared_dir / "geometries" / f"{name}.json").read_text())
         assert (p_max, paper) == (data["p_max"], data["paper_result"]["valid_pags"])
         cat = reference_catalogs / f"Top{B.b}.xml"
-        assert sum(count_valid(corner_flags(B), p_max, cat).values()) == paper, name
+        assert sum(count_valid_in_catalog(corner_flags(B), p_max, cat).values()) == paper, name
 
 
 def test_ours_distinct_at_most_the_authors_rows(shared_dir, reference_catalogs):
@@ -115,7 +115,7 @@ def test_valid_pags_by_hand():
     assert all(v.pag.I[0] != v.pag.I[1] for v in ours)
     everything = [g for p in (1, 2, 3) for g in iter_pags(4, p)]
     assert len(ours) == sum(g.I[0] != g.I[1] for g in everything) < len(everything)
-    assert sum(count_valid(flags, 3).values()) == len(ours)
+    assert sum(count_valid_in_catalog(flags, 3).values()) == len(ours)
 
 
 def test_hammer_ours(shared_dir):
@@ -126,4 +126,4 @@ def test_hammer_ours(shared_dir):
 def test_gismo_mapping_catalog(reference_catalogs):
     cat = read_gismo_catalog(reference_catalogs / "Top4.xml")
     flags = (False,) * 4
-    assert count_valid(flags, 5, cat) == {p: len(cat.get((4, p), [])) for p in range(1, 6)}
+    assert count_valid_in_catalog(flags, 5, cat) == {p: len(cat.get((4, p), [])) for p in range(1, 6)}
