@@ -3,8 +3,8 @@ paramopt; no import circles (imports inside functions included); no private name
 imported from another module; no module over 400 lines; the oracles and the
 reference are not used by the production code."""
 import ast
-import re
 import pathlib
+import re
 
 import networkx as nx
 import pytest

@@ -38,7 +38,7 @@ def test_moved_module(old, new, name):
     assert obj is getattr(importlib.import_module(new), name)
     assert f"{new}.{name}" in message
     with pytest.raises(AttributeError, match=new):
-        getattr(importlib.import_module(old), "no_such_name")
+        importlib.import_module(old).no_such_name
 
 
 @pytest.mark.parametrize("module,old,new", RENAMED)
