@@ -1,23 +1,37 @@
 """Benchmark: generator G against generator T (the paper's method), per cell.
 
-    python bench/enumerate.py [--b-max 12] [--p-max 9] [--t-cap 20] [--big]
+    python bench/enumerate.py [--b-max 12] [--p-max 9] [--t-cap 20] [--big] [--cold] [--no-t]
 
 For every cell it times G (streaming the codes, counting them) and, in the
 same run, T (the paper's ternary-tree method with de-duplication) unless a
 smaller cell of the same b already took longer than ``--t-cap`` seconds.
 Peak memory is measured in a second pass with tracemalloc (Python heap of
 the generator while it streams).  ``--big`` adds the cell (12, 10).
+``--cold`` adds G's CPU seconds in a fresh process per cell (cold: nothing
+memoised) beside those of a second listing in this process (warm: the regions
+met are known); CPU time, so that other load on the machine counts less.  G is
+imported from :mod:`pagenum`'s public API, so the script also times an older
+checkout (``PYTHONPATH=OLD python bench/enumerate.py --cold --no-t``: the baseline).
 Prints a Markdown table; the README quotes it.
 """
 from __future__ import annotations
 
 import argparse
 import gc
+import subprocess
+import sys
 import time
 import tracemalloc
 
-from pagenum.generators.canonical_growth import iter_codes
-from pagenum.generators.tree_gluing import iter_codes_tree
+from pagenum import iter_codes
+
+COLD = """import sys, time
+from pagenum import iter_codes
+b, p = int(sys.argv[1]), int(sys.argv[2])
+t0 = time.process_time()
+n = sum(1 for _ in iter_codes(b, p))
+print(n, time.process_time() - t0)
+"""
 
 
 def timed(gen):
@@ -37,6 +51,19 @@ def peak_kib(gen):
     return peak / 1024
 
 
+def cpu(gen):
+    gc.collect()
+    t0 = time.process_time()
+    sum(1 for _ in gen)
+    return time.process_time() - t0
+
+
+def cold_cpu(b, p):
+    """G's CPU seconds on ``(b, p)`` in a fresh process."""
+    out = subprocess.run([sys.executable, "-c", COLD, str(b), str(p)], capture_output=True, text=True, check=True)
+    return float(out.stdout.split()[1])
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--b-max", type=int, default=12)
@@ -44,10 +71,16 @@ def main():
     ap.add_argument("--t-cap", type=float, default=20.0, help="stop running T for a b once a cell took this long")
     ap.add_argument("--big", action="store_true", help="also time (12, 10)")
     ap.add_argument("--no-memory", action="store_true")
+    ap.add_argument("--cold", action="store_true", help="add G's CPU s cold (fresh process) and warm")
+    ap.add_argument("--no-t", action="store_true", help="do not run T")
     args = ap.parse_args()
+    if not args.no_t:
+        from pagenum.generators.tree_gluing import iter_codes_tree
 
-    print("| b | p | PAGs | G s | G PAGs/s | G peak KiB | T s | T PAGs/s | T/G |")
-    print("|---|---|---|---|---|---|---|---|---|")
+    extra = " G cold CPU s | G warm CPU s |" if args.cold else ""
+    print("| b | p | PAGs | G s | G PAGs/s | G peak KiB | T s | T PAGs/s | T/G |" + extra)
+    print("|---|---|---|---|---|---|---|---|---|" + "---|" * (2 if args.cold else 0))
+    tot_cold = tot_warm = 0.0
     tot_g = tot_t_common = tot_g_common = 0.0
     n_all = 0
     cells = [(b, p) for b in range(2, args.b_max + 1, 2) for p in range(1, args.p_max + 1)]
@@ -60,7 +93,7 @@ def main():
         n_all += n
         mem = "" if args.no_memory else f"{peak_kib(iter_codes(b, p)):.0f}"
         t_text = tr_text = ratio = "skipped"
-        if b not in t_blocked and (b, p) != (12, 10):
+        if not args.no_t and b not in t_blocked and (b, p) != (12, 10):
             nt, tt = timed(iter_codes_tree(b, p))
             assert nt == n, f"T and G disagree on ({b}, {p}): {nt} != {n}"
             t_text, tr_text = f"{tt:.3f}", f"{nt / tt:.0f}" if tt else "-"
@@ -70,8 +103,15 @@ def main():
             if tt > args.t_cap:
                 t_blocked.add(b)
         rate = f"{n / tg:.0f}" if tg else "-"
-        print(f"| {b} | {p} | {n} | {tg:.3f} | {rate} | {mem} | {t_text} | {tr_text} | {ratio} |", flush=True)
+        if args.cold:
+            cold, warm = cold_cpu(b, p), cpu(iter_codes(b, p))
+            tot_cold += cold
+            tot_warm += warm
+            extra = f" {cold:.3f} | {warm:.3f} |"
+        print(f"| {b} | {p} | {n} | {tg:.3f} | {rate} | {mem} | {t_text} | {tr_text} | {ratio} |{extra}", flush=True)
     print()
+    if args.cold:
+        print(f"G CPU s, all cells above: cold (a fresh process each) {tot_cold:.2f}, warm {tot_warm:.2f}")
     print(f"G, all cells above: {n_all} PAGs in {tot_g:.2f} s ({n_all / tot_g:.0f} PAGs/s)")
     if tot_g_common:
         print(f"cells where both ran: G {tot_g_common:.2f} s, T {tot_t_common:.2f} s, "
