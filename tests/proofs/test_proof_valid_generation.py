@@ -10,10 +10,10 @@ import random
 import pytest
 import sympy as sp
 
-from pagenum.generators.canonical_growth import EXACT, MASK_BITS, PATTERN_EXACT, iter_codes, iter_ranked_codes
-from pagenum.generators.pattern_regions import pattern_filling, pattern_shape
-from pagenum.generators.regions import filling_polynomial, shape
-from pagenum.generators.pattern_rules import PatternRules, product_coefficient
+from pagenum.generators.canonical_growth import iter_codes, iter_ranked_codes, rules_for
+from pagenum.generators.filling import filling_polynomial, pattern_filling, product_coefficient
+from pagenum.generators.pattern_regions import pattern_shape
+from pagenum.generators.regions import shape
 from pagenum.model.corner_pattern import CornerPattern
 from pagenum.model.pag import PAG
 
@@ -69,9 +69,8 @@ def test_lemma1_the_cut_fires_exactly_on_invalid_pags(b, p):
 
 
 def initial_count(b, p, pattern):
-    rules = PatternRules(b, p, pattern, EXACT, max(p - 1, MASK_BITS), PATTERN_EXACT)
-    reg = rules.initial()
-    return pattern_filling(*pattern_shape(reg[0], reg[1], reg[4], b, pattern.flags), p - 1)[p - 1]
+    reg = rules_for(b, p, pattern).initial()
+    return pattern_filling(*pattern_shape(reg.darts, reg.gaps, reg.forbidden, b, pattern.flags), p - 1)[p - 1]
 
 
 @pytest.mark.parametrize("b,p", [(b, p) for b in (2, 4, 6, 8) for p in range(1, 7)])
@@ -91,8 +90,7 @@ def test_theorem1_every_pattern_of_b6(p):
 def test_theorem2_truncated_products_are_the_products():
     b, p, pat = 10, 7, CornerPattern.parse("NCCNCNCCNC")
     list(iter_ranked_codes(b, p, pat))
-    rules = PatternRules(b, p, pat, EXACT, max(p - 1, MASK_BITS), PATTERN_EXACT)
-    regions = sorted(rules.known)[:400]
+    regions = sorted(rules_for(b, p, pat).known)[:400]
     rng = random.Random(3)
     z = sp.Symbol("z")
     for _ in range(150):
