@@ -1,4 +1,4 @@
-"""Closed forms along the diagonals ``i = p - b/2 + 1`` (issue 3, statement 8).
+"""Closed forms along the diagonals ``i = p - b/2 + 1`` (App. A).
 
 Write ``b = 2n``, so a PAG of the diagonal ``i`` has ``p = n - 1 + i`` patches
 and ``i`` interior layout vertices.  With ``X(n) = C(3n-3, n-2)``:
@@ -37,7 +37,7 @@ generator G (:mod:`pagenum.theory.kernels`):
    edges, which gives ``Omega_j(s) = sum_k c(k,j) s^k / k`` as an exact
    rational function (:func:`omega_terms`).
 
-:mod:`pagenum.tables.diagonals` puts the closed forms beside the counts of
+:mod:`pagenum.tables.diagonals_table` puts the closed forms beside the counts of
 generator G (listing every PAG) and of the core decomposition and writes
 ``tables/diagonals.{md,csv}`` (``pagenum diagonals``).
 """

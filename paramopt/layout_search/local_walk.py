@@ -37,7 +37,7 @@ import itertools
 import math
 import time
 
-from pagenum.generators.g import iter_codes
+from pagenum.generators.canonical_growth import iter_codes
 from pagenum.model.moves import neighbours
 from pagenum.model.pag import PAG
 from pagenum.theory.counting import count_cell

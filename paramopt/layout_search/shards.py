@@ -1,7 +1,7 @@
 """The exhaustive search split by generator prefixes: no process holds the whole catalog.
 
 Generator G visits its decision prefixes in catalog order
-(:mod:`pagenum.generators.g`), so the cells ``(b, p)`` cut at a fixed depth
+(:mod:`pagenum.generators.canonical_growth`), so the cells ``(b, p)`` cut at a fixed depth
 ``d`` of decisions give *work units* ``(p, prefix)`` whose codes, concatenated
 in unit order, are the catalog (codes complete before depth ``d`` form small
 units of their own).  A task carries only ``(b, unit, problem, corner
@@ -30,8 +30,8 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pagenum.generators.g import iter_codes
-from pagenum.model.corners import CornerPattern
+from pagenum.generators.canonical_growth import iter_codes
+from pagenum.model.corner_pattern import CornerPattern
 from pagenum.model.pag import PAG
 from pagenum.theory.counting import count_cell
 

@@ -1,4 +1,4 @@
-"""Bad input to pagenum, tried as a user would (issue 9): every case ends in one
+"""Bad input to pagenum, tried as a user would: every case ends in one
 line naming the file or option, exit code 2, and no file left behind; catalogs are
 checked beyond their digest (order, ids, cells, derived fields)."""
 import json
@@ -9,7 +9,7 @@ import pytest
 from pagenum.cli import main
 from pagenum.errors import CatalogError
 from pagenum.io.catalog import read_catalog, write_catalog
-from pagenum.generators.g import iter_codes
+from pagenum.generators.canonical_growth import iter_codes
 from tests.helpers import reseal, run_main, snapshot
 
 

@@ -15,7 +15,7 @@ from ..errors import UsageError
 from ..model.cells import check_cell
 from .listing import LISTING_LIMIT, add_yes, announce, check_listable, duration, progress
 from .options import NON_NEGATIVE, POSITIVE, add_cell, add_workers, set_command
-from .pattern import add_pattern, count_valid, parse_pattern
+from .pattern import add_pattern, parse_pattern, print_valid_count
 
 FORMULA_LIMIT = 60.0  # seconds: a counting-formula run estimated longer needs --yes (a listing at the limit: ~67 s)
 FORMULA_BAR = 2.0  # seconds: a formula run estimated longer shows a progress bar
@@ -48,7 +48,7 @@ def cmd_count(b, p, *, method, workers, yes, as_json, pattern, quiet):
     """``pagenum count B P``: the count is the last line (or one JSON object)."""
     check_cell(b, p)
     if pattern is not None:
-        return count_valid(b, p, parse_pattern(pattern, b), method=method, workers=workers, as_json=as_json,
+        return print_valid_count(b, p, parse_pattern(pattern, b), method=method, workers=workers, as_json=as_json,
                            quiet=quiet)
     if method == "formula":
         n = formula_count(b, p, yes, quiet)
@@ -56,11 +56,11 @@ def cmd_count(b, p, *, method, workers, yes, as_json, pattern, quiet):
         check_listable(b, p)
         total = announce([(b, p)], yes, f"'pagenum count {b} {p} --method {method}'", method, workers)
         if method == "T":
-            from ..generators.t import count_tree
+            from ..generators.tree_gluing import count_tree
 
             n = count_tree(b, p)
         else:
-            from ..generators.shards import iter_codes_sharded
+            from ..generators.parallel_listing import iter_codes_sharded
 
             with progress(f"G b={b} p={p}", quiet, total) as bar:
                 n = sum(1 for _ in iter_codes_sharded(b, p, workers, progress=bar.update))

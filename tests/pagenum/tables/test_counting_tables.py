@@ -1,4 +1,4 @@
-"""The tables of issue 12 are written by their commands: counts_large (regenerated and
+"""The tables of counting without listing are written by their commands: counts_large (regenerated and
 compared byte for byte with the committed file), asymptotics, symmetry and definitions
 (small ranges into a temporary folder, checked against independent computations)."""
 import csv
@@ -7,12 +7,12 @@ import pathlib
 import pytest
 
 from pagenum import iter_pags
-from pagenum.generators.g import count_filling
+from pagenum.generators.canonical_growth import count_filling
 from pagenum.oracles.orbits import orbits
-from pagenum.tables.asymptotics import write_asymptotics_table
+from pagenum.tables.asymptotics_table import write_asymptotics_table
 from pagenum.tables.counts_large import write_counts_large
 from pagenum.tables.definitions import write_definitions_table
-from pagenum.tables.symmetry import write_symmetry_table
+from pagenum.tables.symmetry_table import write_symmetry_table
 
 ROOT = pathlib.Path(__file__).resolve().parents[3]
 
