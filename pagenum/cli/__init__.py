@@ -17,7 +17,7 @@
 ``pagenum definitions``                        ``tables/definitions.{md,csv}``
 =============================================  ============================================================
 
-``count`` and ``random`` are in :mod:`pagenum.cli.counting`, ``catalog`` ..
+``count`` and ``random`` are in :mod:`pagenum.cli.count`, ``catalog`` ..
 ``export`` in :mod:`pagenum.cli.catalogs`, the commands that regenerate
 ``tables/`` in :mod:`pagenum.cli.tables`, ``--pattern`` in :mod:`pagenum.cli.pattern`.
 
@@ -32,7 +32,7 @@ called by :func:`pagenum.cli.run.dispatch`.
 """
 from __future__ import annotations
 
-from . import catalogs, counting, tables
+from . import catalogs, count, tables
 from .run import command_parser, run_cli
 
 COMMANDS = ("count", "catalog", "show", "verify", "convert", "export", "table", "fewest", "diagonals", "random",
@@ -42,7 +42,7 @@ COMMANDS = ("count", "catalog", "show", "verify", "convert", "export", "table", 
 def build_parser():
     """The parser of ``pagenum`` with every command of :data:`COMMANDS`."""
     ap, sub = command_parser("pagenum", "Exact enumeration of patch adjacency graphs (PAGs).")
-    adders = {**counting.PARSERS, **catalogs.PARSERS, **tables.PARSERS}
+    adders = {**count.PARSERS, **catalogs.PARSERS, **tables.PARSERS}
     for name in COMMANDS:
         adders[name](sub)
     return ap

@@ -18,7 +18,7 @@ from .pattern import add_pattern, parse_pattern, valid_ids
 def cmd_catalog(b, p, *, p_min, output, workers, force, yes, pattern, quiet):
     """``pagenum catalog B P -o FILE``: the cells ``(b, p_min..p)``, or only the PAGs valid for ``pattern``."""
     from .. import count
-    from ..generators.shards import iter_codes_sharded
+    from ..generators.parallel_listing import iter_codes_sharded
     from ..io.catalog import write_catalog
     from ..io.outputs import check_file
 

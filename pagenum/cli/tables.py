@@ -53,7 +53,7 @@ def cmd_table(*, b_min, b_max, p_min, p_max, t_limit, t_p_max, workers, out_dir,
 
 def cmd_fewest(*, b_max, out_dir, force, quiet):
     """``pagenum fewest``: ``fewest_patches.md``, the least p of every corner pattern up to ``b_max``."""
-    from ..tables.fewest import write_fewest_table
+    from ..tables.fewest_table import write_fewest_table
 
     check_cell(b_max, 1)
     wrote(write_fewest_table(out_dir, b_max=b_max, force=force, quiet=quiet))
@@ -61,7 +61,7 @@ def cmd_fewest(*, b_max, out_dir, force, quiet):
 
 def cmd_diagonals(*, n_max, workers, out_dir, force, quiet):
     """``pagenum diagonals``: ``diagonals.md`` and ``.csv``, generator G up to ``n_max = b/2`` where given."""
-    from ..tables.diagonals import write_diagonal_table
+    from ..tables.diagonals_table import write_diagonal_table
 
     kw = {} if n_max is None else {"n_max": n_max}
     wrote(write_diagonal_table(out_dir, workers=workers, quiet=quiet, force=force, **kw))
@@ -77,7 +77,7 @@ def cmd_counts(*, b_max, p_max, out_dir, force):
 
 def cmd_asymptotics(*, i_max, p_max, out_dir, force):
     """``pagenum asymptotics``: ``asymptotics.md``, the growth along the diagonals and rows."""
-    from ..tables.asymptotics import write_asymptotics_table
+    from ..tables.asymptotics_table import write_asymptotics_table
 
     check_tables(out_dir, "asymptotics", force)
     wrote(write_asymptotics_table(out_dir, i_max=i_max, p_max=p_max))
@@ -85,7 +85,7 @@ def cmd_asymptotics(*, i_max, p_max, out_dir, force):
 
 def cmd_symmetry(*, b_max, p_max, out_dir, force, quiet):
     """``pagenum symmetry``: ``table_a3_symmetry.md`` and ``.csv``, the classes under C_b and D_b."""
-    from ..tables.symmetry import write_symmetry_table
+    from ..tables.symmetry_table import write_symmetry_table
 
     check_tables(out_dir, "symmetry", force)
     wrote(write_symmetry_table(out_dir, b_max=b_max, p_max=p_max, quiet=quiet))

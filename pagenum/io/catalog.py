@@ -36,7 +36,7 @@ from ..model.canonical import canonical_code
 from ..model.pag import PAG
 from .claims import user_name
 from .files import atomic_output, naming
-from .jsonio import loads, validate
+from .jsonio import loads, read_head, validate
 from .limits import MAX_LINE_BYTES, size_text
 
 FORMAT = "pagenum-catalog"
@@ -81,10 +81,10 @@ def write_catalog(path, b: int, cells, pattern=None) -> dict:
     """Write a catalog of boundary size ``b``.
 
     ``cells``: iterable of ``(p, codes)`` with the codes of each cell in
-    catalog order (e.g. from :func:`pagenum.generators.g.iter_codes`), streamed.
+    catalog order (e.g. from :func:`pagenum.generators.canonical_growth.iter_codes`), streamed.
     ``pattern``: a corner pattern; then ``codes`` are ``(id, code)`` pairs of
     the valid PAGs only, ``id`` the position in the full cell
-    (:func:`pagenum.generators.g.iter_ranked_codes` plus one), and the header
+    (:func:`pagenum.generators.canonical_growth.iter_ranked_codes` plus one), and the header
     records the pattern.  Returns the header.
     """
     if pattern is not None:
@@ -139,11 +139,7 @@ def _lines(fh, path, lineno=2):
 
 def read_header(path) -> dict:
     """The header of a catalog file, checked against its schema."""
-    try:
-        with open(path, "rb") as fh:
-            first = fh.readline(MAX_LINE_BYTES + 1)
-    except OSError as exc:
-        raise CatalogError(f"{path}: cannot read: {exc.strerror or exc}") from None
+    first = read_head(path, MAX_LINE_BYTES, CatalogError, line=True)
     if len(first) > MAX_LINE_BYTES:
         raise CatalogError(f"{path} is not a pagenum catalog: its first line is longer than "
                            f"{size_text(MAX_LINE_BYTES)} (a header is one short line)")
@@ -202,7 +198,7 @@ class _Order:
         self.authors = header.get("order") == "authors-rows"
         self.pattern = None
         if "pattern" in header:
-            from ..model.corners import CornerPattern
+            from ..model.corner_pattern import CornerPattern
 
             self.pattern = CornerPattern.parse(header["pattern"])
             if self.pattern.b != header["b"]:

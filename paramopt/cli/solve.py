@@ -41,7 +41,7 @@ def cmd_solve(geometry, *, p_max, weights, workers, prune, screen, anytime, loca
     inputs.space.given()  # the space options, as 'check' does
     check_folder(output, force, files)  # before any work
     from pagenum.io.outputs import output_folder
-    from pagenum.model.corners import CornerPattern
+    from pagenum.model.corner_pattern import CornerPattern
 
     from ..layout_search.options import SearchOptions
     from ..layout_search.search import search

@@ -11,7 +11,7 @@ from __future__ import annotations
 import os
 from dataclasses import dataclass, field
 
-from pagenum.generators.g import iter_ranked_codes
+from pagenum.generators.canonical_growth import iter_ranked_codes
 from pagenum.io.catalog import iter_records, pag_from_record, read_header
 from pagenum.model.pag import PAG
 from pagenum.shared import authors_catalog_path
@@ -58,7 +58,7 @@ def generated(b, p_max, pattern):
             yield p, rank + 1, PAG.from_code(b, code)
 
 
-def count_valid(b, p_max, pattern) -> int:
+def count_candidates(b, p_max, pattern) -> int:
     """How many candidates :func:`generated` yields (a counting pass, for the progress bar's total)."""
     from pagenum.cell import Cell
 
@@ -113,7 +113,7 @@ def source_of(b, p_max, pattern, catalog, count=False):
     generator G (:func:`generated`) or the catalogs; ``count``: the number too
     (a counting pass, for a progress bar's total)."""
     if catalog is None:
-        return generated(b, p_max, pattern), count_valid(b, p_max, pattern) if count else None
+        return generated(b, p_max, pattern), count_candidates(b, p_max, pattern) if count else None
     source = from_catalogs(catalog, b, p_max, pattern)
     return source, len(source)
 

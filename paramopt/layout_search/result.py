@@ -18,7 +18,7 @@ from dataclasses import dataclass, field
 from enum import Enum
 from functools import cached_property
 
-from pagenum.model.corners import CornerPattern
+from pagenum.model.corner_pattern import CornerPattern
 
 from ..solver.problem import Problem
 from ..solver.settings import Status

@@ -23,7 +23,7 @@ from __future__ import annotations
 import time
 from collections.abc import Mapping
 
-from pagenum.model.corners import CornerPattern
+from pagenum.model.corner_pattern import CornerPattern
 
 from ..errors import SearchError
 from ..geometry.corners import corner_flags
