@@ -6,7 +6,7 @@ got there.
 from __future__ import annotations
 
 
-def problem_of(inputs, **settings):
+def problem_and_default_space(inputs, **settings):
     """``(problem, default_space)``: the :class:`Problem` of the options (``settings`` go to
     :meth:`Problem.of`) and the space it would have without ``--degree``/``--ctrl``/``--knots``
     (and ``--fit``)."""

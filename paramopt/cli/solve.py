@@ -18,7 +18,7 @@ import sys
 from pagenum.cli.options import POSITIVE, add_workers, bounded_int, set_command
 
 from .inputs import InputOptions, add_geometry, add_input_options
-from .problem import describe_space, problem_of
+from .problem import describe_space, problem_and_default_space
 from .search import add_search_options, search_request
 from .space import add_space_options
 from .weights import add_weights, merged_weights, parse_weights
@@ -29,7 +29,7 @@ EXIT_NOT_CERTIFIED = 3
 def cmd_solve(geometry, *, p_max, weights, workers, prune, screen, anytime, local_search, shards, scheduler, steps,
               no_times, output, force, quiet, **input_options):
     """``paramopt solve``: search, write the folder, print the best PAG (exit 0) or why none is certified (3)."""
-    from pagenum.io.outputs import check_folder
+    from pagenum.io.outputs import check_folder, output_folder
 
     inputs = InputOptions.of(geometry, **input_options)
     given = parse_weights(weights) if weights else {}
@@ -40,7 +40,6 @@ def cmd_solve(geometry, *, p_max, weights, workers, prune, screen, anytime, loca
     inputs.check()
     inputs.space.given()  # the space options, as 'check' does
     check_folder(output, force, files)  # before any work
-    from pagenum.io.outputs import output_folder
     from pagenum.model.corner_pattern import CornerPattern
 
     from ..layout_search.options import SearchOptions
@@ -61,7 +60,7 @@ def prepared_problem(inputs, steps, given, quiet):
     from ..geometry.corners import describe
     from ..solver.problem import Problem
 
-    problem, default_space = problem_of(inputs, steps=steps)
+    problem, default_space = problem_and_default_space(inputs, steps=steps)
     if given:
         problem = Problem.of(problem, problem.settings.but(
             weights=merged_weights(problem.settings.weights, given)))

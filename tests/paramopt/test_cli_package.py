@@ -7,7 +7,7 @@ import pytest
 
 import paramopt.cli
 from paramopt.cli.inputs import InputOptions
-from paramopt.cli.problem import problem_of
+from paramopt.cli.problem import problem_and_default_space
 from paramopt.cli.space import SpaceOptions
 
 PLAIN = {"units": None, "scale": None, "fit": None, "tangents": None, "corners": "geometry", "degree": None,
@@ -40,11 +40,11 @@ def test_the_options_are_frozen_values_and_an_unknown_option_is_a_bug():
         InputOptions.of("hexagon", **{k: v for k, v in PLAIN.items() if k != "knots"})
 
 
-def test_problem_of_returns_the_default_space_and_leaves_the_options_alone():
+def test_the_problem_comes_with_the_default_space_and_leaves_the_options_alone():
     """--ctrl 7 on the hexagon (straight segments: degree 2 with 5 control points per side by default,
     as --degree's help says)."""
     inputs = InputOptions.of("hexagon", **{**PLAIN, "ctrl": 7})
-    problem, default = problem_of(inputs)
+    problem, default = problem_and_default_space(inputs)
     assert (problem.space.degree, problem.space.n + 1) == (2, 7)
     assert (default.degree, default.n + 1) == (2, 5)
     assert inputs == InputOptions("hexagon", space=SpaceOptions(ctrl=7))
