@@ -8,7 +8,9 @@ The subpackages read as the pipeline:
   (5), Gauss–Newton on (6) (both schemes), the Solution;
 * :mod:`paramopt.regularity`: the certificate of det J > 0;
 * :mod:`paramopt.layout_search`: every valid layout solved, the best chosen (:func:`paramopt.search`);
-* :mod:`paramopt.export`: G+Smo XML, VTK, pictures, result.json;
+* :mod:`paramopt.io`: the file formats, one module each (geometry JSON, G+Smo XML, SVG, CSV,
+  result.json, VTK), readers and writers side by side;
+* :mod:`paramopt.pictures`: the layout picture, drawn and redrawn;
 * :mod:`paramopt.paper`: Tables 1 and 2 of the paper;
 * :mod:`paramopt.reference`: the independent reference the tests compare with.
 

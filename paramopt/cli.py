@@ -117,10 +117,10 @@ def solved(args, given, inputs, options):
     """``paramopt solve`` once the output folder and the scheduler are checked."""
     from pagenum.io.outputs import output_folder
 
-    from .export.gismo import write_multipatch_xml
-    from .export.plot import save_layout_png
-    from .export.result import write_result_json
-    from .export.vtk import write_vtu
+    from .io.gismo_multipatch import write_multipatch_xml
+    from .pictures.plot import save_layout_png
+    from .io.result_json import write_result_json
+    from .io.vtk import write_vtu
     from .geometry.corners import describe
     from pagenum.model.corners import CornerPattern
 
@@ -176,8 +176,8 @@ def solved(args, given, inputs, options):
 
 
 def cmd_check(args):
-    from .export.boundary_report import check_json, summary_line
-    from .export.result import input_description, space_json
+    from .io.check_json import check_json, summary_line
+    from .io.result_json import input_description, space_json
     from .geometry.corners import describe
 
     check_input_options(args)
@@ -221,7 +221,7 @@ def cmd_examples(args):
 
 
 def cmd_show(args):
-    from .export.result import read_result
+    from .io.result_json import read_result
 
     res = read_result(args.dir)
     rows = sorted((c for c in res["candidates"] if c["objective"] is not None),
@@ -261,7 +261,7 @@ def cmd_show(args):
 
 
 def cmd_plot(args):
-    from .export.redraw import redraw
+    from .pictures.redraw import redraw
 
     out = redraw(args.dir, args.output, force=args.force, quantity="det" if args.det else "scaled", dpi=args.dpi)
     print(f"wrote {out}")

@@ -51,3 +51,9 @@ class ResultError(ParamoptError):
 
 class ParamoptWarning(PagWarning):
     """A warning of :mod:`paramopt` (e.g. an unknown key in a geometry file, ignored)."""
+
+
+def located(where, exc) -> str:
+    """The message of ``exc`` prefixed with ``where`` (the file), unless it names it already."""
+    msg = str(exc)
+    return msg if msg.startswith(where) else f"{where}: {msg}"

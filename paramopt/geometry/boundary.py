@@ -18,32 +18,40 @@ homogeneous form (:mod:`paramopt.geometry.rational`).
 
 Messages number segments 1..b like the paper; corner ``k`` lies between
 segments ``k`` and ``k + 1`` (corner ``b`` between ``b`` and ``1``).
+
+One constructor, ``Boundary(segments, meta=None, reverse=False, validate=True,
+...)``: ``segments`` are :class:`~paramopt.geometry.segments.Segment` objects
+or ``(degree, knots, control points)`` triples.  :meth:`Boundary.from_file`
+reads a file by its suffix (the readers are :mod:`paramopt.io`, one module per
+format); from data in Python: :func:`polygon` (corners),
+:func:`fitted_to_points` (points per segment), :func:`from_control_points`
+(control point arrays, default degree and knots) and :func:`counter_clockwise`
+(any segments, reversed if clockwise).  ``Boundary.from_json``,
+``from_gismo_xml``, ``from_svg``, ``from_csv``, ``from_arrays``, ``polygon``,
+``from_points`` and ``to_gismo_xml`` of earlier versions still work for one
+release, with a ``DeprecationWarning``.
 """
 from __future__ import annotations
 
-import xml.etree.ElementTree as ET
+import importlib
+import warnings
 
 import numpy as np
-
-from pagenum.io.files import atomic_output
-from pagenum.io.markers import XML_COMMENT
 
 from ..errors import BoundaryError
 from .fits import FitChoice
 from .fitting import line_segment
 from .intersections import check_intersections
-from .limits import DERIVED_LIMIT, MAX_CONTROL_POINTS, extent_problem
+from .limits import DERIVED_LIMIT, MAX_CONTROL_POINTS, check_segment_count, extent_problem
 from .points import read_points
-from .provenance import REVERSED, Reading, gismo_infos, notes
-from .readers import check_segment_count, csv_boundary_data, read_geometry_json, read_gismo_curves, segments_from_json
+from .provenance import REVERSED, notes
 from .segments import KNOT_TOL, SAMPLES_PER_SPAN, Segment, SpaceReport, check_points
 from .spaces import default_space, segment_in_space
 from .spline import SplineSpace
-from .svg import read_svg
-from .units import NOT_GIVEN
 
 REL_TOL = 1e-9  # closure / degeneracy tolerance, relative to the bounding-box diagonal
 RATIONAL_AREA_POINTS = 24  # Gauss points per knot span for the area of a NURBS segment
+FILE_FORMATS = "paramopt.io"  # the package of the readers (a layer above this one: loaded by name, never imported)
 
 
 class Boundary:
@@ -71,179 +79,65 @@ class Boundary:
         if self.meta.get("segments") is not None:
             self.meta["notes"] = notes(self)  # provenance: the solved numbers, errors in the unit
 
-    # ----------------------------------------------------------- constructors
+    # ----------------------------------------------------------- from a file
     @classmethod
-    def from_arrays(cls, segments, degree=None, knots=None, **kw):
-        """Control point arrays; ``degree``/``knots`` shared or one per segment,
-        None where unknown (default: one Bézier piece of degree m - 1; clamped
-        uniform knots for a degree)."""
-        b = len(segments)
-        degrees = list(degree) if isinstance(degree, (list, tuple)) else [degree] * b
-        per = knots is not None and len(knots) > 0 and (knots[0] is None or np.ndim(knots[0]) > 0)
-        vectors = list(knots) if per else [knots] * b
-        if len(degrees) != b or len(vectors) != b:
-            raise BoundaryError(f"{len(degrees) if len(degrees) != b else len(vectors)} degrees or knot vectors "
-                                f"for {b} segments: give one for all segments or one per segment")
-        check_segment_count(b, "the geometry")
-        out = []
-        for k, (P, d, t) in enumerate(zip(segments, degrees, vectors)):
-            m = len(P)
-            if m > MAX_CONTROL_POINTS:
-                raise BoundaryError(f"segment {k + 1}: {m} control points; at most {MAX_CONTROL_POINTS} per segment "
-                                    "are accepted")
-            if d is None:
-                d = m - 1 if t is None else len(t) - m - 1
-            if t is None:
-                if not 1 <= d < m:
-                    raise BoundaryError(f"segment {k + 1}: degree {d} with {m} control points: need 1 <= degree <= "
-                                        f"{m - 1} (or give the knots)")
-                t = SplineSpace.uniform(d, m).knots
-            out.append(Segment.make(d, t, P, where=f"segment {k + 1}"))
-        return cls(out, **kw)
+    def from_file(cls, path, **options):
+        """The boundary in the file ``path``, read by the reader of its suffix
+        (:func:`paramopt.io.read_boundary`): ``.json`` our schema, ``.xml`` G+Smo
+        curves, ``.svg`` one closed path, ``.csv`` polygon corners or points per
+        segment.  ``options``: ``fit`` (SVG arcs, CSV points;
+        :class:`~paramopt.geometry.fits.FitChoice`), ``join_smooth`` (SVG),
+        ``rel_tol_nurbs`` (G+Smo NURBS curves approximated), and the keywords of
+        the constructor (``reverse``, ``validate``, ...)."""
+        return file_formats().read_boundary(path, **options)
 
+    # ------------------------------------- the constructors of earlier versions
     @classmethod
     def from_json(cls, path_or_dict, **kw):
-        """Our JSON schema (``paramopt/schemas/geometry.schema.json``, the one of
-        ``shared/geometries``): segments, degree, knots (numbers or fractions),
-        orientation, scale_to_square; the other fields go to ``meta``."""
-        data, where = read_geometry_json(path_or_dict)
-        meta = {k: v for k, v in data.items() if k not in ("segments", "degree", "knots")}
-        meta.setdefault("units", NOT_GIVEN)
-        meta["units_from"] = "the file's units field" if "units" in data else "the file has no units field"
-        meta["segments"] = [{"kind": "B-spline", "fit": None, "origin": {"file_segment": k, "where":
-                             f"$.segments[{k - 1}]", "line": None}} for k in range(1, len(data["segments"]) + 1)]
-        meta["reader_notes"] = []
-        if where != "geometry":
-            meta["source"] = where
-        if str(data.get("orientation", "ccw")).lower() in ("cw", "clockwise"):
-            kw.setdefault("reverse", True)
-            meta["orientation"] = "reversed (given clockwise)"
-        else:
-            meta.pop("orientation", None)
-        try:
-            degrees, knots, points = zip(*segments_from_json(data, where))
-            return cls.from_arrays(list(points), degree=list(degrees), knots=list(knots), meta=meta, **kw)
-        except BoundaryError as exc:
-            raise BoundaryError(_located(where, exc)) from None
+        """Deprecated: :meth:`from_file` (a dict: :func:`paramopt.io.geometry_json.read_boundary`)."""
+        _deprecated("Boundary.from_json", "Boundary.from_file(path)")
+        return file_formats().geometry_json.read_boundary(path_or_dict, **kw)
 
     @classmethod
     def from_gismo_xml(cls, path, rel_tol_nurbs=None, **kw):
-        """G+Smo XML: ``<Geometry type="BSpline">`` and ``type="Nurbs"`` curves
-        in document order, directly under ``<xml>`` or in the one
-        ``<CurveLoop>`` of a ``<PlanarDomain>``; a NURBS curve is kept exact
-        (a rational segment), or with ``rel_tol_nurbs`` a number approximated
-        by a B-spline within that times the bounding-box diagonal
-        (:func:`~paramopt.geometry.readers.read_gismo_curves`; ``meta["notes"]``
-        says which)."""
-        segs, reader_notes, approx = read_gismo_curves(path, rel_tol_nurbs)
-        reading = Reading(segs, gismo_infos(path, segs, approx), notes=reader_notes)
-        try:
-            return cls(segs, meta={"source": str(path), "approximations": approx, **reading.meta()}, **kw)
-        except BoundaryError as exc:
-            raise BoundaryError(_located(str(path), exc)) from None
-
-    @classmethod
-    def polygon(cls, corners, degree=2, n_ctrl=5, **kw):
-        """The polygon through ``corners`` (k, 2) in order, one straight
-        segment per side, each in the uniform space of ``degree`` with
-        ``n_ctrl`` control points (:func:`~paramopt.geometry.fitting.line_segment`);
-        a clockwise polygon is reversed (``meta["orientation"]`` says so)."""
-        P = np.asarray(corners, dtype=float)
-        if P.ndim != 2 or P.shape[1] != 2 or len(P) < 3:
-            raise BoundaryError(f"a polygon needs at least 3 corners as a (k, 2) array, got shape {P.shape}")
-        check_segment_count(len(P), "the polygon")
-        check_points(P, "the polygon", "corner")
-        if extent_problem(P):
-            raise BoundaryError(f"the polygon: {extent_problem(P)}")
-        if len(P) > 3 and _repeated_first(P):
-            P = P[:-1]  # the first corner repeated at the end
-        segs = [line_segment(P[k], P[(k + 1) % len(P)], degree, n_ctrl) for k in range(len(P))]
-        return cls._counter_clockwise(segs, kw)
-
-    @classmethod
-    def from_points(cls, points_per_segment, degree=3, n_ctrl=6, fit: FitChoice | None = None, origins=None, **kw):
-        """A least-squares fit of each segment's points
-        (:func:`~paramopt.geometry.points.read_points`: chord length, end
-        points kept) of ``degree`` with ``n_ctrl`` control points, or as
-        ``fit`` chooses per segment, with the end tangents it keeps; segment
-        ``k`` ends at the first point of segment ``k + 1``.  A clockwise loop
-        is reversed before the fit; ``meta["fit"]`` holds the largest error per segment."""
-        reading = read_points(points_per_segment, fit or FitChoice(degree=degree, n_ctrl=n_ctrl), origins)
-        fitted = [{"segment": k, "points": int(i["kind"].split()[0]), "max_error": i["fit"]["max_error"]}
-                  for k, i in enumerate(reading.info, 1)]
-        meta = {**kw.pop("meta", {}), "fit": fitted, **reading.meta()}
-        return cls._counter_clockwise(reading.segments, {**kw, "meta": meta})
+        """Deprecated: :meth:`from_file` (:func:`paramopt.io.gismo_curves.read_boundary`)."""
+        _deprecated("Boundary.from_gismo_xml", "Boundary.from_file(path)")
+        return file_formats().gismo_curves.read_boundary(path, rel_tol_nurbs=rel_tol_nurbs, **kw)
 
     @classmethod
     def from_svg(cls, path, join_smooth=False, fit: FitChoice | None = None, **kw):
-        """One closed path of an SVG file (:mod:`paramopt.geometry.svg`: every
-        piece one segment, arcs approximated with exact end tangents, the
-        drawing's user units, y flipped, clockwise reversed)."""
-        reading = read_svg(path, join_smooth=join_smooth, fit=fit)
-        approx = [{"segment": k, "what": i["kind"], "control_points": i["fit"]["control_points"],
-                   "max_error": i["fit"]["max_error"]} for k, i in enumerate(reading.info, 1) if i["fit"]]
-        kw.setdefault("meta", {}).update(source=str(path), approximations=approx, **reading.meta())
-        try:
-            return cls._counter_clockwise(reading.segments, kw)
-        except BoundaryError as exc:
-            raise BoundaryError(_located(str(path), exc)) from None
+        """Deprecated: :meth:`from_file` (:func:`paramopt.io.svg.read_boundary`)."""
+        _deprecated("Boundary.from_svg", "Boundary.from_file(path)")
+        return file_formats().svg.read_boundary(path, join_smooth=join_smooth, fit=fit, **kw)
 
     @classmethod
     def from_csv(cls, path, fit: FitChoice | None = None, **kw):
-        """A CSV file: rows ``x,y`` are the corners of a polygon (straight
-        segments of degree 1, so the patches' space is chosen later, by
-        default degree 2 with 5 control points); rows ``segment,x,y`` are
-        points of each segment, fitted by :meth:`from_points` (``fit``)."""
-        kind, data, lines = csv_boundary_data(path)
-        meta = {"source": str(path), "units_from": "a CSV file has no unit"}
-        try:
-            if kind == "polygon":
-                if len(data) > 3 and _repeated_first(data):
-                    data, lines = data[:-1], lines[:-1]
-                if len(data) < 3:
-                    raise BoundaryError(f"{len(data)} corner rows: a polygon needs at least 3 corners")
-                if fit is not None and (fit.per_segment or fit.estimate or fit.given):
-                    raise BoundaryError("--fit and --tangents apply to fitted segments (segment,x,y points); "
-                                        "the sides of an x,y polygon are exact")
-                b = len(data)
-                segs = [Segment(1, np.array([0.0, 0, 1, 1]), data[[k, (k + 1) % b]]) for k in range(b)]
-                infos = [{"kind": "polygon side", "fit": None, "origin": {
-                    "file_segment": k + 1, "where": f"rows of lines {lines[k]} and {lines[(k + 1) % b]}",
-                    "line": lines[k]}} for k in range(b)]
-                meta.update(Reading(segs, infos).meta(), units_from="a CSV file has no unit")
-                return cls._counter_clockwise(segs, {"meta": meta, **kw})
-            origins = [{"file_segment": k, "label": label, "where": f"segment {label!r}, lines {first}-{last}",
-                        "line": first} for k, (label, first, last) in enumerate(lines, 1)]
-            B = cls.from_points(data, fit=fit, origins=origins, meta=meta, **kw)
-            B.meta["units_from"] = "a CSV file has no unit"
-            return B
-        except BoundaryError as exc:
-            raise BoundaryError(_located(str(path), exc)) from None
+        """Deprecated: :meth:`from_file` (:func:`paramopt.io.csv_points.read_boundary`)."""
+        _deprecated("Boundary.from_csv", "Boundary.from_file(path)")
+        return file_formats().csv_points.read_boundary(path, fit=fit, **kw)
 
     @classmethod
-    def _counter_clockwise(cls, segs, kw):
-        """The boundary of ``segs``, reversed (and noted in ``meta``) if it runs clockwise."""
-        if len(segs) >= 2 and Boundary(segs, validate=False).area < 0:
-            kw = {**kw, "reverse": True, "meta": {**kw.get("meta", {}), "orientation": REVERSED}}
-        return cls(segs, **kw)
+    def from_arrays(cls, segments, degree=None, knots=None, **kw):
+        """Deprecated: :func:`from_control_points`."""
+        _deprecated("Boundary.from_arrays", "paramopt.geometry.boundary.from_control_points")
+        return from_control_points(segments, degree, knots, **kw)
+
+    @classmethod
+    def polygon(cls, corners, degree=2, n_ctrl=5, **kw):
+        """Deprecated: :func:`polygon`."""
+        _deprecated("Boundary.polygon", "paramopt.geometry.boundary.polygon")
+        return polygon(corners, degree, n_ctrl, **kw)
+
+    @classmethod
+    def from_points(cls, points_per_segment, degree=3, n_ctrl=6, fit: FitChoice | None = None, origins=None, **kw):
+        """Deprecated: :func:`fitted_to_points`."""
+        _deprecated("Boundary.from_points", "paramopt.geometry.boundary.fitted_to_points")
+        return fitted_to_points(points_per_segment, degree, n_ctrl, fit, origins, **kw)
 
     def to_gismo_xml(self, path):
-        """Write the segments as G+Smo ``<Geometry type="BSpline">`` curves, a
-        NURBS segment as ``type="Nurbs"`` with its weights (atomically)."""
-        root = ET.Element("xml")
-        root.append(ET.Comment(XML_COMMENT[4:-3]))  # the marker (pagenum.io.markers)
-        for k, s in enumerate(self.segments):
-            g = ET.SubElement(root, "Geometry", type="Nurbs" if s.rational else "BSpline", id=str(k))
-            basis = ET.SubElement(g, "Basis", type="NurbsBasis" if s.rational else "BSplineBasis")
-            inner = ET.SubElement(basis, "Basis", type="BSplineBasis") if s.rational else basis
-            kv = ET.SubElement(inner, "KnotVector", degree=str(s.degree))
-            kv.text = " ".join(repr(float(x)) for x in s.knots)
-            if s.rational:
-                ET.SubElement(basis, "weights").text = " ".join(repr(float(x)) for x in s.weights)
-            ET.SubElement(g, "coefs", geoDim="2").text = "\n" + "\n".join(
-                f"{x!r} {y!r}" for x, y in s.ctrl.tolist()) + "\n"
-        with atomic_output(path, "wb") as fh:
-            ET.ElementTree(root).write(fh, encoding="UTF-8", xml_declaration=True)
+        """Deprecated: :func:`paramopt.io.gismo_curves.write_boundary`."""
+        _deprecated("Boundary.to_gismo_xml", "paramopt.io.gismo_curves.write_boundary(path, boundary)")
+        file_formats().gismo_curves.write_boundary(path, self)
 
     # ---------------------------------------------------------------- queries
     b = property(lambda self: len(self.segments))
@@ -382,13 +276,90 @@ class Boundary:
                         samples_per_span=self.samples_per_span), report
 
 
-def _repeated_first(P):
+# ------------------------------------------------------ boundaries from data
+def from_control_points(segments, degree=None, knots=None, **kw) -> Boundary:
+    """The boundary of control point arrays ``segments``; ``degree``/``knots``
+    shared or one per segment, None where unknown (default: one Bézier piece
+    of degree m - 1; clamped uniform knots for a degree); ``kw``: the
+    constructor's keywords."""
+    b = len(segments)
+    degrees = list(degree) if isinstance(degree, (list, tuple)) else [degree] * b
+    per = knots is not None and len(knots) > 0 and (knots[0] is None or np.ndim(knots[0]) > 0)
+    vectors = list(knots) if per else [knots] * b
+    if len(degrees) != b or len(vectors) != b:
+        raise BoundaryError(f"{len(degrees) if len(degrees) != b else len(vectors)} degrees or knot vectors "
+                            f"for {b} segments: give one for all segments or one per segment")
+    check_segment_count(b, "the geometry")
+    out = []
+    for k, (P, d, t) in enumerate(zip(segments, degrees, vectors)):
+        m = len(P)
+        if m > MAX_CONTROL_POINTS:
+            raise BoundaryError(f"segment {k + 1}: {m} control points; at most {MAX_CONTROL_POINTS} per segment "
+                                "are accepted")
+        if d is None:
+            d = m - 1 if t is None else len(t) - m - 1
+        if t is None:
+            if not 1 <= d < m:
+                raise BoundaryError(f"segment {k + 1}: degree {d} with {m} control points: need 1 <= degree <= "
+                                    f"{m - 1} (or give the knots)")
+            t = SplineSpace.uniform(d, m).knots
+        out.append(Segment.make(d, t, P, where=f"segment {k + 1}"))
+    return Boundary(out, **kw)
+
+
+def polygon(corners, degree=2, n_ctrl=5, **kw) -> Boundary:
+    """The polygon through ``corners`` (k, 2) in order, one straight segment
+    per side, each in the uniform space of ``degree`` with ``n_ctrl`` control
+    points (:func:`~paramopt.geometry.fitting.line_segment`); a clockwise
+    polygon is reversed (``meta["orientation"]`` says so)."""
+    P = np.asarray(corners, dtype=float)
+    if P.ndim != 2 or P.shape[1] != 2 or len(P) < 3:
+        raise BoundaryError(f"a polygon needs at least 3 corners as a (k, 2) array, got shape {P.shape}")
+    check_segment_count(len(P), "the polygon")
+    check_points(P, "the polygon", "corner")
+    if extent_problem(P):
+        raise BoundaryError(f"the polygon: {extent_problem(P)}")
+    if len(P) > 3 and repeats_first_corner(P):
+        P = P[:-1]  # the first corner repeated at the end
+    segs = [line_segment(P[k], P[(k + 1) % len(P)], degree, n_ctrl) for k in range(len(P))]
+    return counter_clockwise(segs, **kw)
+
+
+def fitted_to_points(points_per_segment, degree=3, n_ctrl=6, fit: FitChoice | None = None, origins=None,
+                     **kw) -> Boundary:
+    """A least-squares fit of each segment's points
+    (:func:`~paramopt.geometry.points.read_points`: chord length, end points
+    kept) of ``degree`` with ``n_ctrl`` control points, or as ``fit`` chooses
+    per segment, with the end tangents it keeps; segment ``k`` ends at the
+    first point of segment ``k + 1``.  A clockwise loop is reversed before the
+    fit; ``meta["fit"]`` holds the largest error per segment."""
+    reading = read_points(points_per_segment, fit or FitChoice(degree=degree, n_ctrl=n_ctrl), origins)
+    fitted = [{"segment": k, "points": int(i["kind"].split()[0]), "max_error": i["fit"]["max_error"]}
+              for k, i in enumerate(reading.info, 1)]
+    meta = {**kw.pop("meta", {}), "fit": fitted, **reading.meta()}
+    return counter_clockwise(reading.segments, **{**kw, "meta": meta})
+
+
+def counter_clockwise(segments, **kw) -> Boundary:
+    """The boundary of ``segments``, reversed (and noted in ``meta``) if it runs clockwise."""
+    if len(segments) >= 2 and Boundary(segments, validate=False).area < 0:
+        kw = {**kw, "reverse": True, "meta": {**kw.get("meta", {}), "orientation": REVERSED}}
+    return Boundary(segments, **kw)
+
+
+def repeats_first_corner(P) -> bool:
     """Is the last corner of the polygon ``P`` its first again (relative to its extent, at any scale)?"""
     extent = np.hypot(*np.ptp(P, axis=0))
     return bool(extent > 0 and np.hypot(*(P[0] - P[-1])) <= REL_TOL * extent)
 
 
-def _located(where, exc):
-    """``exc``'s message prefixed with the file, unless it names it already."""
-    msg = str(exc)
-    return msg if msg.startswith(where) else f"{where}: {msg}"
+def file_formats():
+    """:mod:`paramopt.io`, the readers and writers of the file formats.  They
+    build Boundaries, so they sit above this module: it never imports them but
+    loads them by :data:`FILE_FORMATS` on first use (as plug-ins are loaded)."""
+    return importlib.import_module(FILE_FORMATS)
+
+
+def _deprecated(old, new):
+    warnings.warn(f"{old} is deprecated and will be removed in the next release; use {new}", DeprecationWarning,
+                  stacklevel=3)

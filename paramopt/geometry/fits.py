@@ -7,7 +7,7 @@ arc) is fitted by least squares (:mod:`paramopt.geometry.fitting`).  How:
   ``--degree D`` / ``--ctrl N`` (the patches' options: the fit then lies in
   the patches' space), or ``--fit K=N[:D]`` for segment K;
 * an elliptical arc: a cubic B-spline, its knot spans halved until it is
-  within :data:`~paramopt.geometry.svg.APPROX_REL_TOL` of the diagonal; with
+  within :data:`~paramopt.io.svg.APPROX_REL_TOL` of the diagonal; with
   ``--ctrl N`` (or ``--fit K=N[:D]``) in the uniform space of N control points,
   whatever its error (printed).
 

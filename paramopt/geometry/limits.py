@@ -35,7 +35,7 @@ value out of range ends in one line naming the file, the place and the limit
 """
 from __future__ import annotations
 
-from ..errors import SpaceError
+from ..errors import BoundaryError, SpaceError
 
 COORDINATE_LIMIT = 1e50
 DERIVED_LIMIT = 10 * COORDINATE_LIMIT  # a fit or an elevation of segments in range may overshoot a little
@@ -83,6 +83,13 @@ def check_patch_space(degree, n_ctrl, spans=None, per_span=None):
         raise SpaceError(f"{n_ctrl} control points per side at degree {degree}: the {what} of (6) needs about "
                          f"{gigabytes(need)} (limit {gigabytes(KERNEL_BYTES)}), at most "
                          f"{max_control_points(degree, per_span)} fit at degree {degree}")
+
+
+def check_segment_count(b, where):
+    """At most :data:`MAX_SEGMENTS` segments (:class:`~paramopt.errors.BoundaryError` naming ``where``)."""
+    if b > MAX_SEGMENTS:
+        raise BoundaryError(f"{where}: {b} segments; at most {MAX_SEGMENTS} are accepted (a domain that can be "
+                            "solved has at most 30)")
 
 
 def coordinate_problem(P, limit=COORDINATE_LIMIT):

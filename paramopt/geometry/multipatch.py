@@ -5,14 +5,14 @@
 patches and their derivatives, samples det J and the scaled Jacobian on a
 grid (:func:`~paramopt.geometry.jacobian.sample_jacobian`, the one sampler,
 used by the VTK writer, the picture and the certificate's sampled minima) and
-certifies itself.  The writers (:mod:`paramopt.export`) take a MultiPatch.
+certifies itself.  The writers (:mod:`paramopt.io`) take a MultiPatch.
 
 Patch ``j`` is PAG vertex ``b+1+j``; its net is ``nets[j][i, k, xy]``, ``i``
 along ``u``.  Interfaces are ``(patch_a, side_a, patch_b, side_b, same)``
 with sides S, E, N, W = 0..3 and ``same`` True where the two sides' own
 parameters run the same way; boundary sides ``(patch, side, k)`` for segment
 ``k = 0..b-1``.  ``weights`` ``(p, n+1, n+1)``: NURBS patches with these
-fixed weights (a rational boundary, issue 17), None for B-spline patches.
+fixed weights (a boundary with NURBS segments), None for B-spline patches.
 """
 from __future__ import annotations
 

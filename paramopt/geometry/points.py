@@ -1,4 +1,5 @@
-"""A boundary from points per segment (CSV ``segment,x,y``, :meth:`Boundary.from_points`), fitted visibly.
+"""A boundary from points per segment (CSV ``segment,x,y``, :func:`~paramopt.geometry.boundary.fitted_to_points`),
+fitted visibly.
 
 Each segment's points are fitted by least squares
 (:func:`~paramopt.geometry.fitting.fit_points`: chord length, end points
@@ -20,9 +21,8 @@ import numpy as np
 from ..errors import BoundaryError
 from .fits import FitChoice, point_tangents
 from .fitting import end_direction, estimate_tangent, fit_points
-from .limits import extent_problem
+from .limits import check_segment_count, extent_problem
 from .provenance import Reading
-from .readers import check_segment_count
 from .segments import check_points
 
 REL_TOL = 1e-9  # a segment's last point is the next one's first within this, relative to the extent

@@ -51,11 +51,6 @@ class Reading:
         return out
 
 
-def reversed_pieces(items):
-    """The solved order of a clockwise file's items (segments or infos): the file's last first."""
-    return list(items)[::-1]
-
-
 def file_order_note(b):
     return (f"the file runs clockwise and was reversed: segment k here is the file's segment {b + 1} - k, "
             f"corner k the file's corner {b} - k (corner {b} is corner {b})")
@@ -119,27 +114,3 @@ def scaled_infos(infos, factor):
         fit = info.get("fit")
         out.append({**info, "fit": None if not fit else {**fit, "max_error": fit["max_error"] * factor}})
     return out
-
-
-def gismo_infos(path, segments, approximations):
-    """The infos of the curves of a G+Smo XML file (their ``<Geometry>`` element
-    and line); a NURBS curve that the reader approximated carries its error
-    (the reader's own note says so, so :func:`notes` does not repeat it)."""
-    from pagenum.io.xmldoc import parse_xml
-
-    from ..errors import BoundaryError
-    from .readers import curve_elements
-
-    curves = curve_elements(parse_xml(path, BoundaryError), path)
-    approx = {a["segment"]: a for a in approximations}
-    out = []
-    for k, (g, seg) in enumerate(zip(curves, segments), 1):
-        a = approx.get(k)
-        fit = None if a is None or not a.get("max_error") else {
-            "method": "approximated by the reader", "degree": int(seg.degree), "control_points": len(seg.ctrl),
-            "tangents": "exact", "max_error": float(a["max_error"]), "noted_by_reader": True}
-        ident = "" if g.get("id") is None else f" id={g.get('id')[:20]!r}"
-        out.append({"kind": f"{g.get('type')} curve", "fit": fit, "origin": {
-            "file_segment": k, "where": f"<Geometry type={g.get('type')!r}{ident}>", "line": g.line}})
-    return out
-

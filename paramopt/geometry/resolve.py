@@ -24,12 +24,14 @@ from pagenum.io.limits import excerpt
 
 from .. import examples
 from ..errors import BoundaryError, UsageError
-from .boundary import Boundary
+from .boundary import Boundary, file_formats
 from .provenance import scaled_infos
 from .units import NOT_GIVEN, choose_units
 
-READERS = {".json": Boundary.from_json, ".xml": Boundary.from_gismo_xml, ".svg": Boundary.from_svg,
-           ".csv": Boundary.from_csv}
+
+def suffixes():
+    """The suffixes of the geometry files (:data:`paramopt.io.BOUNDARY_READERS`)."""
+    return tuple(file_formats().BOUNDARY_READERS)
 
 
 def example_names():
@@ -43,40 +45,25 @@ def load_boundary(spec, join_smooth=False, *, units=None, scale=None, fit=None) 
     if isinstance(spec, Boundary):
         return with_units(spec, units, scale)
     if isinstance(spec, dict):
-        return with_units(Boundary.from_json(spec), units, scale)
+        return with_units(file_formats().geometry_json.read_boundary(spec), units, scale)
     if not isinstance(spec, (str, os.PathLike)):
         raise BoundaryError(f"a geometry is a Boundary, a file or an example name, not {type(spec).__name__}")
     path = pathlib.Path(spec)
     if path.exists() and not path.is_file() and str(spec) not in example_names():  # a folder 'hexagon': the example
         kind = "folder" if path.is_dir() else "device, pipe or socket"
-        raise BoundaryError(f"{path}: a {kind}, not a geometry file; give a {', '.join(READERS)} file")
+        raise BoundaryError(f"{path}: a {kind}, not a geometry file; give a {', '.join(suffixes())} file")
     if path.is_file():
-        return with_units(_read(path, path.suffix.lower(), join_smooth, fit), units, scale)
+        return with_units(Boundary.from_file(path, join_smooth=join_smooth, fit=fit), units, scale)
     names = example_names()
     if str(spec) in names:
         with resources.as_file(examples.path(str(spec))) as file:
-            boundary = _read(file, file.suffix.lower(), join_smooth, fit)
+            boundary = Boundary.from_file(file, join_smooth=join_smooth, fit=fit)
         boundary.meta.update({k: v for k, v in examples.meta(str(spec)).items() if k not in boundary.meta})
         boundary.meta["source"] = f"example {spec}"
         return with_units(boundary, units, scale)
     shown = ", ".join(names) if len(", ".join(names)) <= 60 else ", ".join(names[:4]) + ", ..."
-    raise BoundaryError(f"no geometry file {excerpt(str(spec), 60)}: give a file ({', '.join(READERS)}) or an "
+    raise BoundaryError(f"no geometry file {excerpt(str(spec), 60)}: give a file ({', '.join(suffixes())}) or an "
                         f"example name ({shown}; 'paramopt examples' lists them)")
-
-
-def _read(path, suffix, join_smooth, fit):
-    reader = READERS.get(suffix)
-    if reader is None:
-        raise BoundaryError(f"{path}: cannot tell the geometry format from the extension "
-                            f"{path.suffix or '(none)'}; use {' or '.join(READERS)}")
-    if suffix == ".svg":
-        return reader(path, join_smooth=join_smooth, fit=fit)
-    if suffix == ".csv":
-        return reader(path, fit=fit)
-    if fit is not None and (fit.per_segment or fit.estimate or fit.given):
-        raise BoundaryError(f"{path}: --fit and --tangents apply to fitted segments (SVG arcs, CSV points); a "
-                            f"{suffix} file is read exactly")
-    return reader(path)
 
 
 def with_units(boundary, units=None, scale=None) -> Boundary:

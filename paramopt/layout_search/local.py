@@ -131,7 +131,7 @@ class LocalSearchResult:
         return min(others, key=lambda c: (c.objective, c.p, c.pag.code), default=None)
 
     def search_json(self, times=True):
-        """The ``search`` object of ``result.json`` (:mod:`paramopt.export.result`)."""
+        """The ``search`` object of ``result.json`` (:mod:`paramopt.io.result_json`)."""
         t = (lambda x: None if x is None else round(x, 6)) if times else (lambda x: None)
         return {"mode": "local", "status": self.status, "message": self.message, "order": self.order,
                 "budget": dict(self.budget), "deterministic": self.deterministic, "p_min": self.p_min,

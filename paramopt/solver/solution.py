@@ -45,7 +45,7 @@ class Solution:
         return str(Status.SCREENED_OUT) if self.certificate is None else str(self.certificate.status)
 
     def _repr_png_(self):
-        """PNG bytes of the layout picture, for Jupyter (:func:`paramopt.export.plot.png_bytes`)."""
-        from ..export.plot import png_bytes
+        """PNG bytes of the layout picture, for Jupyter (:func:`paramopt.pictures.plot.png_bytes`)."""
+        from ..pictures.plot import png_bytes
 
         return png_bytes(self)

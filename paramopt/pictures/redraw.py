@@ -2,12 +2,12 @@
 
 ``paramopt solve GEOMETRY -o DIR`` writes ``DIR/result.json`` and
 ``DIR/multipatch.xml``; :func:`redraw` reads them back and draws the layout
-picture of :mod:`paramopt.export.plot` (by default to ``DIR/layout.png``):
+picture of :mod:`paramopt.pictures.plot` (by default to ``DIR/layout.png``):
 
 * the multi-patch parameterization from ``multipatch.xml``
-  (:func:`paramopt.export.gismo.read_multipatch_xml`);
+  (:func:`paramopt.io.gismo_multipatch.read_multipatch_xml`);
 * the layout from ``result.json`` (read and checked against its schema by
-  :func:`paramopt.export.result.read_result`): ``best`` (or, where nothing was
+  :func:`paramopt.io.result_json.read_result`): ``best`` (or, where nothing was
   certified regular, ``best_uncertified``), its PAG from the catalog record
   ``pag`` it carries;
 * the certificate computed again from the control nets (``multipatch.xml``
@@ -32,7 +32,7 @@ from pagenum.io.claims import scope
 from pagenum.io.outputs import check_file
 
 from ..errors import ResultError, UsageError
-from .result import read_result
+from ..io.result_json import read_result
 
 PICTURE = "layout.png"
 
@@ -78,7 +78,7 @@ def redraw(folder, out=None, force=False, quantity="scaled", dpi=110) -> Path:
     """Draw the picture of the result folder ``folder`` to ``out`` (default
     ``folder/layout.png``); an existing ``out`` is replaced only with
     ``force``.  ``quantity``: ``"scaled"`` (the scaled Jacobian, default) or
-    ``"det"`` (:func:`paramopt.export.plot.draw_jacobian`).  Returns the path."""
+    ``"det"`` (:func:`paramopt.pictures.plot.draw_jacobian`).  Returns the path."""
     from .plot import QUANTITIES
 
     folder = Path(folder)
@@ -98,7 +98,7 @@ def redraw(folder, out=None, force=False, quantity="scaled", dpi=110) -> Path:
         if not xml_path.is_file():
             raise ResultError(f"{folder}: no multipatch.xml (result.json names the layout {pick['label']}, "
                               "but its patches are not there)")
-        from .gismo import read_multipatch_xml
+        from ..io.gismo_multipatch import read_multipatch_xml
         from .plot import save_layout_png
 
         mp = read_multipatch_xml(xml_path)

@@ -14,7 +14,7 @@ every written file against it).  The file states
   solved numbers relate to the file's order when it was reversed), every
   segment with its origin in the file and its fit (error in the unit and
   relative to the diagonal), every corner with its angle and class
-  (:mod:`paramopt.export.boundary_report`), and the notes of the reader;
+  (:mod:`paramopt.io.check_json`), and the notes of the reader;
 * ``spline_space``: degree, control points per side, knots, how the space was
   chosen, and how each segment was brought into it (method, error); for a
   boundary with NURBS segments also ``rational`` (which segments, the weights
@@ -35,6 +35,31 @@ every written file against it).  The file states
   which the search stopped.
 
 With ``times=False`` every time is null, so reruns are byte-identical.
+
+**Earlier versions.** ``paramopt show`` and ``paramopt plot`` read a result
+folder of any version that ``paramopt solve`` ever wrote (:func:`read_result`,
+:func:`upgrade`; the corpus ``tests/data/compat/results`` holds one of each,
+written by the commits it names):
+
+* **1**: the unversioned files before the self-describing format (no ``format``,
+  ``schema_version``, ``tool``, ``input``, ``boundary``, ``spline_space``, and no
+  catalog record of the PAG).  Checked against ``schemas/result-v1.schema.json``;
+  read with ``null`` for what it does not record, each candidate's label from
+  ``(b, p, pag_id)`` and the PAG of ``best`` rebuilt from its id (the catalog
+  order has not changed since the first catalog, so the id names the same PAG;
+  ``paramopt plot`` also checks it against ``multipatch.xml``);
+* **2**: as 3 without ``pruning`` and the candidates' ``lower_bound``; read with
+  both ``null`` (no pruning) and then checked against the current schema;
+* **3**: as 4 without the description of the boundary as read (``boundary``'s
+  ``units_from``, ``diagonal``, ``file_order``, ``segments`` with their fits,
+  ``corners``) and without ``spline_space.rational``; all of them optional in 4,
+  so a version-3 file is checked against the current schema as it is;
+* **4**: the current version (``schemas/result.schema.json``).
+
+The dict returned has the current shape and says where it came from:
+``upgraded_from`` is the file's version (absent for a current file).  A file of
+a newer version, or one that is none of these, is a one-line
+:class:`~paramopt.errors.ResultError`.
 """
 from __future__ import annotations
 
@@ -46,12 +71,17 @@ from importlib import resources
 from pagenum.about import DISTRIBUTION, installed_version
 from pagenum.io.catalog import record
 from pagenum.io.files import atomic_output
+from pagenum.io.jsonio import read_json, validate
 
 from .. import examples
+from ..errors import ResultError
 from ..solver.settings import NAMES
-from .result_versions import CURRENT, FORMAT, upgrade
+from .check_json import boundary_json
 
-SCHEMA_VERSION = CURRENT  # the versions and what each adds: paramopt.export.result_versions
+CURRENT = 4
+FORMAT = "paramopt-result"
+SCHEMAS = {1: ("paramopt", "result-v1"), CURRENT: ("paramopt", "result")}
+SCHEMA_VERSION = CURRENT  # the versions and what each adds: the module docstring
 SCALE_EXPONENTS = {"length": 2, "uniformity": 2, "orthogonality": 4, "skewness": 0, "area": 4}
 
 
@@ -121,8 +151,6 @@ def _chosen(c, area, times):
 
 
 def _boundary_json(result, corner_sources=None):
-    from .boundary_report import boundary_json
-
     flags = result.pattern.flags
     sources = corner_sources or ["given to the search"] * len(flags)
     return boundary_json(result.problem, flags, sources)
@@ -143,7 +171,7 @@ def space_json(problem):
 
 
 def rational_json(problem) -> dict:
-    """``spline_space.rational`` of a boundary with NURBS segments (issue 17)."""
+    """``spline_space.rational`` of a boundary with NURBS segments (NURBS patches with fixed weights)."""
     from ..solver.rational_kernel import rational_points
 
     rep, space = problem.space_report, problem.space
@@ -204,13 +232,9 @@ def result_json(result, times=True, given=None, corner_sources=None) -> dict:
 def read_result(folder):
     """The ``result.json`` of a folder written by ``paramopt solve`` (any version),
     checked against the schema of its version and read as the current one
-    (:func:`paramopt.export.result_versions.upgrade`); anything else is a one-line
+    (:func:`upgrade`); anything else is a one-line
     :class:`~paramopt.errors.ResultError` (``paramopt show`` and ``plot`` read it here)."""
     import os
-
-    from pagenum.io.jsonio import read_json
-
-    from ..errors import ResultError
 
     if not os.path.isdir(folder):
         what = "is not a folder" if os.path.exists(folder) else "no such folder"
@@ -228,3 +252,78 @@ def write_result_json(path, result, times=True, given=None, corner_sources=None)
         json.dump(obj, fh, indent=1)
         fh.write("\n")
     return obj
+
+
+# ------------------------------------------------------- earlier versions
+def schema_version(res, path) -> int:
+    """The schema version of the parsed ``result.json`` ``res`` (1 for the unversioned files)."""
+    if not isinstance(res, dict):
+        raise ResultError(f"{path}: $: is not of type 'object'; is this a result.json of 'paramopt solve'?")
+    if "schema_version" not in res and "format" not in res:
+        if "candidates" in res and "b" in res:
+            return 1
+        raise ResultError(f"{path}: neither a 'format' and 'schema_version' nor the keys of an earlier result.json; "
+                          "is this a result.json of 'paramopt solve'?")
+    version = res.get("schema_version")
+    if res.get("format") != FORMAT or type(version) is not int:
+        raise ResultError(f"{path}: $.format, $.schema_version: expected {FORMAT!r} and a version 1 to {CURRENT}, "
+                          f"got {str(res.get('format'))[:40]!r} and {str(version)[:20]!r}")
+    if version > CURRENT:
+        raise ResultError(f"{path}: $.schema_version: {version}, written by a newer paramopt; this one reads "
+                          f"versions 1 to {CURRENT}: update paramopt")
+    if version < 2:
+        raise ResultError(f"{path}: $.schema_version: {version}; the versions are 1 (unversioned) to {CURRENT}")
+    return version
+
+
+def upgrade(res, path) -> dict:
+    """``res`` (a parsed ``result.json``) checked against the schema of its version
+    and read as the current version (the module docstring: earlier versions)."""
+    version = schema_version(res, path)
+    if version == CURRENT:
+        return validate(res, SCHEMAS[CURRENT], path, ResultError)
+    if version == 3:
+        out = validate({**res, "schema_version": CURRENT}, SCHEMAS[CURRENT], path, ResultError)
+    elif version == 2:
+        out = {**res, "schema_version": CURRENT, "pruning": res.get("pruning")}
+        for c in [out.get("best"), out.get("best_uncertified"), *out.get("candidates", [])]:
+            if isinstance(c, dict):
+                c.setdefault("lower_bound", None)
+        out = validate(out, SCHEMAS[CURRENT], path, ResultError)
+    else:
+        out = _from_version_1(validate(res, SCHEMAS[1], path, ResultError), path)
+    out["upgraded_from"] = version
+    return out
+
+
+def _candidate(c, b):
+    """A version-1 candidate in the current shape (what it does not record: null)."""
+    reg = dict(c["regularity"])
+    reg.setdefault("min_det", None)
+    reg.setdefault("min_scaled_jacobian", None)
+    reg["certified_regular"] = reg["status"] == "certified-regular"
+    return {**c, "regularity": reg, "objective_normalised": None, "terms_normalised": None, "lower_bound": None,
+            "label": f"({b}|{c['p']}|{c['pag_id']})"}
+
+
+def _from_version_1(res, path):
+    from pagenum.cell import Cell
+    from pagenum.errors import PagError
+
+    b = res["b"]
+    best = None
+    if res["best"] is not None:
+        best = _candidate(res["best"], b)
+        try:
+            pag = Cell(b, best["p"]).unrank(best["pag_id"] - 1)
+        except (PagError, IndexError, ValueError) as exc:
+            raise ResultError(f"{path}: $.best: the PAG {best['label']} does not exist: {exc}") from None
+        best["pag"] = record(pag, best["pag_id"])
+    return {
+        "format": FORMAT, "schema_version": CURRENT, "tool": {"name": "pagtoolkit", "version": None},
+        "input": None, "geometry": res["geometry"], "boundary": None, "spline_space": None, "objective": None,
+        "b": b, "p_max": res["p_max"], "nonconvex_corners": res["nonconvex_corners"],
+        "valid_pags": res["valid_pags"], "solved": res.get("solved"), "screened": res["screened"], "pruning": None,
+        "time_s": res["time_s"], "best": best, "best_uncertified": None,
+        "candidates": [_candidate(c, b) for c in res["candidates"]],
+    }

@@ -1,4 +1,4 @@
-"""A boundary from an SVG file: one closed path, read with :mod:`svgelements`, in the drawing's own units.
+"""SVG: a boundary from one closed path of a drawing, read with :mod:`svgelements`, in the drawing's own units.
 
 The file must hold exactly one shape with a single closed subpath (a
 ``<path>``, ``<polygon>``, ``<rect>``, ``<circle>``, ...; a second subpath
@@ -52,18 +52,18 @@ import numpy as np
 from pagenum.io.limits import clip, excerpt
 from pagenum.io.xmldoc import parse_xml
 
-from ..errors import BoundaryError
-from .fits import FitChoice
-from .fitting import approximate
-from .joins import join_reading
-from .limits import MIN_EXTENT, coordinate_message, coordinate_problem
-from .provenance import Reading
-from .segments import Segment
-from .spline import SplineSpace
-from .units import svg_units
+from ..errors import BoundaryError, located
+from ..geometry.boundary import counter_clockwise
+from ..geometry.fits import FitChoice
+from ..geometry.fitting import approximate
+from ..geometry.joins import join_reading
+from ..geometry.limits import MIN_EXTENT, coordinate_message, coordinate_problem
+from ..geometry.provenance import Reading
+from ..geometry.segments import Segment
+from ..geometry.spline import SplineSpace
+from ..geometry.units import svg_units
 
 APPROX_REL_TOL = 1e-5  # arcs: largest error, relative to the bounding-box diagonal of the path
-SHAPE_TAGS = ("path", "rect", "circle", "ellipse", "line", "polyline", "polygon")
 COMMANDS = {"close": ("Z", "closing line"), "line": ("L", "line"), "quadratic": ("Q", "quadratic Bézier"),
             "cubic": ("C", "cubic Bézier"), "arc": ("A", "elliptical arc")}
 TRANSFORM_ARITY = {"matrix": (6,), "translate": (1, 2), "scale": (1, 2), "rotate": (1, 3), "skewx": (1,),
@@ -71,6 +71,21 @@ TRANSFORM_ARITY = {"matrix": (6,), "translate": (1, 2), "scale": (1, 2), "rotate
 """How many numbers each SVG transform takes (SVG 1.1, 7.6)."""
 _NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?(?:deg|rad|grad|turn|px|pt|pc|mm|cm|in|em|ex|%)?"
 _TRANSFORM = re.compile(r"\s*([A-Za-z]+)\s*\(([^()]*)\)\s*,?")
+
+
+def read_boundary(path, join_smooth=False, fit: FitChoice | None = None, **kw):
+    """The :class:`~paramopt.geometry.boundary.Boundary` of the one closed path
+    of an SVG file (:func:`read_svg`: every piece one segment, arcs
+    approximated with exact end tangents, the drawing's user units, y flipped,
+    clockwise reversed); ``kw``: the constructor's keywords."""
+    reading = read_svg(path, join_smooth=join_smooth, fit=fit)
+    approx = [{"segment": k, "what": i["kind"], "control_points": i["fit"]["control_points"],
+               "max_error": i["fit"]["max_error"]} for k, i in enumerate(reading.info, 1) if i["fit"]]
+    kw.setdefault("meta", {}).update(source=str(path), approximations=approx, **reading.meta())
+    try:
+        return counter_clockwise(reading.segments, **kw)
+    except BoundaryError as exc:
+        raise BoundaryError(located(str(path), exc)) from None
 
 
 def transform_problem(text):
@@ -346,11 +361,3 @@ def read_svg(path, join_smooth=False, rel_tol=APPROX_REL_TOL, fit: FitChoice | N
     if join_smooth:
         join_reading(reading, _describe(elem))
     return reading
-
-
-def read_svg_segments(path, join_smooth=False, rel_tol=APPROX_REL_TOL):
-    """``(segments, notes, approximations)`` as earlier versions returned them (:func:`read_svg`)."""
-    r = read_svg(path, join_smooth, rel_tol)
-    approx = [{"segment": k, "what": i["kind"], "control_points": i["fit"]["control_points"],
-               "max_error": i["fit"]["max_error"]} for k, i in enumerate(r.info, 1) if i["fit"]]
-    return r.segments, r.notes, approx

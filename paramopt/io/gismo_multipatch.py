@@ -11,12 +11,12 @@ Layout of the file (the one G+Smo's own ``gsFileData.save`` writes for a
 * ``<MultiPatch parDim="2" id="p">`` with ``<patches type="id_range">0
   p-1</patches>``, ``<interfaces>`` and the boundary.
 
-NURBS patches (a rational boundary, issue 17) are ``<Geometry
+NURBS patches (a boundary with NURBS segments) are ``<Geometry
 type="TensorNurbs2">`` with a ``<Basis type="TensorNurbsBasis2">`` holding the
 ``TensorBSplineBasis2`` above and ``<weights>`` (one per control point, in the
 order of ``<coefs>``, which hold the Cartesian control points), as G+Smo's
 ``gsFileData`` writes a ``gsTensorNurbs<2>``; pygismo and splinepy read them
-back (``tests/paramopt/export/test_interop.py``).
+back (``tests/paramopt/io/test_interop.py``).
 
 Sides are G+Smo ``boxSide`` numbers: 1 west (u = 0), 2 east (u = 1), 3 south
 (v = 0), 4 north (v = 1); ``direction`` is the fixed parameter (0 for
