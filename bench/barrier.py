@@ -13,7 +13,7 @@ For every case, in the same run:
   Gauss-Newton, certification);
 * G+Smo: the same multipatch (same boundary, same PAG, its interfaces, the
   start ``--start``: our linear start (5), default, or our result) written by
-  :func:`paramopt.export.gismo.write_multipatch_xml`, read by
+  :func:`paramopt.io.gismo_multipatch.write_multipatch_xml`, read by
   ``pygismo.io.gsFileData`` and handed to ``pygismo.modelling.gsBarrierPatch2``
   in both of its modes: ``global`` (``patchWise=False``: boundary fixed,
   interface control points shared and free) and ``patchwise``
@@ -46,7 +46,7 @@ import time
 import numpy as np
 
 from paramopt.geometry.boundary import Boundary
-from paramopt.export.gismo import coefs_to_net, write_multipatch_xml
+from paramopt.io.gismo_multipatch import coefs_to_net, write_multipatch_xml
 from paramopt.geometry.multipatch import MultiPatch
 from paramopt.geometry.spline import side_indices
 from paramopt.reference.functionals import Functionals
@@ -149,7 +149,7 @@ def bench_case(name, path, key, catalogs, start_mode, repeat, log):
         print(f"skipping {name} {label}: no authors' catalog {catalog}", file=sys.stderr)
         return []
     pag = read_gismo_catalog(catalog)[(b, p)][row - 1]
-    geometry = Boundary.from_json(path)
+    geometry = Boundary.from_file(path)
     weights = geometry.meta["weights"]
     space = geometry.space
     fun = Functionals(space, pag.p)

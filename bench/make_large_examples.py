@@ -258,7 +258,7 @@ def corner_groups(flags):
 
 
 def build(maker):
-    from paramopt.geometry.boundary import Boundary
+    from paramopt.io.geometry_json import read_boundary
     from paramopt.geometry.corners import nonconvex_from_geometry
     from pagenum.theory.fewest import fewest_patches
 
@@ -266,7 +266,7 @@ def build(maker):
     ctrl = [np.round(C, 9) for C, _ in segs]
     for k in range(len(ctrl)):  # consecutive segments share their end point exactly
         ctrl[k][-1] = ctrl[(k + 1) % len(ctrl)][0]
-    B = Boundary.from_json({"segments": [C.tolist() for C in ctrl], "degree": DEGREE, "knots": KNOTS})
+    B = read_boundary({"segments": [C.tolist() for C in ctrl], "degree": DEGREE, "knots": KNOTS})
     flags = nonconvex_from_geometry(B)
     p_min = fewest_patches(flags)[0]
     data = {"name": meta["name"], "description": meta["description"],

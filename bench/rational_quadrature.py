@@ -62,7 +62,7 @@ from paramopt import examples
 from importlib import resources
 mode, p_max = sys.argv[1], int(sys.argv[2])
 with resources.as_file(examples.path("plate_with_hole")) as f:
-    B = Boundary.from_gismo_xml(f, rel_tol_nurbs=None if mode == "exact" else 1e-4)
+    B = Boundary.from_file(f, rel_tol_nurbs=None if mode == "exact" else 1e-4)
 B.meta.update(examples.meta("plate_with_hole"))
 t0 = time.perf_counter()
 r = search(B, p_max=p_max, workers=1)

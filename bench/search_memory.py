@@ -36,11 +36,11 @@ def stand_in(problem, pags):
 def polygon14():
     import numpy as np
 
-    from paramopt.geometry.boundary import Boundary
+    from paramopt.geometry.boundary import Boundary, polygon
     from paramopt.solver.problem import Problem
 
     k = np.arange(14)
-    return Problem.of(Boundary.polygon(np.c_[np.cos(2 * np.pi * k / 14), np.sin(2 * np.pi * k / 14)]))
+    return Problem.of(polygon(np.c_[np.cos(2 * np.pi * k / 14), np.sin(2 * np.pi * k / 14)]))
 
 
 class TreePeak:

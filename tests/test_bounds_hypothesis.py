@@ -21,7 +21,7 @@ from pagenum.io.jsonio import loads
 from pagenum.io.xmldoc import parse_xml
 from paramopt.cli import main as paramopt_main
 from paramopt.errors import BoundaryError
-from paramopt.geometry.boundary import Boundary
+from paramopt.geometry.boundary import Boundary, fitted_to_points, from_control_points, polygon
 from tests.helpers import reseal, run_main
 
 CASES = settings(max_examples=40, deadline=None, derandomize=True,
@@ -146,8 +146,8 @@ def test_coordinates(exponent, mantissa, sign):
         biggest, extent = float(np.max(np.abs(P))), math.hypot(2 * s, 2 * s) if math.isfinite(s) else math.inf
         ok = math.isfinite(biggest) and biggest <= 1e50 and extent >= 1e-50
         expected = ["coincide"] if extent == 0 else (["1e-50"] if extent < 1e-50 else ["1e+50", "not finite"])
-        for build in (lambda: Boundary.from_arrays(segs, degree=1), lambda: Boundary.polygon(P),
-                      lambda: Boundary.from_points(segs, degree=1, n_ctrl=2)):  # s < 0: turned by 180 degrees, still CCW
+        for build in (lambda: from_control_points(segs, degree=1), lambda: polygon(P),
+                      lambda: fitted_to_points(segs, degree=1, n_ctrl=2)):  # s < 0: turned by 180 degrees, still CCW
             try:
                 build()
             except BoundaryError as exc:

@@ -22,7 +22,7 @@ from pagenum.generators.g import iter_codes, iter_ranked_codes
 from pagenum.io.catalog import iter_records, read_header
 from paramopt.cli import main as paramopt_main
 from paramopt.errors import ParamoptWarning
-from paramopt.export.result import read_result
+from paramopt.io.result_json import read_result
 from paramopt.geometry.resolve import load_boundary
 from paramopt.solver.settings import NAMES, Settings
 from tests.helpers import run_main

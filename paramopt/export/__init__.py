@@ -1,2 +1,3 @@
-"""Writing results for other tools: G+Smo multipatch XML (and reading it
-back), VTK for ParaView, pictures, and ``result.json``."""
+"""Deprecated: the writers and readers are in :mod:`paramopt.io` (one module per
+file format) and the pictures in :mod:`paramopt.pictures`; the modules of this
+package are aliases of those for one release."""

@@ -34,10 +34,10 @@ release, with a ``DeprecationWarning``.
 from __future__ import annotations
 
 import importlib
-import warnings
 
 import numpy as np
 
+from ..deprecation import warn_renamed
 from ..errors import BoundaryError
 from .fits import FitChoice
 from .fitting import line_segment
@@ -95,48 +95,48 @@ class Boundary:
     @classmethod
     def from_json(cls, path_or_dict, **kw):
         """Deprecated: :meth:`from_file` (a dict: :func:`paramopt.io.geometry_json.read_boundary`)."""
-        _deprecated("Boundary.from_json", "Boundary.from_file(path)")
+        warn_renamed("Boundary.from_json", "Boundary.from_file(path)")
         return file_formats().geometry_json.read_boundary(path_or_dict, **kw)
 
     @classmethod
     def from_gismo_xml(cls, path, rel_tol_nurbs=None, **kw):
         """Deprecated: :meth:`from_file` (:func:`paramopt.io.gismo_curves.read_boundary`)."""
-        _deprecated("Boundary.from_gismo_xml", "Boundary.from_file(path)")
+        warn_renamed("Boundary.from_gismo_xml", "Boundary.from_file(path)")
         return file_formats().gismo_curves.read_boundary(path, rel_tol_nurbs=rel_tol_nurbs, **kw)
 
     @classmethod
     def from_svg(cls, path, join_smooth=False, fit: FitChoice | None = None, **kw):
         """Deprecated: :meth:`from_file` (:func:`paramopt.io.svg.read_boundary`)."""
-        _deprecated("Boundary.from_svg", "Boundary.from_file(path)")
+        warn_renamed("Boundary.from_svg", "Boundary.from_file(path)")
         return file_formats().svg.read_boundary(path, join_smooth=join_smooth, fit=fit, **kw)
 
     @classmethod
     def from_csv(cls, path, fit: FitChoice | None = None, **kw):
         """Deprecated: :meth:`from_file` (:func:`paramopt.io.csv_points.read_boundary`)."""
-        _deprecated("Boundary.from_csv", "Boundary.from_file(path)")
+        warn_renamed("Boundary.from_csv", "Boundary.from_file(path)")
         return file_formats().csv_points.read_boundary(path, fit=fit, **kw)
 
     @classmethod
     def from_arrays(cls, segments, degree=None, knots=None, **kw):
         """Deprecated: :func:`from_control_points`."""
-        _deprecated("Boundary.from_arrays", "paramopt.geometry.boundary.from_control_points")
+        warn_renamed("Boundary.from_arrays", "paramopt.geometry.boundary.from_control_points")
         return from_control_points(segments, degree, knots, **kw)
 
     @classmethod
     def polygon(cls, corners, degree=2, n_ctrl=5, **kw):
         """Deprecated: :func:`polygon`."""
-        _deprecated("Boundary.polygon", "paramopt.geometry.boundary.polygon")
+        warn_renamed("Boundary.polygon", "paramopt.geometry.boundary.polygon")
         return polygon(corners, degree, n_ctrl, **kw)
 
     @classmethod
     def from_points(cls, points_per_segment, degree=3, n_ctrl=6, fit: FitChoice | None = None, origins=None, **kw):
         """Deprecated: :func:`fitted_to_points`."""
-        _deprecated("Boundary.from_points", "paramopt.geometry.boundary.fitted_to_points")
+        warn_renamed("Boundary.from_points", "paramopt.geometry.boundary.fitted_to_points")
         return fitted_to_points(points_per_segment, degree, n_ctrl, fit, origins, **kw)
 
     def to_gismo_xml(self, path):
         """Deprecated: :func:`paramopt.io.gismo_curves.write_boundary`."""
-        _deprecated("Boundary.to_gismo_xml", "paramopt.io.gismo_curves.write_boundary(path, boundary)")
+        warn_renamed("Boundary.to_gismo_xml", "paramopt.io.gismo_curves.write_boundary(path, boundary)")
         file_formats().gismo_curves.write_boundary(path, self)
 
     # ---------------------------------------------------------------- queries
@@ -359,7 +359,3 @@ def file_formats():
     loads them by :data:`FILE_FORMATS` on first use (as plug-ins are loaded)."""
     return importlib.import_module(FILE_FORMATS)
 
-
-def _deprecated(old, new):
-    warnings.warn(f"{old} is deprecated and will be removed in the next release; use {new}", DeprecationWarning,
-                  stacklevel=3)

@@ -46,7 +46,7 @@ def compute(examples=EXAMPLES, workers=1, quiet=True):
         raise ParamoptError("Table 2 needs ../shared/geometries; set $PAG_SHARED")
     rows = []
     for name in examples:
-        B = Boundary.from_json(os.path.join(root, "geometries", f"{name}.json"))
+        B = Boundary.from_file(os.path.join(root, "geometries", f"{name}.json"))
         meta, b = B.meta, B.b
         counts = valid_counts(B)
         grouped = search(B, corners="groups", steps=PAPER_STEPS, workers=workers, progress=not quiet)

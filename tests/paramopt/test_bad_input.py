@@ -160,7 +160,7 @@ def test_output_into_current_folder_is_refused(tmp_path, monkeypatch):
 
 def test_a_failed_run_leaves_no_folder(tmp_path, monkeypatch):
     geo = write_json(tmp_path, SQUARE)
-    import paramopt.export.vtk as vtk
+    import paramopt.io.vtk as vtk
 
     def broken(*a, **k):
         raise OSError(28, "No space left on device")

@@ -34,7 +34,7 @@ def test_large_example_is_a_valid_boundary_with_its_corners(name):
     assert name in examples.names()
     data = json.loads(examples.path(name).read_text(encoding="utf-8"))
     assert not list(Draft7Validator(schema("paramopt", "geometry")).iter_errors(data))
-    B = Boundary.from_json(str(examples.path(name)))  # validated: closed, no self-intersection, b even
+    B = Boundary.from_file(str(examples.path(name)))  # validated: closed, no self-intersection, b even
     assert B.b == b and b % 2 == 0 and B.area > 0
     corners = classify_corners(B)
     assert "".join("N" if c.nonconvex else "C" for c in corners) == pattern

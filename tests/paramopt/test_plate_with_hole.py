@@ -10,8 +10,8 @@ import pytest
 
 from paramopt import examples
 from paramopt.cli import main
-from paramopt.export.gismo import read_multipatch_xml
-from paramopt.export.result import read_result
+from paramopt.io.gismo_multipatch import read_multipatch_xml
+from paramopt.io.result_json import read_result
 from paramopt.geometry.resolve import load_boundary
 from tests.helpers import run_main
 

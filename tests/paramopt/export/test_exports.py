@@ -1,4 +1,4 @@
-"""paramopt.export.gismo / export_vtk / plot: round trips and atomic files.
+"""paramopt.io.gismo_multipatch / export_vtk / plot: round trips and atomic files.
 
 Synthetic cases need nothing outside the checkout (a b = 4 quadrilateral
 with the PAGs of pagenum.iter_pags); the hexagon case uses ../shared.
@@ -13,14 +13,14 @@ from matplotlib.figure import Figure
 
 from pagenum import iter_pags
 from pagenum.io.gismo_xml import read_gismo_catalog
-from paramopt.geometry.boundary import Boundary
+from paramopt.geometry.boundary import Boundary, from_control_points
 from pagenum.errors import OutputError
 from paramopt.errors import GismoXMLError
-from paramopt.export.gismo import (
+from paramopt.io.gismo_multipatch import (
     coefs_to_net, interface_maps, net_to_coefs, read_multipatch_xml, write_multipatch_xml,
 )
-from paramopt.export.vtk import write_vtu
-from paramopt.export.plot import save_layout_png
+from paramopt.io.vtk import write_vtu
+from paramopt.pictures.plot import save_layout_png
 from paramopt.geometry.multipatch import MultiPatch
 from paramopt.solver.solve import solve
 from paramopt.geometry.spline import SplineSpace
@@ -40,12 +40,12 @@ def synthetic(request):
     b, p = request.param
     space = SplineSpace.uniform(2, 4)
     pag = next(iter(iter_pags(b, p)))
-    return solve(Boundary.from_arrays(quad_domain(space), degree=space.degree, knots=space.knots), pag), pag
+    return solve(from_control_points(quad_domain(space), degree=space.degree, knots=space.knots), pag), pag
 
 
 @pytest.fixture(scope="module")
 def hexagon(shared_dir, reference_catalogs):
-    g = Boundary.from_json(shared_dir / "geometries" / "hexagon.json")
+    g = Boundary.from_file(shared_dir / "geometries" / "hexagon.json")
     pag = read_gismo_catalog(reference_catalogs / "Top6.xml")[(6, 6)][15]
     return solve(g, pag, weights=g.meta["weights"]), pag
 

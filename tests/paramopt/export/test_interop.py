@@ -10,9 +10,9 @@ import pytest
 
 from pagenum import iter_pags
 from pagenum.io.gismo_xml import read_gismo_catalog
-from paramopt.geometry.boundary import Boundary
-from paramopt.export.gismo import TO_GISMO, coefs_to_net, read_multipatch_xml, write_multipatch_xml
-from paramopt.export.vtk import write_vtu
+from paramopt.geometry.boundary import Boundary, from_control_points
+from paramopt.io.gismo_multipatch import TO_GISMO, coefs_to_net, read_multipatch_xml, write_multipatch_xml
+from paramopt.io.vtk import write_vtu
 from paramopt.solver.solve import solve
 from paramopt.geometry.spline import SplineSpace, side_indices
 
@@ -36,13 +36,13 @@ def case(request, tmp_path_factory):
     if request.param == "hexagon":
         shared = request.getfixturevalue("shared_dir")
         catalogs = request.getfixturevalue("reference_catalogs")
-        g = Boundary.from_json(shared / "geometries" / "hexagon.json")
+        g = Boundary.from_file(shared / "geometries" / "hexagon.json")
         pag = read_gismo_catalog(catalogs / "Top6.xml")[(6, 6)][15]
         s = solve(g, pag, weights=g.meta["weights"])
     else:
         p = int(request.param[3:])
         space = SplineSpace.uniform(2, 4)
-        s = solve(Boundary.from_arrays(quad_domain(space), degree=space.degree, knots=space.knots), next(iter(iter_pags(4, p))))
+        s = solve(from_control_points(quad_domain(space), degree=space.degree, knots=space.knots), next(iter(iter_pags(4, p))))
     path = tmp_path_factory.mktemp(request.param) / "multipatch.xml"
     write_multipatch_xml(path, s)
     return s, path

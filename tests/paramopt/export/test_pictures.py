@@ -1,4 +1,4 @@
-"""The layout picture (paramopt.export.plot), its redrawing from a result folder (paramopt.export.redraw)
+"""The layout picture (paramopt.pictures.plot), its redrawing from a result folder (paramopt.pictures.redraw)
 and the pictures Jupyter shows (Solution._repr_png_).
 
 Synthetic cases need nothing outside the checkout (a b = 4 quadrilateral); the hexagon case uses ../shared.
@@ -19,10 +19,10 @@ from pagenum import iter_pags
 from pagenum.errors import OutputError
 from pagenum.io.catalog import pag_from_record, record
 from paramopt.errors import GismoXMLError, ResultError, UsageError
-from paramopt.export.gismo import read_multipatch_xml, write_multipatch_xml
-from paramopt.export.plot import jacobian_scale, layout_figure, png_bytes, save_layout_png
-from paramopt.export.redraw import redraw
-from paramopt.geometry.boundary import Boundary
+from paramopt.io.gismo_multipatch import read_multipatch_xml, write_multipatch_xml
+from paramopt.pictures.plot import jacobian_scale, layout_figure, png_bytes, save_layout_png
+from paramopt.pictures.redraw import redraw
+from paramopt.geometry.boundary import Boundary, from_control_points
 from paramopt.geometry.multipatch import MultiPatch
 from paramopt.geometry.spline import SplineSpace
 from paramopt.solver.solve import solve
@@ -46,12 +46,12 @@ def synthetic():
     """A quadrilateral with the first PAG (4|5|1)."""
     space = SplineSpace.uniform(2, 4)
     pag = _pag(4, 5, 1)
-    return solve(Boundary.from_arrays(quad_domain(space), degree=space.degree, knots=space.knots), pag), (4, 5, 1)
+    return solve(from_control_points(quad_domain(space), degree=space.degree, knots=space.knots), pag), (4, 5, 1)
 
 
 @pytest.fixture(scope="module")
 def hexagon(shared_dir):
-    g = Boundary.from_json(shared_dir / "geometries" / "hexagon.json")
+    g = Boundary.from_file(shared_dir / "geometries" / "hexagon.json")
     return solve(g, _pag(*HEXAGON_BEST), weights=g.meta["weights"])
 
 
@@ -216,7 +216,7 @@ def test_solution_repr_png(synthetic):
 def test_imports_do_not_load_matplotlib_and_pictures_never_load_pyplot():
     code = (
         "import sys, numpy as np, pagenum, paramopt, paramopt.solver.solution, pagenum.model.pag\n"
-        "from paramopt.export import redraw\n"
+        "from paramopt.pictures import redraw\n"
         "assert 'matplotlib' not in sys.modules, sorted(m for m in sys.modules if 'matplotlib' in m)\n"
         "from paramopt.geometry.spline import SplineSpace\n"
         "from paramopt.geometry.multipatch import MultiPatch\n"
@@ -236,7 +236,7 @@ def test_imports_do_not_load_matplotlib_and_pictures_never_load_pyplot():
 # ------------------------------------------------------------------ paramopt plot DIR
 def _folder(tmp_path, sol, ident, name="run"):
     """A result folder as 'paramopt solve' writes it: the real writers, for a search result holding ``sol``."""
-    from paramopt.export.result import write_result_json
+    from paramopt.io.result_json import write_result_json
     from paramopt.layout_search.candidates import Candidate
     from paramopt.layout_search.search import SearchResult, corner_pattern
     from paramopt.solver.problem import Problem
@@ -245,7 +245,7 @@ def _folder(tmp_path, sol, ident, name="run"):
     folder = tmp_path / name
     folder.mkdir()
     space = SplineSpace.uniform(2, 4)
-    problem = Problem.of(Boundary.from_arrays(quad_domain(space), degree=space.degree, knots=space.knots,
+    problem = Problem.of(from_control_points(quad_domain(space), degree=space.degree, knots=space.knots,
                                               meta={"name": "quad"}))
     cand = Candidate(0, b, p, i, sol.pag, solution=sol)
     result = SearchResult(cand, [cand], problem, corner_pattern(problem.boundary, "geometry"), p, 0.0)

@@ -72,9 +72,10 @@ def test_normalised_terms_do_not_depend_on_the_scale(tmp_path):
 def test_same_geometry_same_boundary_digest(tmp_path, l_result):
     _, _, res = l_result
     from paramopt.geometry.boundary import Boundary
+    from paramopt.io.gismo_curves import write_boundary
 
     xml = tmp_path / "L.xml"  # the same degree-1 segments, written as G+Smo curves
-    Boundary.from_csv(l_result[0]).to_gismo_xml(xml)
+    write_boundary(xml, Boundary.from_file(l_result[0]))
     code, _, err = run_main(main, ["-q", "solve", str(xml), "--p-max", "4", "--no-times", "-o", str(tmp_path / "o")])
     assert code == 0, err
     other = json.loads((tmp_path / "o" / "result.json").read_text())

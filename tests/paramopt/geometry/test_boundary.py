@@ -4,7 +4,8 @@ import json
 import numpy as np
 import pytest
 
-from paramopt.geometry.boundary import Boundary
+from paramopt.io.gismo_curves import write_boundary
+from paramopt.geometry.boundary import Boundary, from_control_points
 from paramopt.errors import BoundaryError
 from paramopt.geometry.segments import Segment
 from paramopt.geometry.spline import SplineSpace
@@ -59,7 +60,7 @@ def test_every_shared_geometry_loads(shared_dir):
                 "car": 25, "puzzle_piece_1": 36, "puzzle_piece_2": 36, "flow_passage": 16}
     for path in geometry_files(shared_dir):
         data = json.loads(path.read_text())
-        B = Boundary.from_json(path)
+        B = Boundary.from_file(path)
         assert B.b == len(data["segments"]) and B.b % 2 == 0
         assert B.area > 0 and B.in_common_space
         n = B.space.n
@@ -77,7 +78,7 @@ def test_every_shared_geometry_loads(shared_dir):
 
 
 def test_jet_area_and_scaling(shared_dir):
-    B = Boundary.from_json(shared_dir / "geometries" / "jet.json")
+    B = Boundary.from_file(shared_dir / "geometries" / "jet.json")
     assert np.isclose(B.area, 80 * (12 / 16) ** 2)  # the polygon's area, scaled by 12/16
     assert np.allclose(B.bbox[1], [9, 12])
 
@@ -85,26 +86,26 @@ def test_jet_area_and_scaling(shared_dir):
 # ------------------------------------------------------------------ errors
 def test_odd_number_of_segments():
     with pytest.raises(BoundaryError, match="3 boundary segments: b must be even"):
-        Boundary.from_arrays(polygon([[0, 0], [1, 0], [0, 1]]))
+        from_control_points(polygon([[0, 0], [1, 0], [0, 1]]))
 
 
 def test_open_loop_names_the_segments():
     segs = polygon([[0, 0], [1, 0], [1, 1], [0, 1]])
     segs[2] = segs[2] + [0, 0.01]
     with pytest.raises(BoundaryError, match="open at corner 2: segment 2 ends .* segment 3 starts"):
-        Boundary.from_arrays(segs)
+        from_control_points(segs)
 
 
 def test_clockwise_loop_and_reverse():
     cw = polygon([[0, 0], [0, 1], [1, 1], [1, 0]])
     with pytest.raises(BoundaryError, match=r"clockwise.*Boundary.reversed\(\) or reverse=True"):
-        Boundary.from_arrays(cw)
-    B = Boundary.from_arrays(cw, reverse=True)
+        from_control_points(cw)
+    B = from_control_points(cw, reverse=True)
     assert np.isclose(B.area, 1)
     assert np.allclose(B.segments[0].ctrl, [[0, 0], [1, 0]])  # old last segment (1,0)->(0,0), run backwards
-    R = Boundary.from_arrays(cw, validate=False).reversed()
+    R = from_control_points(cw, validate=False).reversed()
     assert all(np.array_equal(a.ctrl, b.ctrl) for a, b in zip(R.segments, B.segments))
-    ccw = Boundary.from_arrays(SQUARE, meta={"corner_groups": [1, 3]})
+    ccw = from_control_points(SQUARE, meta={"corner_groups": [1, 3]})
     with pytest.raises(BoundaryError, match="clockwise"):
         ccw.reversed()
     back = ccw.reversed(validate=False).reversed()
@@ -121,38 +122,38 @@ def test_reversed_curve_is_the_same_curve():
 def test_figure_eight():
     segs = polygon([[0, 0], [2, 2], [2, 0], [0, 2]])
     with pytest.raises(BoundaryError, match="segments 1 and 3 intersect near"):
-        Boundary.from_arrays(segs)
+        from_control_points(segs)
 
 
 def test_segment_crossing_itself():
     loop = np.array([[0, 0], [3, 1], [-1, 1], [2, 0]], float)  # a cubic Bezier with a loop
     segs = [loop] + polygon([[2, 0], [2, -1], [0, -1], [0, 0]])[:3]
     with pytest.raises(BoundaryError, match="segment 1 intersects itself"):
-        Boundary.from_arrays(segs)
+        from_control_points(segs)
 
 
 def test_touching_segments():
     # a hexagon-like loop whose segment 4 touches the corner of segments 1/2 from inside
     segs = polygon([[0, 0], [2, 0], [2, 2], [1, 0], [0, 2], [0, 1]])
     with pytest.raises(BoundaryError, match="segments 1 and 3 intersect|segments 1 and 4 intersect"):
-        Boundary.from_arrays(segs)
+        from_control_points(segs)
 
 
 def test_degenerate_segment():
     segs = polygon([[0, 0], [1, 0], [1, 1], [0.5, 1], [0, 1]])
     segs.insert(1, np.array([[1, 0], [1, 0], [1, 0]], float))
     with pytest.raises(BoundaryError, match="segment 2 is degenerate"):
-        Boundary.from_arrays(segs)
+        from_control_points(segs)
 
 
 def test_nan_and_inf():
     segs = polygon([[0, 0], [1, 0], [1, 1], [0, 1]])
     segs[2] = np.array([[1, 1], [np.nan, 1], [0, 1]])
     with pytest.raises(BoundaryError, match="segment 3: control point 1 is not finite"):
-        Boundary.from_arrays(segs)
+        from_control_points(segs)
     segs[2] = np.array([[1, 1], [0.5, np.inf], [0, 1]])
     with pytest.raises(BoundaryError, match="segment 3"):
-        Boundary.from_arrays(segs)
+        from_control_points(segs)
 
 
 def test_bad_knots():
@@ -163,7 +164,7 @@ def test_bad_knots():
 
 
 def test_valid_square_and_knot_domain_normalised():
-    B = Boundary.from_arrays(SQUARE)
+    B = from_control_points(SQUARE)
     assert np.isclose(B.area, 1) and B.space.degree == 1
     s = Segment.make(2, [2, 2, 2, 3, 4, 4, 4], [[0, 0], [1, 0], [2, 1], [3, 0]])
     assert np.allclose(s.knots, [0, 0, 0, 0.5, 1, 1, 1])
@@ -179,7 +180,7 @@ def test_knot_insertion_is_exact():
         assert np.abs(sample(r) - sample(s)).max() < 1e-13
     target = SplineSpace(2, (0, 0, 0, 0.25, 1 / 3, 0.5, 2 / 3, 1, 1, 1))
     other = [np.array([[6, 0], [6, 3], [0, 3], [0, 0]], float)]
-    B = Boundary.from_arrays([P] + other, degree=2)
+    B = from_control_points([P] + other, degree=2)
     C, rep = B.to_common_space(target)
     assert [e["method"] for e in rep.entries] == ["knot insertion", "knot insertion"]
     assert rep.exact and rep.max_error < 1e-12 and C.space == target
@@ -225,7 +226,7 @@ def test_least_squares_reports_its_error():
 def test_gismo_xml_fixture(tmp_path):
     path = tmp_path / "domain.xml"
     path.write_text(GISMO)
-    B = Boundary.from_gismo_xml(path)
+    B = Boundary.from_file(path)
     assert B.b == 4 and B.area > 4 and not B.in_common_space
     assert np.allclose(B.segments[0].knots, [0, 0, 0, 1, 1, 1])
     C, rep = B.to_common_space()
@@ -233,12 +234,12 @@ def test_gismo_xml_fixture(tmp_path):
     bad = tmp_path / "bad.xml"
     bad.write_text(GISMO.replace('"BSpline" id="1"', '"Nurbs" id="1"'))
     with pytest.raises(BoundaryError, match=r"line \d+, <Geometry> \(curve 2, id=1\): a Nurbs curve needs <Basis type=\"NurbsBasis\">"):
-        Boundary.from_gismo_xml(bad)
+        Boundary.from_file(bad)
 
 
 def test_gismo_xml_round_trip(tmp_path, shared_dir):
-    B = Boundary.from_json(shared_dir / "geometries" / "puzzle_piece_1.json")
-    B.to_gismo_xml(tmp_path / "p.xml")
-    R = Boundary.from_gismo_xml(tmp_path / "p.xml")
+    B = Boundary.from_file(shared_dir / "geometries" / "puzzle_piece_1.json")
+    write_boundary(tmp_path / "p.xml", B)
+    R = Boundary.from_file(tmp_path / "p.xml")
     assert R.space == B.space
     assert all(np.array_equal(a, b) for a, b in zip(R.control_points, B.control_points))

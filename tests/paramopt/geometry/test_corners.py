@@ -6,7 +6,7 @@ import pytest
 
 from pagenum.generators.g import iter_pags
 from pagenum.io.gismo_xml import read_gismo_catalog
-from paramopt.geometry.boundary import Boundary
+from paramopt.geometry.boundary import Boundary, from_control_points
 from paramopt.errors import BoundaryError
 from paramopt.geometry.corners import (
     ANGLE_TOL, classify_corners, corner_flags, describe, disagreements, nonconvex_from_geometry,
@@ -26,12 +26,12 @@ PAPER_COUNTS = {"hexagon": (6, 34), "tunnel": (6, 34), "yacht": (6, 34), "jet": 
 
 
 def load(shared_dir, name):
-    return Boundary.from_json(shared_dir / "geometries" / f"{name}.json")
+    return Boundary.from_file(shared_dir / "geometries" / f"{name}.json")
 
 
 def test_corner_classes_match_the_readme(shared_dir):
     for path in sorted((shared_dir / "geometries").glob("*.json")):
-        B = Boundary.from_json(path)
+        B = Boundary.from_file(path)
         found = {c.k: (c, g) for c, g in disagreements(B)}
         expected = README_DISAGREEMENTS.get(B.name, {})
         assert set(found) == set(expected), (B.name, describe(B))
@@ -61,7 +61,7 @@ def test_tolerance_on_synthetic_corners():
     def loop(eps):  # an L-ish hexagon; corner 1 turns left by eps (slightly convex)
         c, s = np.cos(eps), np.sin(eps)
         pts = [[0, 0], [2, 0], [2 + 2 * c, 2 * s], [2 + 2 * c, 3], [0, 3], [0, 1.5]]
-        return Boundary.from_arrays([np.array([pts[k], pts[(k + 1) % 6]], float) for k in range(6)])
+        return from_control_points([np.array([pts[k], pts[(k + 1) % 6]], float) for k in range(6)])
     assert nonconvex_from_geometry(loop(0.0)) == (True, False, False, False, True, False)  # straight joints: G1
     assert nonconvex_from_geometry(loop(ANGLE_TOL / 2))[0]
     assert not nonconvex_from_geometry(loop(1e-3))[0]
@@ -75,7 +75,7 @@ def test_groups():
     assert nonconvex_from_groups([6], 6) == (True,) * 5 + (False,)
     with pytest.raises(BoundaryError, match="add up to b = 8"):
         nonconvex_from_groups([3, 3], 8)
-    B = Boundary.from_arrays([np.array([[0, 0], [1, 0]]), np.array([[1, 0], [1, 1]]),
+    B = from_control_points([np.array([[0, 0], [1, 0]]), np.array([[1, 0], [1, 1]]),
                               np.array([[1, 1], [0, 1]]), np.array([[0, 1], [0, 0]])])
     with pytest.raises(BoundaryError, match="no corner_groups"):
         corner_flags(B)

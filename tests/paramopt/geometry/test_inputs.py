@@ -9,7 +9,7 @@ import numpy as np
 import pytest
 
 from paramopt.errors import BoundaryError
-from paramopt.geometry.boundary import Boundary
+from paramopt.geometry.boundary import Boundary, fitted_to_points, polygon
 from paramopt.geometry.fitting import fit_points, line_segment, rational_to_bspline
 from paramopt.geometry.resolve import load_boundary
 
@@ -17,7 +17,7 @@ L_CORNERS = [(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)]
 
 
 def test_polygon_sides_are_straight_and_parameterised_by_length():
-    B = Boundary.polygon(L_CORNERS, degree=3, n_ctrl=6)
+    B = polygon(L_CORNERS, degree=3, n_ctrl=6)
     assert B.b == 6 and B.area == pytest.approx(3.0, rel=1e-12)
     s = np.linspace(0, 1, 41)
     for k, seg in enumerate(B.segments):
@@ -27,10 +27,10 @@ def test_polygon_sides_are_straight_and_parameterised_by_length():
 
 
 def test_polygon_given_clockwise_is_reversed_and_says_so():
-    B = Boundary.polygon(L_CORNERS[::-1])
+    B = polygon(L_CORNERS[::-1])
     assert B.area == pytest.approx(3.0) and "clockwise" in B.meta["orientation"]
     with pytest.raises(BoundaryError, match="at least 3 corners"):
-        Boundary.polygon([(0, 0), (1, 0)])
+        polygon([(0, 0), (1, 0)])
 
 
 def test_line_segment_reproduces_the_line_for_any_space():
@@ -61,7 +61,7 @@ def test_from_points_closes_the_loop_and_reports_errors():
     t = np.linspace(0, 1, 25)
     quarter = lambda a: np.c_[np.cos(a + t * np.pi / 2), np.sin(a + t * np.pi / 2)]  # noqa: E731
     lists = [quarter(k * np.pi / 2)[:-1] for k in range(4)]  # end points not repeated
-    B = Boundary.from_points(lists, degree=3, n_ctrl=6)
+    B = fitted_to_points(lists, degree=3, n_ctrl=6)
     assert B.b == 4 and B.area == pytest.approx(np.pi, rel=1e-3)
     assert [f["segment"] for f in B.meta["fit"]] == [1, 2, 3, 4] and max(f["max_error"] for f in B.meta["fit"]) < 1e-3
     for k in range(4):
@@ -215,7 +215,7 @@ def test_gismo_nurbs_circle_kept_exact(tmp_path):
 def test_gismo_nurbs_circle_approximated_within_the_reported_error_on_request(tmp_path):
     path = tmp_path / "disk.xml"
     path.write_text(quarter_circle_xml())
-    B = Boundary.from_gismo_xml(path, rel_tol_nurbs=1e-4)
+    B = Boundary.from_file(path, rel_tol_nurbs=1e-4)
     assert B.b == 4 and len(B.meta["notes"]) == 4 and not B.rational
     errs = [e["max_error"] for e in B.meta["approximations"]]
     for seg, err in zip(B.segments, errs):

@@ -6,6 +6,7 @@ import numpy as np
 import pytest
 
 from paramopt.errors import BoundaryError
+from paramopt.io.gismo_curves import write_boundary
 from paramopt.geometry.boundary import Boundary
 from paramopt.geometry.rational import standard_form
 from paramopt.geometry.resolve import load_boundary
@@ -115,10 +116,10 @@ def test_reader_keeps_nurbs_exact_and_normalises_end_weights(tmp_path):
     assert arc.weights[0] == arc.weights[-1] == 1 and radial_error(arc) <= 1e-15
     assert "brought to 1" in B.meta["notes"][0] and "kept exact" in B.meta["notes"][0]
     assert B.area == pytest.approx(math.pi / 4, rel=1e-14)
-    approx = Boundary.from_gismo_xml(path, rel_tol_nurbs=1e-4)  # the old reading, on request
+    approx = Boundary.from_file(path, rel_tol_nurbs=1e-4)  # the old reading, on request
     assert not approx.rational and 0 < approx.meta["approximations"][0]["max_error"] <= 1e-4 * math.sqrt(2)
     out = tmp_path / "back.xml"
-    B.to_gismo_xml(out)
+    write_boundary(out, B)
     again = load_boundary(out)
     assert again.rational and np.allclose(again.segments[0](S_DENSE), arc(S_DENSE), rtol=0, atol=1e-15)
 

@@ -6,7 +6,7 @@ from hypothesis import given, settings
 from hypothesis import strategies as st
 
 from paramopt.errors import SpaceError
-from paramopt.geometry.boundary import Boundary
+from paramopt.geometry.boundary import Boundary, from_control_points
 from paramopt.geometry.resolve import load_boundary
 from paramopt.geometry.segments import Segment
 from paramopt.geometry.spaces import choose_space, default_space, is_symmetric, symmetric_closure
@@ -17,7 +17,7 @@ L_CORNERS = [(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)]
 
 
 def l_shape_lines():
-    return Boundary.from_arrays([np.array([L_CORNERS[k], L_CORNERS[(k + 1) % 6]], float) for k in range(6)])
+    return from_control_points([np.array([L_CORNERS[k], L_CORNERS[(k + 1) % 6]], float) for k in range(6)])
 
 
 def test_straight_segments_never_give_bilinear_patches():

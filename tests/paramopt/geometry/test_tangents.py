@@ -16,7 +16,7 @@ from paramopt.geometry.fitting import end_direction, fit_points, projected
 from paramopt.geometry.resolve import load_boundary
 from paramopt.geometry.segments import Segment
 from paramopt.geometry.spline import SplineSpace
-from paramopt.geometry.svg import APPROX_REL_TOL
+from paramopt.io.svg import APPROX_REL_TOL
 from tests.helpers import run_main
 
 

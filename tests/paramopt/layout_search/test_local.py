@@ -8,7 +8,7 @@ import pytest
 from jsonschema import Draft7Validator
 
 from pagenum.io.jsonio import schema
-from paramopt import Boundary
+from paramopt.geometry.boundary import Boundary, polygon
 from paramopt.cli import main
 from paramopt.errors import SearchError
 from paramopt.layout_search.local import LocalSearchResult, local_search
@@ -21,7 +21,7 @@ def zero_bound(problem, p):
     return 0.0
 
 
-L_SHAPE = Boundary.polygon([(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)], degree=2, n_ctrl=5)
+L_SHAPE = polygon([(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)], degree=2, n_ctrl=5)
 
 
 def agree(local, full):

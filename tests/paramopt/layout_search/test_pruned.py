@@ -70,7 +70,7 @@ def test_prune_and_screen_exclude_each_other(tmp_path):
 
 @pytest.mark.slow
 def test_pruned_result_does_not_depend_on_the_workers():
-    from paramopt.export.result import result_json
+    from paramopt.io.result_json import result_json
 
     one = search("jet", corners="groups", workers=1, prune=True, steps=25)
     two = search("jet", corners="groups", workers=2, prune=True, steps=25)

@@ -21,7 +21,7 @@ STEPS = 25  # the authors' scheme: linear start (5), then 25 undamped Gauss-Newt
 
 @pytest.fixture(scope="module")
 def hexagon(shared_dir):
-    return Boundary.from_json(shared_dir / "geometries" / "hexagon.json")
+    return Boundary.from_file(shared_dir / "geometries" / "hexagon.json")
 
 
 @pytest.fixture(scope="module")
@@ -82,7 +82,7 @@ def test_same_result_for_every_executor(full, hexagon):
 
 
 def test_jet_with_corner_groups(shared_dir):
-    jet = Boundary.from_json(shared_dir / "geometries" / "jet.json")
+    jet = Boundary.from_file(shared_dir / "geometries" / "jet.json")
     # screen=1: every valid PAG gets its structure and linear start, one Gauss-Newton
     result = search(jet, corners="groups", screen=1, workers=1, progress=False, authors=False)
     flags = corner_flags(jet, "groups")

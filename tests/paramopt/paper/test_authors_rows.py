@@ -18,7 +18,7 @@ def test_converted_row_solves_like_our_pag(tmp_path, shared_dir, reference_catal
     theirs = pag_from_record(rec)                     # the authors' labelling
     ours = from_code(b, list(iter_codes(b, p))[rec["our_id"] - 1])   # our canonical labelling
     assert canonical_code(theirs) == canonical_code(ours)
-    B = Boundary.from_json(shared_dir / "geometries" / f"{geometry}.json")
+    B = Boundary.from_file(shared_dir / "geometries" / f"{geometry}.json")
     w = B.meta["weights"]
     s1 = solve(B, theirs, weights=w, start_weights=B.meta.get("initial_weights"), steps=25)
     s2 = solve(B, ours, weights=w, start_weights=B.meta.get("initial_weights"), steps=25)

@@ -21,7 +21,7 @@ def top6(reference_catalogs):
 @pytest.mark.parametrize("name,label", TABLE1)
 def test_table1(shared_dir, top6, name, label):
     path = shared_dir / "geometries" / f"{name}.json"
-    geometry = Boundary.from_json(path)
+    geometry = Boundary.from_file(path)
     paper_value, paper_regular = json.loads(path.read_text())["paper_table1"][label]
     _, p, row = (int(v) for v in label.strip("()").split("|"))
     pag = top6[(6, p)][row - 1]
@@ -40,7 +40,7 @@ def test_table1(shared_dir, top6, name, label):
 
 
 def test_solution_is_a_multipatch_with_the_boundary(shared_dir, top6):
-    geometry = Boundary.from_json(shared_dir / "geometries" / "hexagon.json")
+    geometry = Boundary.from_file(shared_dir / "geometries" / "hexagon.json")
     pag = top6[(6, 6)][15]
     s = solve(geometry, pag)
     mp = s.multipatch

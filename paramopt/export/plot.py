@@ -1,0 +1,4 @@
+"""Deprecated: this module is now :mod:`paramopt.pictures.plot` (the alias goes in the next release)."""
+from ..deprecation import moved_module
+
+moved_module(__name__, "paramopt.pictures.plot")
