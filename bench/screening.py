@@ -33,7 +33,7 @@ def main():
     print("|---|---|---|---|---|---|---|---|---|")
     for name in args.names:
         t0 = time.perf_counter()
-        full = search(name, corners=args.corners, steps=25, workers=args.workers, progress=False)
+        full = search(name, corners=args.corners, scheme="undamped", steps=25, workers=args.workers, progress=False)
         t_full = time.perf_counter() - t0
         if full.best is None:
             print(f"| {name} | {full.valid_pags} | no regular candidate | | | | | {t_full:.1f} | |")
@@ -44,7 +44,7 @@ def main():
             if k >= full.valid_pags:
                 continue
             t0 = time.perf_counter()
-            scr = search(name, corners=args.corners, steps=25, workers=args.workers, screen=k, progress=False)
+            scr = search(name, corners=args.corners, scheme="undamped", steps=25, workers=args.workers, screen=k, progress=False)
             t_scr = time.perf_counter() - t0
             same = scr.best is not None and (scr.best.p, scr.best.id) == (full.best.p, full.best.id)
             val = f"{scr.best.objective:.1f}" if scr.best else "none"

@@ -81,7 +81,7 @@ def child(spec):
         tracemalloc.start()
     t0 = time.perf_counter()
     if spec["kind"] == "solve":
-        res = search("flow_passage", corners="groups", steps=25, p_max=spec["p_max"], workers=2, progress=False,
+        res = search("flow_passage", corners="groups", scheme="undamped", steps=25, p_max=spec["p_max"], workers=2, progress=False,
                      shards=spec["mode"] == "sharded")
         n, best = res.valid_pags, f"{res.best.label} {res.best.objective:.6f}"
     else:

@@ -26,7 +26,7 @@ from paramopt.layout_search.search import search
 name, mode, workers, address, out = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4], sys.argv[5]
 extra = {"current": {}, "sharded": {"shards": True}, "dask": {"scheduler": address}}[mode]
 t0 = time.perf_counter()
-r = search(name, corners="groups", steps=25, workers=workers, progress=False, **extra)
+r = search(name, corners="groups", scheme="undamped", steps=25, workers=workers, progress=False, **extra)
 wall = time.perf_counter() - t0
 json.dump({"wall": wall, "best": r.best.label, "objective": r.best.objective,
            "rows": [[c.p, c.id, c.objective] for c in r.candidates]}, open(out, "w"))

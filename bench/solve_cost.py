@@ -35,7 +35,7 @@ except ImportError:
     from pagenum.gismo_xml import read_gismo_catalog
 from pagenum.shared import shared_dir
 root = shared_dir()
-B = Boundary.from_file(root / "geometries" / "hexagon.json")
+B = Boundary.from_json(root / "geometries" / "hexagon.json")
 pag = read_gismo_catalog(root / "reference-catalogs" / "Top6.xml")[(6, 6)][15]
 kw = dict(weights=B.meta["weights"], start_weights=B.meta["initial_weights"], steps=25)
 t0 = time.process_time(); s = solve(B, pag, **kw); cold = time.process_time() - t0

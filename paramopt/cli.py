@@ -127,7 +127,7 @@ def solved(args, given, inputs, options):
     from .layout_search.search import search
     from .solver.problem import Problem
 
-    problem = problem_of(args, steps=args.steps)
+    problem = problem_of(args, scheme=None if args.steps is None else "undamped", steps=args.steps)
     if given:
         problem = Problem.of(problem, problem.settings.but(
             weights=merged_weights(problem.settings.weights, given)))
@@ -136,7 +136,7 @@ def solved(args, given, inputs, options):
     args.corners = CornerPattern(chosen[0])
     if not args.quiet:
         print(f"{B.name or args.geometry}: b = {B.b}; weights of (6): {s.weights}; linear start (5): "
-              f"{s.start_weights}; {s.scheme}", flush=True)
+              f"{s.start_weights}; {s.scheme_text}", flush=True)
         print("\n".join(describe_space(problem, args.default_space)), flush=True)
         print(f"non-convex corners: {', '.join(str(k + 1) for k, f in enumerate(chosen[0]) if f) or 'none'}; "
               + describe(B, chosen=chosen).splitlines()[-1], flush=True)

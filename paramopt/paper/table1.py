@@ -47,7 +47,7 @@ def compute(quiet=True):
     recs = {p: reconcile(authors.get((6, p), []), 6, p) for p in range(2, 7)}
     rows = []
     for name in tqdm(GEOMETRIES, desc="Table 1", disable=quiet, leave=False):
-        fixed_problem = Problem.of(os.path.join(root, "geometries", f"{name}.json"), steps=PAPER_STEPS)
+        fixed_problem = Problem.of(os.path.join(root, "geometries", f"{name}.json"), scheme="undamped", steps=PAPER_STEPS)
         damped_problem = Problem.of(fixed_problem.boundary)
         meta = fixed_problem.boundary.meta
         # all 34 PAGs with p <= 6 (the authors' rows; for b = 6, p <= 6 they are distinct)

@@ -49,7 +49,7 @@ def compute(examples=EXAMPLES, workers=1, quiet=True):
         B = Boundary.from_file(os.path.join(root, "geometries", f"{name}.json"))
         meta, b = B.meta, B.b
         counts = valid_counts(B)
-        grouped = search(B, corners="groups", steps=PAPER_STEPS, workers=workers, progress=not quiet)
+        grouped = search(B, corners="groups", scheme="undamped", steps=PAPER_STEPS, workers=workers, progress=not quiet)
         geometric = search(B, corners="geometry", workers=workers, progress=not quiet)
         paper = meta["paper_result"]
         row = {

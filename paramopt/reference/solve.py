@@ -39,7 +39,7 @@ def solve_reference(boundary, pag, settings=None, quad=None, **overrides) -> Sol
     x0 = linear_start(space, structure, s.start_weights.length, s.start_weights.uniformity,
                       functionals=None if weights is None else fun)
     start = fun.objective(structure.nets(x0), s.weights, jac=False).value
-    if s.steps is not None:
+    if not s.damped:
         run = plain_gauss_newton(fun, structure, x0, s.weights, steps=s.steps, settings=s)
     else:
         run = gauss_newton(fun, structure, x0, s.weights, method="lm", max_iter=s.max_iter, settings=s)

@@ -27,52 +27,75 @@ from .kernel import coordinate_major
 class Assembly:
     """Scatter of patch blocks to the free coordinates of one control structure (§3.1).
     Interior control points of a patch belong to it alone; the Gauss–Newton systems are
-    condensed onto the side points (static condensation, beyond the paper)."""
+    condensed onto the side points (static condensation, beyond the paper).
+
+    The free coordinates ("unknowns") are numbered ``0 .. n_unknowns - 1``; a patch block
+    is indexed by the patch's local coordinates.  Each scatter is a pair: the ``*_slots``
+    of the flattened patch blocks that belong to an unknown, and the unknown (or the
+    entry ``row * n + column`` of the assembled matrix) each slot goes to:
+
+    * ``net_slots`` / ``net_unknowns``: the control nets ``(p, n+1, n+1, 2)``;
+    * ``vector_slots`` / ``vector_unknowns`` and ``matrix_slots`` / ``matrix_entries``:
+      the coordinate-major patch vectors and matrices (the kernel's order);
+    * ``unknown_of`` ``(p, 2(n+1)²)``: the unknown of each local coordinate, -1 where fixed;
+      ``interior_unknowns`` and ``side_unknowns`` its interior and side columns;
+    * ``on_sides``: the unknowns on patch sides (sorted), the condensed system's; and
+      ``side_vector_*`` / ``side_matrix_*``: the scatters of the side blocks onto them.
+    """
 
     def __init__(self, S, interior):
-        self.p, self.shape, self.nv = S.p, (S.p, S.n + 1, S.n + 1, 2), 2 * S.n_free
+        self.p, self.shape, self.n_unknowns = S.p, (S.p, S.n + 1, S.n + 1, 2), 2 * S.n_free
         f = S.free_of[S.index.reshape(-1)]
         var = np.where(f[:, None] >= 0, 2 * f[:, None] + np.arange(2), -1).reshape(S.p, -1)
         self.c = np.asarray(S.c, dtype=float)
-        self.gsel = np.flatnonzero(var.ravel() >= 0)
-        self.gidx = var.ravel()[self.gsel]
-        self.var = var = coordinate_major(var)
-        self.bsel = np.flatnonzero(var.ravel() >= 0)
-        self.bidx = var.ravel()[self.bsel]
-        self.hsel = np.flatnonzero(((var[:, :, None] >= 0) & (var[:, None, :] >= 0)).ravel())
-        self.hidx = (var[:, :, None] * self.nv + var[:, None, :]).ravel()[self.hsel]
+        self.net_slots, self.net_unknowns = _scatter(var)
+        self.unknown_of = var = coordinate_major(var)
+        self.vector_slots, self.vector_unknowns = _scatter(var)
+        self.matrix_slots, self.matrix_entries = _scatter(_pairs(var, self.n_unknowns))
         side = np.setdiff1d(np.arange(var.shape[1]), interior)
-        self.vi, self.vb = var[:, interior], var[:, side]
-        self.sv = np.unique(self.vb[self.vb >= 0])                    # side variables
-        compact = np.full(self.nv + 1, -1)
-        compact[self.sv] = np.arange(self.sv.size)
-        cb = compact[self.vb]
-        self.tsel = np.flatnonzero(cb.ravel() >= 0)
-        self.tidx = cb.ravel()[self.tsel]
-        self.ssel = np.flatnonzero(((cb[:, :, None] >= 0) & (cb[:, None, :] >= 0)).ravel())
-        self.sidx = (cb[:, :, None] * self.sv.size + cb[:, None, :]).ravel()[self.ssel]
+        self.interior_unknowns, self.side_unknowns = var[:, interior], var[:, side]
+        self.on_sides = np.unique(self.side_unknowns[self.side_unknowns >= 0])
+        compact = np.full(self.n_unknowns + 1, -1)
+        compact[self.on_sides] = np.arange(self.on_sides.size)
+        cb = compact[self.side_unknowns]
+        self.side_vector_slots, self.side_vector_unknowns = _scatter(cb)
+        self.side_matrix_slots, self.side_matrix_entries = _scatter(_pairs(cb, self.on_sides.size))
 
     def nets(self, x):
         v = self.c.copy()
-        v[self.gsel] = x[self.gidx]
+        v[self.net_slots] = x[self.net_unknowns]
         return v.reshape(self.shape)
 
     def vector(self, g):
         """The assembled vector of patch blocks ``g``."""
-        return np.bincount(self.bidx, np.ravel(g)[self.bsel], self.nv)
+        return np.bincount(self.vector_unknowns, np.ravel(g)[self.vector_slots], self.n_unknowns)
 
     def matrix(self, H):
         """The assembled matrix of patch blocks ``H``."""
-        return np.bincount(self.hidx, np.ravel(H)[self.hsel], self.nv ** 2).reshape(self.nv, self.nv)
+        n = self.n_unknowns
+        return np.bincount(self.matrix_entries, np.ravel(H)[self.matrix_slots], n * n).reshape(n, n)
 
     def diag(self, H):
         """The diagonal of the assembled matrix of patch blocks ``H``."""
-        return np.bincount(self.bidx, np.diagonal(H, axis1=1, axis2=2).ravel()[self.bsel], self.nv)
+        return np.bincount(self.vector_unknowns, np.diagonal(H, axis1=1, axis2=2).ravel()[self.vector_slots],
+                           self.n_unknowns)
 
     def quad(self, H, d):
         """``d^T H d`` for the assembled matrix of patch blocks ``H``."""
-        loc = np.append(d, 0.0)[self.var]
+        loc = np.append(d, 0.0)[self.unknown_of]
         return float(np.einsum("pi,pij,pj->", loc, H, loc))
+
+
+def _scatter(index):
+    """``(slots, targets)``: the flat positions of ``index`` that are >= 0 and their values."""
+    slots = np.flatnonzero(index.ravel() >= 0)
+    return slots, index.ravel()[slots]
+
+
+def _pairs(index, n):
+    """The entry ``row * n + column`` of every pair of a patch's local coordinates, -1 where one is fixed."""
+    pairs = index[:, :, None] * n + index[:, None, :]
+    return np.where((index[:, :, None] >= 0) & (index[:, None, :] >= 0), pairs, -1)
 
 
 def linsolve(H, rhs):
@@ -124,7 +147,7 @@ class Group:
         else:
             Hs = self.kernel.start_blocks(self.patch_kernels[j])
             K, Hc = a.matrix(Hs), a.vector(np.matmul(loc[:, None, :], Hs)[:, 0])
-        return linsolve(K, -Hc) if a.nv else np.zeros(0)
+        return linsolve(K, -Hc) if a.n_unknowns else np.zeros(0)
 
     def terms(self, j, nets):
         """The five unweighted functionals of candidate ``j`` with the control nets ``nets``."""
@@ -158,14 +181,14 @@ class Group:
         Hii, Hib, Hbb = H[:, I[:, None], I], H[:, I[:, None], B], H[:, B[:, None], B]
         for (_, _, _, shift), a, s in zip(items, asms, np.cumsum([0] + [a.p for a in asms])):
             if shift is not None:
-                Hii[s:s + a.p, np.arange(I.size), np.arange(I.size)] += shift[a.vi]
-        gi = np.concatenate([g[a.vi] for (_, _, g, _), a in zip(items, asms)])
+                Hii[s:s + a.p, np.arange(I.size), np.arange(I.size)] += shift[a.interior_unknowns]
+        gi = np.concatenate([g[a.interior_unknowns] for (_, _, g, _), a in zip(items, asms)])
         rhs = np.concatenate([Hib, gi[..., None]], axis=2)
         cut = np.cumsum([0] + [a.p for a in asms])
         X = eliminated(Hii, rhs, cut) if I.size else [None] * len(items)
         out = []
         for (_, Hl, g, shift), a, e, s, Xj in zip(items, asms, cut[:-1], cut[1:], X):
-            if not a.nv:
+            if not a.n_unknowns:
                 out.append(np.zeros(0))
             elif Xj is None:  # no interior points, or a singular interior block: the full system
                 out.append(linsolve(a.matrix(Hl) + (0 if shift is None else np.diag(shift)), -g))
@@ -177,12 +200,14 @@ class Group:
     def _condensed(a, Hbb, Hib, X, g, shift):
         """The step of one candidate from its patches' eliminated interiors ``X = Hii^-1 [Hib, gi]``."""
         XH, Xg, HbiT = X[:, :, :-1], X[:, :, -1], Hib.transpose(0, 2, 1)
-        m = a.sv.size
-        S = np.bincount(a.sidx, (Hbb - HbiT @ XH).ravel()[a.ssel], m * m).astype(float).reshape(m, m)
+        m = a.on_sides.size
+        S = np.bincount(a.side_matrix_entries, (Hbb - HbiT @ XH).ravel()[a.side_matrix_slots],
+                        m * m).astype(float).reshape(m, m)
         if shift is not None:
-            S[np.arange(m), np.arange(m)] += shift[a.sv]
-        r = g[a.sv] - np.bincount(a.tidx, (HbiT @ Xg[..., None]).ravel()[a.tsel], m)
-        d = np.zeros(a.nv + 1)  # the last entry stands for the fixed coordinates
-        d[a.sv] = linsolve(S, -r) if m else 0.0
-        d[a.vi] = -(Xg + (XH @ d[a.vb][..., None])[..., 0])
+            S[np.arange(m), np.arange(m)] += shift[a.on_sides]
+        r = g[a.on_sides] - np.bincount(a.side_vector_unknowns, (HbiT @ Xg[..., None]).ravel()[a.side_vector_slots],
+                                        m)
+        d = np.zeros(a.n_unknowns + 1)  # the last entry stands for the fixed coordinates
+        d[a.on_sides] = linsolve(S, -r) if m else 0.0
+        d[a.interior_unknowns] = -(Xg + (XH @ d[a.side_unknowns][..., None])[..., 0])
         return d[:-1]

@@ -54,14 +54,16 @@ class Batch:
     def __init__(self, asms, interior):
         self.asms = asms
         a0 = asms[0]
-        self.n, self.p, self.m = len(asms), a0.p, a0.sv.size
+        self.n, self.p, self.m = len(asms), a0.p, a0.on_sides.size
         self.interior = interior
-        self.side = np.setdiff1d(np.arange(a0.var.shape[1]), interior)
+        self.side = np.setdiff1d(np.arange(a0.unknown_of.shape[1]), interior)
         ns = self.side.size
-        self.ssel = np.concatenate([a.ssel + j * a.p * ns * ns for j, a in enumerate(asms)])
-        self.sidx = np.concatenate([a.sidx + j * self.m ** 2 for j, a in enumerate(asms)])
-        self.tsel = np.concatenate([a.tsel + j * a.p * ns for j, a in enumerate(asms)])
-        self.tidx = np.concatenate([a.tidx + j * self.m for j, a in enumerate(asms)])
+        # the side scatters of every PAG, offset to its place in the stack
+        self.side_matrix_slots = np.concatenate([a.side_matrix_slots + j * a.p * ns * ns for j, a in enumerate(asms)])
+        self.side_matrix_entries = np.concatenate([a.side_matrix_entries + j * self.m ** 2
+                                                   for j, a in enumerate(asms)])
+        self.side_vector_slots = np.concatenate([a.side_vector_slots + j * a.p * ns for j, a in enumerate(asms)])
+        self.side_vector_unknowns = np.concatenate([a.side_vector_unknowns + j * self.m for j, a in enumerate(asms)])
         c = np.stack([coordinate_major(a.c.reshape(a.p, -1)) for a in asms])      # (n, p, 2N²)
         self.cb = np.ascontiguousarray(c[..., self.side])                         # fixed side values
 
@@ -75,17 +77,18 @@ class Batch:
 
     def matrices(self, blocks):
         """Assembled ``(n, m, m)`` on the free side coordinates from side blocks ``(n, p, ns, ns)``."""
-        return np.bincount(self.sidx, blocks.ravel()[self.ssel], self.n * self.m ** 2).reshape(
-            self.n, self.m, self.m)
+        return np.bincount(self.side_matrix_entries, blocks.ravel()[self.side_matrix_slots],
+                           self.n * self.m ** 2).reshape(self.n, self.m, self.m)
 
     def vectors(self, local):
         """Assembled ``(n, m)`` from side vectors ``(n, p, ns)``."""
-        return np.bincount(self.tidx, local.ravel()[self.tsel], self.n * self.m).reshape(self.n, self.m)
+        return np.bincount(self.side_vector_unknowns, local.ravel()[self.side_vector_slots],
+                           self.n * self.m).reshape(self.n, self.m)
 
     def sides(self, x):
         """Side vectors ``(n, p, ns)`` of the free side coordinates ``x`` ``(n, m)``."""
         z = self.cb.copy()
-        z.reshape(-1)[self.tsel] = x.reshape(-1)[self.tidx]
+        z.reshape(-1)[self.side_vector_slots] = x.reshape(-1)[self.side_vector_unknowns]
         return z
 
 

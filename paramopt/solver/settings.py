@@ -6,10 +6,13 @@ decided here and nowhere else.
   uniformity, orthogonality, skewness, area), each finite and ``>= 0``, not
   all zero.
 * :class:`Settings`: the weights of (6), the weights of the linear start
-  (5), and the scheme: ``steps=None`` for the damped Levenberg–Marquardt solver
-  with a convergence test, or ``steps=n`` for at most ``n`` undamped
-  Gauss–Newton steps (the authors do 25), stopping early only when a step is
-  below ``step_tol |x|`` (the steps left would change nothing).
+  (5), and the scheme of §3.3 (:data:`SCHEMES`): ``scheme="damped"`` (the
+  default) for the damped Levenberg–Marquardt solver with a convergence test,
+  or ``scheme="undamped"`` for at most ``steps`` undamped Gauss–Newton steps
+  (default :data:`PAPER_STEPS`, the authors' 25), stopping early only when a
+  step is below ``step_tol |x|`` (the steps left would change nothing).
+  ``steps=n`` without a scheme, the spelling of earlier versions, still means
+  the undamped scheme for one release (with a ``DeprecationWarning``).
   :meth:`Settings.for_boundary` takes the weights a geometry file names.
 * :class:`Status`: how the Gauss–Newton iteration ended.
 """
@@ -20,6 +23,7 @@ from dataclasses import dataclass, fields, replace
 from enum import Enum
 from numbers import Real
 
+from ..deprecation import warn_renamed
 from ..errors import SettingsError
 
 NAMES = ("length", "uniformity", "orthogonality", "skewness", "area")
@@ -103,6 +107,8 @@ START_WEIGHTS = Weights(length=1.0, uniformity=1.0)
 """The weights of the linear start (5) the authors used (λ_l = λ_u = 1)."""
 PAPER_STEPS = 25
 """The number of undamped Gauss–Newton steps of the authors' code."""
+SCHEMES = ("damped", "undamped")
+"""The Gauss–Newton schemes for (6) (:mod:`paramopt.solver.schemes`)."""
 
 
 class Status(str, Enum):
@@ -128,6 +134,7 @@ class Settings:
 
     weights: Weights = PAPER_WEIGHTS
     start_weights: Weights = START_WEIGHTS
+    scheme: str | None = None
     steps: int | None = None
     max_iter: int = 100
     max_depth: int = 8
@@ -144,8 +151,7 @@ class Settings:
         if extra:
             raise SettingsError(f"the linear start (5) uses only {' and '.join(LINEAR)}; "
                                 f"its weights name {', '.join(extra)}")
-        if self.steps is not None and (not _whole(self.steps) or self.steps < 0):
-            raise SettingsError(f"steps = {self.steps!r}: the number of undamped steps is a whole number >= 0")
+        self._check_scheme()
         for name, low in (("max_iter", 0), ("max_depth", 0)):
             v = getattr(self, name)
             if not _whole(v) or v < low:
@@ -169,17 +175,43 @@ class Settings:
         base.update({k: v for k, v in overrides.items() if v is not None})
         return cls(**base)
 
-    @property
-    def damped(self) -> bool:
-        return self.steps is None
+    def _check_scheme(self):
+        """``scheme`` one of :data:`SCHEMES`; ``steps`` for the undamped one only (default
+        :data:`PAPER_STEPS`); ``steps`` alone (earlier versions) the undamped scheme."""
+        scheme, steps = self.scheme, self.steps
+        if scheme is None:
+            if steps is not None:
+                warn_renamed("Settings(steps=n) without a scheme", 'Settings(scheme="undamped", steps=n)',
+                             stacklevel=5)
+            scheme = "damped" if steps is None else "undamped"
+        if scheme not in SCHEMES:
+            raise SettingsError(f"scheme = {str(scheme)[:40]!r}: expected one of {', '.join(SCHEMES)}")
+        if scheme == "undamped" and steps is None:
+            steps = PAPER_STEPS
+        if steps is not None and (not _whole(steps) or steps < 0):
+            raise SettingsError(f"steps = {steps!r}: the number of undamped steps is a whole number >= 0")
+        if scheme == "damped" and steps is not None:
+            raise SettingsError(f"steps = {steps!r}: the damped scheme runs until its convergence test "
+                                "(max_iter); steps apply to scheme='undamped'")
+        object.__setattr__(self, "scheme", scheme)
+        object.__setattr__(self, "steps", steps)
 
     @property
-    def scheme(self) -> str:
+    def damped(self) -> bool:
+        return self.scheme == "damped"
+
+    @property
+    def scheme_text(self) -> str:
         """``"damped"`` or ``"undamped, N steps"``, for reports."""
         return "damped" if self.damped else f"undamped, {self.steps} steps"
 
-    def but(self, **changes) -> "Settings":
-        """A copy with ``changes``."""
+    def but(self, **changes) -> Settings:
+        """A copy with ``changes``; a change of the scheme alone drops or defaults ``steps``,
+        and ``steps`` alone (earlier versions) selects the undamped scheme."""
+        if "scheme" in changes and "steps" not in changes:
+            changes["steps"] = None
+        elif "steps" in changes and "scheme" not in changes:
+            changes["scheme"] = None
         return replace(self, **changes)
 
 

@@ -54,7 +54,7 @@ def solve_group(problem: Problem, pags, screen_only: bool = False):
         dt = (time.perf_counter() - t0) / max(1, len(pags))
         return [result(j, x, None, Status.SCREENED_OUT, 0, [], dt, certified=False) for j, x in enumerate(xs)]
     starts = [s.weights.combine(group.terms(j, a.nets(x))) for j, (x, a) in enumerate(zip(xs, group.asms))]
-    runs = undamped(group, xs, s) if s.steps is not None else damped(group, xs, s)
+    runs = damped(group, xs, s) if s.damped else undamped(group, xs, s)
     share = (time.perf_counter() - t0) / max(1, len(pags))
     out = []
     for j, r in enumerate(runs):
@@ -72,7 +72,7 @@ def solve(boundary, pag, settings=None, **overrides) -> Solution:
     geometry file or an example name; ``settings``: a
     :class:`~paramopt.solver.settings.Settings` (default: the weights the
     geometry names, else the paper's, and the damped solver); ``overrides``:
-    Settings fields, e.g. ``steps=25`` for the authors' 25 undamped steps or
+    Settings fields, e.g. ``scheme="undamped"`` for the authors' 25 undamped steps or
     ``weights={"area": 2, "orthogonality": 0.1}``, and the patches' spline
     space: ``space=SplineSpace(...)`` or ``degree=``, ``n_ctrl=`` (control
     points per side), see :func:`paramopt.geometry.spaces.choose_space`.

@@ -33,14 +33,14 @@ def compare(name, **kw):
 
 
 def test_pruned_equals_exhaustive_hexagon():
-    full, pruned = compare("hexagon", steps=25)
+    full, pruned = compare("hexagon", scheme="undamped", steps=25)
     assert pruned.solved < full.valid_pags
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["jet", "muffin", "puzzle_piece_1", "tunnel", "yacht"])
 def test_pruned_equals_exhaustive(name):
-    compare(name, steps=25)
+    compare(name, scheme="undamped", steps=25)
 
 
 def test_cli_prune_writes_a_valid_result(tmp_path):
@@ -72,6 +72,6 @@ def test_prune_and_screen_exclude_each_other(tmp_path):
 def test_pruned_result_does_not_depend_on_the_workers():
     from paramopt.io.result_json import result_json
 
-    one = search("jet", corners="groups", workers=1, prune=True, steps=25)
-    two = search("jet", corners="groups", workers=2, prune=True, steps=25)
+    one = search("jet", corners="groups", workers=1, prune=True, scheme="undamped", steps=25)
+    two = search("jet", corners="groups", workers=2, prune=True, scheme="undamped", steps=25)
     assert json.dumps(result_json(one, times=False)) == json.dumps(result_json(two, times=False))

@@ -26,7 +26,7 @@ def hexagon(shared_dir):
 
 @pytest.fixture(scope="module")
 def full(hexagon, reference_catalogs):
-    return search(hexagon, steps=STEPS, workers=1, progress=False)
+    return search(hexagon, scheme="undamped", steps=STEPS, workers=1, progress=False)
 
 
 def _key(result):
@@ -56,7 +56,7 @@ def test_candidates_equal_solve_run_directly(full, hexagon):
     """A candidate of the search (solved in a group of 16) is what solve() gives alone."""
     for c in (full.best, full.candidates[0], full.candidates[17]):
         direct = solve(hexagon, c.pag, weights=hexagon.meta["weights"],
-                       start_weights=hexagon.meta["initial_weights"], steps=STEPS)
+                       start_weights=hexagon.meta["initial_weights"], scheme="undamped", steps=STEPS)
         got = c.solution
         assert got.objective == pytest.approx(direct.objective, rel=1e-9)
         assert got.start_objective == pytest.approx(direct.start_objective, rel=1e-9)
@@ -71,10 +71,10 @@ def test_candidates_equal_solve_run_directly(full, hexagon):
 def test_same_result_for_every_executor(full, hexagon):
     from distributed import Client, LocalCluster
 
-    two = search(hexagon, steps=STEPS, workers=2, progress=False)
+    two = search(hexagon, scheme="undamped", steps=STEPS, workers=2, progress=False)
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
             Client(cluster) as client:
-        dask = search(hexagon, steps=STEPS, executor=client.get_executor(), progress=False)
+        dask = search(hexagon, scheme="undamped", steps=STEPS, executor=client.get_executor(), progress=False)
     for other in (two, dask):
         assert _key(other) == _key(full)  # bitwise
         assert other.best.label == full.best.label and other.best.objective == full.best.objective
@@ -98,17 +98,17 @@ def test_jet_with_corner_groups(shared_dir):
 def test_catalog_input_gives_the_same_candidates(full, hexagon, tmp_path):
     path = tmp_path / "b6.jsonl"
     write_catalog(path, 6, ((p, iter_codes(6, p)) for p in range(1, 7)))
-    via = search(hexagon, steps=STEPS, workers=1, progress=False, catalog=[path])
+    via = search(hexagon, scheme="undamped", steps=STEPS, workers=1, progress=False, catalog=[path])
     assert _key(via) == _key(full)
 
 
 def test_screening(full, hexagon):
-    wide = search(hexagon, steps=STEPS, workers=1, progress=False, screen=8)
+    wide = search(hexagon, scheme="undamped", steps=STEPS, workers=1, progress=False, screen=8)
     # other groups than the full search's: the same to rounding
     assert wide.best.label == full.best.label and wide.best.objective == pytest.approx(full.best.objective, rel=1e-12)
     assert wide.solved == 8
     assert sum(c.solution.status != Status.SCREENED_OUT for c in wide.candidates) == 8
-    one = search(hexagon, steps=STEPS, workers=1, progress=False, screen=1)
+    one = search(hexagon, scheme="undamped", steps=STEPS, workers=1, progress=False, screen=1)
     solved = [c for c in one.candidates if c.solution.status != Status.SCREENED_OUT]
     assert len(solved) == 1 and solved[0].solution.certificate is not None
     assert one.valid_pags == 34
@@ -156,7 +156,7 @@ def test_ctrl_c_cancels_and_reraises(hexagon):
 
     ex = Interrupting()
     with pytest.raises(KeyboardInterrupt):
-        search(hexagon, steps=STEPS, executor=ex, group=4, progress=False)
+        search(hexagon, scheme="undamped", steps=STEPS, executor=ex, group=4, progress=False)
     assert ex.futures and all(f.cancelled() for f in ex.futures)
 
 

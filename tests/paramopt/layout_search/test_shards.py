@@ -62,7 +62,7 @@ def code_sum(problem, pags):
 
 @pytest.fixture(scope="module")
 def jet():
-    return Problem.of("jet", steps=STEPS)
+    return Problem.of("jet", scheme="undamped", steps=STEPS)
 
 
 def test_map_pass_gives_each_valid_pag_its_value_and_catalog_id(jet, shared_dir):
@@ -98,12 +98,12 @@ class Recording(Executor):
 
 @pytest.fixture(scope="module")
 def hexagon_full():
-    return search("hexagon", steps=STEPS, workers=1, progress=False)
+    return search("hexagon", scheme="undamped", steps=STEPS, workers=1, progress=False)
 
 
 def test_sharded_search_equals_the_in_process_search(hexagon_full):
     ex = Recording()
-    sharded = search("hexagon", steps=STEPS, shards=True, executor=ex, progress=False)
+    sharded = search("hexagon", scheme="undamped", steps=STEPS, shards=True, executor=ex, progress=False)
     full = hexagon_full
     assert sharded.best.label == full.best.label and sharded.best.objective == full.best.objective
     assert sharded.best.authors_ids == full.best.authors_ids
@@ -120,8 +120,8 @@ def test_sharded_search_equals_the_in_process_search(hexagon_full):
 def test_sharded_jet_equals_in_process_bitwise():
     """Jet, corner groups: the solving tasks cut the valid PAGs into the in-process search's groups of 16
     (solve_group's rounding depends on the make-up of a group), so every number is the same."""
-    full = search("jet", corners="groups", steps=STEPS, workers=1, progress=False, authors=False)
-    sharded = search("jet", corners="groups", steps=STEPS, shards=True, workers=1, progress=False, authors=False)
+    full = search("jet", corners="groups", scheme="undamped", steps=STEPS, workers=1, progress=False, authors=False)
+    sharded = search("jet", corners="groups", scheme="undamped", steps=STEPS, shards=True, workers=1, progress=False, authors=False)
     assert (sharded.best.label, sharded.valid_pags) == (full.best.label, 100)
     assert rows(sharded) == rows(full)
 
@@ -152,7 +152,7 @@ def test_ctrl_c_cancels_the_units():
 
     ex = Interrupting()
     with pytest.raises(KeyboardInterrupt):
-        search("hexagon", steps=STEPS, shards=True, executor=ex, workers=1, group=4, progress=False)
+        search("hexagon", scheme="undamped", steps=STEPS, shards=True, executor=ex, workers=1, group=4, progress=False)
     assert len(ex.futures) == 1 and all(f.cancelled() for f in ex.futures)
 
 
@@ -202,8 +202,8 @@ def dask_cluster():
 @pytest.mark.slow
 def test_dask_search_equals_in_process(dask_cluster, hexagon_full):
     c, client = dask_cluster
-    by_client = search("hexagon", steps=STEPS, scheduler=client, progress=False)
-    by_address = search("hexagon", steps=STEPS, scheduler=c.scheduler_address, progress=False)
+    by_client = search("hexagon", scheme="undamped", steps=STEPS, scheduler=client, progress=False)
+    by_address = search("hexagon", scheme="undamped", steps=STEPS, scheduler=c.scheduler_address, progress=False)
     for other in (by_client, by_address):
         assert rows(other) == rows(hexagon_full)
         assert other.best.label == hexagon_full.best.label and other.best.objective == hexagon_full.best.objective
@@ -226,7 +226,7 @@ def test_pruned_search_on_dask_equals_the_exhaustive_search(dask_cluster, hexago
     """--prune --scheduler: the pruned search's bound and solve tasks on the dask workers give the
     exhaustive choice, bitwise, and the same result.json as the pruned search on the local pool."""
     c, client = dask_cluster
-    pruned = search("hexagon", steps=STEPS, scheduler=client, prune=True, progress=False)
+    pruned = search("hexagon", scheme="undamped", steps=STEPS, scheduler=client, prune=True, progress=False)
     assert pruned.best.label == hexagon_full.best.label and pruned.best.objective == hexagon_full.best.objective
     assert pruned.solved <= pruned.valid_pags == hexagon_full.valid_pags
 

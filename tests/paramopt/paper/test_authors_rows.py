@@ -20,8 +20,8 @@ def test_converted_row_solves_like_our_pag(tmp_path, shared_dir, reference_catal
     assert canonical_code(theirs) == canonical_code(ours)
     B = Boundary.from_file(shared_dir / "geometries" / f"{geometry}.json")
     w = B.meta["weights"]
-    s1 = solve(B, theirs, weights=w, start_weights=B.meta.get("initial_weights"), steps=25)
-    s2 = solve(B, ours, weights=w, start_weights=B.meta.get("initial_weights"), steps=25)
+    s1 = solve(B, theirs, weights=w, start_weights=B.meta.get("initial_weights"), scheme="undamped", steps=25)
+    s2 = solve(B, ours, weights=w, start_weights=B.meta.get("initial_weights"), scheme="undamped", steps=25)
     assert s1.objective == pytest.approx(s2.objective, rel=1e-9)
     assert s1.certificate.status == s2.certificate.status
     assert s1.objective == pytest.approx(B.meta["paper_result"]["objective"], rel=0.02) or label == "(6|6|16)"

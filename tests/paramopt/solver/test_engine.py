@@ -22,9 +22,9 @@ def hexagon_pags():
     return [g for p in range(2, 7) for g in iter_pags(6, p)]
 
 
-@pytest.fixture(scope="module", params=[25, None], ids=["undamped-25", "damped"])
+@pytest.fixture(scope="module", params=["undamped", "damped"], ids=["undamped-25", "damped"])
 def problem(request, shared_dir):
-    return Problem.of(shared_dir / "geometries" / "hexagon.json", steps=request.param)
+    return Problem.of(shared_dir / "geometries" / "hexagon.json", scheme=request.param)
 
 
 @pytest.mark.slow

@@ -26,7 +26,7 @@ def test_table1(shared_dir, top6, name, label):
     _, p, row = (int(v) for v in label.strip("()").split("|"))
     pag = top6[(6, p)][row - 1]
     weights = geometry.meta["weights"]
-    fixed = solve(geometry, pag, weights=weights, steps=25)
+    fixed = solve(geometry, pag, weights=weights, scheme="undamped", steps=25)
     assert abs(fixed.objective - paper_value) <= 0.02 * paper_value
     assert (fixed.certificate.status == "certified-regular") == paper_regular
     damped = solve(geometry, pag, weights=weights)
