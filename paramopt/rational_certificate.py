@@ -1,4 +1,4 @@
-"""The numerator of det J of a NURBS patch in Bernstein form, with rigorous error bounds (issue 17).
+"""The numerator of det J of a NURBS patch in Bernstein form, with rigorous error bounds.
 
 For a patch ``g = P / W`` with fixed weights (``P = Σ w_ij C_ij N_i N_j``,
 ``W = Σ w_ij N_i N_j > 0``),

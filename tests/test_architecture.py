@@ -94,3 +94,38 @@ def test_production_code_does_not_use_the_oracles():
            if (t.startswith("pagenum.oracles") and not m.startswith("pagenum.oracles"))
            or (t.startswith("paramopt.reference") and not m.startswith("paramopt.reference"))]
     assert not bad
+
+
+PARSERS = ("xml", "csv", "json", "svgelements", "meshio", "pagenum.io.xmldoc", "pagenum.io.jsonio",
+           "pagenum.io.lenient")
+"""The modules that parse or write a file format (pagenum's catalog records are pagenum's own format)."""
+
+
+def test_paramopt_parses_file_formats_only_in_paramopt_io():
+    """One module per file format, all in :mod:`paramopt.io`; the command line prints JSON too."""
+    bad = [f"{MODULES[name].relative_to(ROOT)}:{line} imports {target}"
+           for name in MODULES if name.startswith("paramopt") and not name.startswith(("paramopt.io", "paramopt.cli"))
+           for target, _, line in imports(name, MODULES[name])
+           if any(target == p or target.startswith(p + ".") for p in PARSERS)]
+    assert not bad
+
+
+def test_the_old_module_paths_are_only_aliases():
+    """``paramopt.export`` (readers and writers of earlier versions), ``paramopt.geometry.svg`` and
+    ``paramopt.geometry.readers`` define nothing: they point at :mod:`paramopt.io` and :mod:`paramopt.pictures`."""
+    old = [n for n in MODULES if n.startswith("paramopt.export.") or n in ("paramopt.geometry.svg",
+                                                                           "paramopt.geometry.readers")]
+    assert len(old) >= 9
+    for name in old:
+        tree = ast.parse(MODULES[name].read_text(encoding="utf-8"))
+        assert not [n for n in tree.body if isinstance(n, (ast.FunctionDef, ast.ClassDef))], name
+        assert {t for t, _, _ in imports(name, MODULES[name])} == {"paramopt.deprecation"}, name
+
+
+def test_the_mathematics_reaches_the_file_formats_only_through_the_boundary():
+    """:mod:`paramopt.io` builds Boundaries, so it sits above :mod:`paramopt.geometry` and the solver; the one
+    import upwards is :meth:`Boundary.from_file` (and its deprecated aliases) in ``paramopt.geometry.boundary``."""
+    up = [(m, t) for m, t in graph().edges if t.startswith(("paramopt.io", "paramopt.pictures"))
+          and m.startswith(("paramopt.geometry", "paramopt.solver", "paramopt.regularity", "paramopt.reference"))]
+    assert set(up) <= {("paramopt.geometry.boundary", "paramopt.io"), ("paramopt.solver.solution",
+                                                                      "paramopt.pictures.plot")}, up

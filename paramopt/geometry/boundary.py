@@ -33,8 +33,6 @@ release, with a ``DeprecationWarning``.
 """
 from __future__ import annotations
 
-import importlib
-
 import numpy as np
 
 from ..deprecation import warn_renamed
@@ -51,7 +49,6 @@ from .spline import SplineSpace
 
 REL_TOL = 1e-9  # closure / degeneracy tolerance, relative to the bounding-box diagonal
 RATIONAL_AREA_POINTS = 24  # Gauss points per knot span for the area of a NURBS segment
-FILE_FORMATS = "paramopt.io"  # the package of the readers (a layer above this one: loaded by name, never imported)
 
 
 class Boundary:
@@ -354,8 +351,10 @@ def repeats_first_corner(P) -> bool:
 
 
 def file_formats():
-    """:mod:`paramopt.io`, the readers and writers of the file formats.  They
-    build Boundaries, so they sit above this module: it never imports them but
-    loads them by :data:`FILE_FORMATS` on first use (as plug-ins are loaded)."""
-    return importlib.import_module(FILE_FORMATS)
+    """:mod:`paramopt.io`, the readers and writers of the file formats.  They build
+    Boundaries, so they sit above this module, which imports them only when a
+    method that reads or writes a file is called (the one import upwards:
+    ``tests/test_architecture.py`` allows it from this module and the resolver)."""
+    from .. import io
 
+    return io

@@ -1,4 +1,4 @@
-"""Rational (NURBS) curves and patches with fixed weights: evaluation and standard form (issue 17).
+"""Rational (NURBS) curves and patches with fixed weights: evaluation and standard form.
 
 A NURBS curve ``c(s) = Σ w_i P_i N_i(s) / Σ w_i N_i(s)`` (weights ``w_i > 0``)
 is the central projection of the polynomial spline ``H(s) = Σ (w_i P_i, w_i)

@@ -22,7 +22,7 @@ v-point); Jacobians are sparse with columns in ``nets.ravel()`` order
 ``(patch, i, j, xy)``, so ``J @ A`` chains them to the free variables of a
 control structure ``nets.ravel() = A x + c``.
 
-NURBS patches (``weights`` ``(p, N, N)``, issue 17), independently of the
+NURBS patches (``weights`` ``(p, N, N)``), independently of the
 solver's :mod:`paramopt.solver.rational_kernel`: the rational basis
 ``R_ij = w_ij N_i N_j / W`` and its derivatives are written out by the quotient
 rule term by term (:meth:`Functionals._rational_local`: ``R_u = (w N_i' N_j -

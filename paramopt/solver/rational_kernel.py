@@ -1,4 +1,4 @@
-"""The functionals of §3.2 and §3.3 for NURBS patches with fixed weights (issue 17).
+"""The functionals of §3.2 and §3.3 for NURBS patches with fixed weights.
 
 With the weights ``w_ij`` of a patch fixed, its map ``g = Σ R_ij C_ij`` with
 the rational basis ``R_ij = w_ij N_i(u) N_j(v) / W``, ``W = Σ w_ij N_i N_j``,

@@ -33,7 +33,7 @@ def solve_group(problem: Problem, pags, screen_only: bool = False):
     t0 = time.perf_counter()
     s, space, segments = problem.settings, problem.space, problem.segments
     kernel = patch_kernel(space, s.weights, s.start_weights)
-    weights = problem.weights  # None, or a rational boundary: NURBS patches with fixed weights (issue 17)
+    weights = problem.weights  # None, or a rational boundary: NURBS patches with fixed weights
     if weights is not None:
         kernel = MixedKernel(kernel, space, s.weights, s.start_weights)
     structures = [ControlStructure(pag, segments, space, weights=weights) for pag in pags]

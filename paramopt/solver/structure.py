@@ -19,7 +19,7 @@ at the same layout vertex) and multi-edges (two patches sharing two sides)
 need no special case.  A component holding fixed points with different
 positions (e.g. segments that do not meet at a domain corner) is an error.
 
-Rational boundaries (issue 17): with ``weights`` (one array per segment) the
+Rational boundaries (NURBS segments): with ``weights`` (one array per segment) the
 patches are NURBS with fixed weights, one weight per global point: a fixed
 point carries its segment's weight, every other point weight 1 (the identity
 (4) then glues the homogeneous control points, so the patches still meet
