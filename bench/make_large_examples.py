@@ -258,8 +258,8 @@ def corner_groups(flags):
 
 
 def build(maker):
-    from paramopt.io.geometry_json import read_boundary
     from paramopt.geometry.corners import nonconvex_from_geometry
+    from paramopt.io.geometry_json import read_boundary
     from pagenum.theory.fewest import fewest_patches
 
     segs, meta = maker()

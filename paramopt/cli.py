@@ -117,11 +117,11 @@ def solved(args, given, inputs, options):
     """``paramopt solve`` once the output folder and the scheduler are checked."""
     from pagenum.io.outputs import output_folder
 
+    from .geometry.corners import describe
     from .io.gismo_multipatch import write_multipatch_xml
-    from .pictures.plot import save_layout_png
     from .io.result_json import write_result_json
     from .io.vtk import write_vtu
-    from .geometry.corners import describe
+    from .pictures.plot import save_layout_png
     from pagenum.model.corners import CornerPattern
 
     from .layout_search.search import search

@@ -21,7 +21,11 @@ from pagenum.io.jsonio import loads
 from pagenum.io.xmldoc import parse_xml
 from paramopt.cli import main as paramopt_main
 from paramopt.errors import BoundaryError
-from paramopt.geometry.boundary import Boundary, fitted_to_points, from_control_points, polygon
+from paramopt.geometry.boundary import (
+    fitted_to_points,
+    from_control_points,
+    polygon,
+)
 from tests.helpers import reseal, run_main
 
 CASES = settings(max_examples=40, deadline=None, derandomize=True,

@@ -22,8 +22,8 @@ from pagenum.generators.g import iter_codes, iter_ranked_codes
 from pagenum.io.catalog import iter_records, read_header
 from paramopt.cli import main as paramopt_main
 from paramopt.errors import ParamoptWarning
-from paramopt.io.result_json import read_result
 from paramopt.geometry.resolve import load_boundary
+from paramopt.io.result_json import read_result
 from paramopt.solver.settings import NAMES, Settings
 from tests.helpers import run_main
 

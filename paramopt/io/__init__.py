@@ -28,8 +28,8 @@ BOUNDARY_READERS = {".json": geometry_json, ".xml": gismo_curves, ".svg": svg, "
 FITTED = (svg, csv_points)
 """The formats with segments that may be fitted (SVG arcs, CSV points): they take ``fit``."""
 
-__all__ = ["BOUNDARY_READERS", "read_boundary", "check_json", "csv_points", "geometry_json", "gismo_curves",
-           "gismo_multipatch", "result_json", "svg", "vtk"]
+__all__ = ["BOUNDARY_READERS", "check_json", "csv_points", "geometry_json", "gismo_curves", "gismo_multipatch",
+           "read_boundary", "result_json", "svg", "vtk"]
 
 
 def read_boundary(path, *, join_smooth=False, fit=None, **options):

@@ -9,7 +9,12 @@ import numpy as np
 import pytest
 
 from paramopt.errors import BoundaryError, SettingsError
-from paramopt.geometry.boundary import Boundary, fitted_to_points, from_control_points, polygon
+from paramopt.geometry.boundary import (
+    Boundary,
+    fitted_to_points,
+    from_control_points,
+    polygon,
+)
 from paramopt.solver.settings import PAPER_STEPS, Settings
 
 MOVED = {"paramopt.export.gismo": "paramopt.io.gismo_multipatch", "paramopt.export.result": "paramopt.io.result_json",
@@ -38,7 +43,7 @@ def test_the_readers_module_serves_its_names_from_their_new_places():
         with pytest.warns(DeprecationWarning, match=name):
             assert getattr(readers, name) is new
     with pytest.raises(AttributeError):
-        readers.no_such_name
+        getattr(readers, "no_such_name")
 
 
 def same(a, b):

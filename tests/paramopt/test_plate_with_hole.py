@@ -10,9 +10,9 @@ import pytest
 
 from paramopt import examples
 from paramopt.cli import main
+from paramopt.geometry.resolve import load_boundary
 from paramopt.io.gismo_multipatch import read_multipatch_xml
 from paramopt.io.result_json import read_result
-from paramopt.geometry.resolve import load_boundary
 from tests.helpers import run_main
 
 L, R = 4.0, 1.0

@@ -12,18 +12,22 @@ import pytest
 from matplotlib.figure import Figure
 
 from pagenum import iter_pags
-from pagenum.io.gismo_xml import read_gismo_catalog
-from paramopt.geometry.boundary import Boundary, from_control_points
 from pagenum.errors import OutputError
+from pagenum.io.gismo_xml import read_gismo_catalog
 from paramopt.errors import GismoXMLError
+from paramopt.geometry.boundary import Boundary, from_control_points
+from paramopt.geometry.multipatch import MultiPatch
+from paramopt.geometry.spline import SplineSpace
 from paramopt.io.gismo_multipatch import (
-    coefs_to_net, interface_maps, net_to_coefs, read_multipatch_xml, write_multipatch_xml,
+    coefs_to_net,
+    interface_maps,
+    net_to_coefs,
+    read_multipatch_xml,
+    write_multipatch_xml,
 )
 from paramopt.io.vtk import write_vtu
 from paramopt.pictures.plot import save_layout_png
-from paramopt.geometry.multipatch import MultiPatch
 from paramopt.solver.solve import solve
-from paramopt.geometry.spline import SplineSpace
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 

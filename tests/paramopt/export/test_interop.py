@@ -11,10 +11,15 @@ import pytest
 from pagenum import iter_pags
 from pagenum.io.gismo_xml import read_gismo_catalog
 from paramopt.geometry.boundary import Boundary, from_control_points
-from paramopt.io.gismo_multipatch import TO_GISMO, coefs_to_net, read_multipatch_xml, write_multipatch_xml
+from paramopt.geometry.spline import SplineSpace, side_indices
+from paramopt.io.gismo_multipatch import (
+    TO_GISMO,
+    coefs_to_net,
+    read_multipatch_xml,
+    write_multipatch_xml,
+)
 from paramopt.io.vtk import write_vtu
 from paramopt.solver.solve import solve
-from paramopt.geometry.spline import SplineSpace, side_indices
 
 
 def _import(name):

@@ -15,16 +15,20 @@ from matplotlib.contour import ContourSet
 from matplotlib.path import Path as MplPath
 from matplotlib.text import Annotation, Text
 
-from pagenum import iter_pags
 from pagenum.errors import OutputError
 from pagenum.io.catalog import pag_from_record, record
 from paramopt.errors import GismoXMLError, ResultError, UsageError
-from paramopt.io.gismo_multipatch import read_multipatch_xml, write_multipatch_xml
-from paramopt.pictures.plot import jacobian_scale, layout_figure, png_bytes, save_layout_png
-from paramopt.pictures.redraw import redraw
 from paramopt.geometry.boundary import Boundary, from_control_points
 from paramopt.geometry.multipatch import MultiPatch
 from paramopt.geometry.spline import SplineSpace
+from paramopt.io.gismo_multipatch import read_multipatch_xml, write_multipatch_xml
+from paramopt.pictures.plot import (
+    jacobian_scale,
+    layout_figure,
+    png_bytes,
+    save_layout_png,
+)
+from paramopt.pictures.redraw import redraw
 from paramopt.solver.solve import solve
 from tests.helpers import nth_pag  # noqa: E402
 

@@ -4,11 +4,11 @@ import json
 import numpy as np
 import pytest
 
-from paramopt.io.gismo_curves import write_boundary
-from paramopt.geometry.boundary import Boundary, from_control_points
 from paramopt.errors import BoundaryError
+from paramopt.geometry.boundary import Boundary, from_control_points
 from paramopt.geometry.segments import Segment
 from paramopt.geometry.spline import SplineSpace
+from paramopt.io.gismo_curves import write_boundary
 
 SQUARE = [[[0, 0], [1, 0]], [[1, 0], [1, 1]], [[1, 1], [0, 1]], [[0, 1], [0, 0]]]
 GISMO = """<?xml version="1.0" encoding="UTF-8"?>

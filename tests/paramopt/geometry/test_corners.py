@@ -6,10 +6,15 @@ import pytest
 
 from pagenum.generators.g import iter_pags
 from pagenum.io.gismo_xml import read_gismo_catalog
-from paramopt.geometry.boundary import Boundary, from_control_points
 from paramopt.errors import BoundaryError
+from paramopt.geometry.boundary import Boundary, from_control_points
 from paramopt.geometry.corners import (
-    ANGLE_TOL, classify_corners, corner_flags, describe, disagreements, nonconvex_from_geometry,
+    ANGLE_TOL,
+    classify_corners,
+    corner_flags,
+    describe,
+    disagreements,
+    nonconvex_from_geometry,
     nonconvex_from_groups,
 )
 from paramopt.paper.valid_counts import count_valid, valid_counts, valid_pags

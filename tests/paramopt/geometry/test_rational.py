@@ -6,12 +6,12 @@ import numpy as np
 import pytest
 
 from paramopt.errors import BoundaryError
-from paramopt.io.gismo_curves import write_boundary
 from paramopt.geometry.boundary import Boundary
 from paramopt.geometry.rational import standard_form
 from paramopt.geometry.resolve import load_boundary
 from paramopt.geometry.segments import Segment
 from paramopt.geometry.spline import SplineSpace
+from paramopt.io.gismo_curves import write_boundary
 
 S = math.sqrt(0.5)
 S_DENSE = np.linspace(0.0, 1.0, 1001)

@@ -9,7 +9,12 @@ from paramopt.errors import SpaceError
 from paramopt.geometry.boundary import Boundary, from_control_points
 from paramopt.geometry.resolve import load_boundary
 from paramopt.geometry.segments import Segment
-from paramopt.geometry.spaces import choose_space, default_space, is_symmetric, symmetric_closure
+from paramopt.geometry.spaces import (
+    choose_space,
+    default_space,
+    is_symmetric,
+    symmetric_closure,
+)
 from paramopt.geometry.spline import SplineSpace
 from paramopt.solver.problem import Problem
 

@@ -8,9 +8,9 @@ import pytest
 from jsonschema import Draft7Validator
 
 from pagenum.io.jsonio import schema
-from paramopt.geometry.boundary import Boundary, polygon
 from paramopt.cli import main
 from paramopt.errors import SearchError
+from paramopt.geometry.boundary import polygon
 from paramopt.layout_search.local import LocalSearchResult, local_search
 from paramopt.layout_search.search import search
 from tests.helpers import run_main

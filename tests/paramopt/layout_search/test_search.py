@@ -6,15 +6,15 @@ from concurrent.futures import Executor, Future
 import numpy as np
 import pytest
 
-from pagenum.io.catalog import write_catalog
 from pagenum.generators.g import iter_codes
+from pagenum.io.catalog import write_catalog
+from paramopt.errors import SearchError
 from paramopt.geometry.boundary import Boundary
 from paramopt.geometry.corners import corner_flags
-from paramopt.solver.settings import Status
-from paramopt.errors import SearchError
 from paramopt.layout_search.search import search
-from paramopt.solver.solve import solve
 from paramopt.paper.valid_counts import valid_pags
+from paramopt.solver.settings import Status
+from paramopt.solver.solve import solve
 
 STEPS = 25  # the authors' scheme: linear start (5), then 25 undamped Gauss-Newton steps on (6)
 

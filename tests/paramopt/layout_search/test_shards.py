@@ -22,7 +22,13 @@ from paramopt.errors import SearchError
 from paramopt.geometry.corners import corner_flags
 from paramopt.layout_search import cluster
 from paramopt.layout_search.search import corner_pattern, search
-from paramopt.layout_search.shards import Unit, map_valid, plan_units, slices, valid_codes
+from paramopt.layout_search.shards import (
+    Unit,
+    map_valid,
+    plan_units,
+    slices,
+    valid_codes,
+)
 from paramopt.paper.valid_counts import valid_pags
 from paramopt.solver.problem import Problem
 

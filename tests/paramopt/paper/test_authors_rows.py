@@ -3,8 +3,8 @@ as ours: same canonical code, same objective (6), same certificate."""
 import pytest
 
 from pagenum import canonical_code, from_code, iter_codes
-from pagenum.io.catalog import pag_from_record, read_catalog
 from pagenum.cli import main as pagenum_main
+from pagenum.io.catalog import pag_from_record, read_catalog
 from paramopt.geometry.boundary import Boundary
 from paramopt.solver.solve import solve
 

@@ -6,6 +6,8 @@ import pytest
 
 from pagenum import iter_pags
 from paramopt.errors import SearchError
+from paramopt.geometry.rational import rational_basis
+from paramopt.geometry.spline import SplineSpace, side_indices
 from paramopt.layout_search.local import local_search
 from paramopt.layout_search.search import search
 from paramopt.reference.functionals import Functionals
@@ -14,11 +16,13 @@ from paramopt.solver.blas import single_threaded
 from paramopt.solver.bounds import layout_free_bound, lower_bounds
 from paramopt.solver.kernel import DERIVATIVES, patch_kernel
 from paramopt.solver.problem import Problem
-from paramopt.solver.rational_kernel import MixedKernel, RationalPatchKernel, rational_points
+from paramopt.solver.rational_kernel import (
+    MixedKernel,
+    RationalPatchKernel,
+    rational_points,
+)
 from paramopt.solver.solve import solve, solve_group
 from paramopt.solver.structure import ControlStructure
-from paramopt.geometry.rational import rational_basis
-from paramopt.geometry.spline import SplineSpace, side_indices
 
 PLATE = "plate_with_hole"
 

@@ -6,9 +6,9 @@ import json
 import numpy as np
 import pytest
 
+from pagenum.io.gismo_xml import read_gismo_catalog
 from paramopt.geometry.boundary import Boundary
 from paramopt.solver.solve import solve
-from pagenum.io.gismo_xml import read_gismo_catalog
 
 TABLE1 = [(name, label) for name in ("hexagon", "tunnel", "yacht") for label in ("(6|6|16)", "(6|4|1)", "(6|6|19)")]
 
