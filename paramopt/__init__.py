@@ -24,6 +24,9 @@ import importlib
 
 _EXPORTS = {
     "Boundary": "paramopt.geometry.boundary",
+    "polygon": "paramopt.geometry.boundary",
+    "fitted_to_points": "paramopt.geometry.boundary",
+    "from_control_points": "paramopt.geometry.boundary",
     "SplineSpace": "paramopt.geometry.spline",
     "MultiPatch": "paramopt.geometry.multipatch",
     "load_boundary": "paramopt.geometry.resolve",

@@ -34,7 +34,8 @@ __all__ = ["BOUNDARY_READERS", "check_json", "csv_points", "geometry_json", "gis
 
 def read_boundary(path, *, join_smooth=False, fit=None, **options):
     """The :class:`~paramopt.geometry.boundary.Boundary` in the file ``path``, read
-    by the reader of its suffix (:data:`BOUNDARY_READERS`).  ``fit`` (a
+    by the reader of its suffix (:data:`BOUNDARY_READERS`), else of its contents
+    (:func:`format_by_content`).  ``fit`` (a
     :class:`~paramopt.geometry.fits.FitChoice`) applies to SVG arcs and CSV
     points; for an exact format a fit that names segments or tangents is an
     error, a degree or control point count is the patches' and is left to
@@ -42,10 +43,11 @@ def read_boundary(path, *, join_smooth=False, fit=None, **options):
     ``rel_tol_nurbs`` for G+Smo XML, ``reverse``, ``validate``)."""
     path = pathlib.Path(path)
     suffix = path.suffix.lower()
-    reader = BOUNDARY_READERS.get(suffix)
+    reader = BOUNDARY_READERS.get(suffix) or format_by_content(path)
     if reader is None:
         raise BoundaryError(f"{path}: cannot tell the geometry format from the extension "
                             f"{path.suffix or '(none)'}; use {' or '.join(BOUNDARY_READERS)}")
+    suffix = next(s for s, r in BOUNDARY_READERS.items() if r is reader)
     if reader is svg:
         return reader.read_boundary(path, join_smooth=join_smooth, fit=fit, **options)
     if reader in FITTED:
@@ -54,3 +56,22 @@ def read_boundary(path, *, join_smooth=False, fit=None, **options):
         raise BoundaryError(f"{path}: --fit and --tangents apply to fitted segments (SVG arcs, CSV points); a "
                             f"{suffix} file is read exactly")
     return reader.read_boundary(path, **options)
+
+
+def format_by_content(path, head=4096):
+    """The reader of a file without a known suffix by its first bytes: a JSON object
+    (geometry JSON), an ``<svg>`` element (SVG), or G+Smo ``<xml>`` / ``<Geometry>``
+    (G+Smo curves); None for anything else (CSV is not told by its contents)."""
+    try:
+        with open(path, "rb") as fh:
+            text = fh.read(head).lstrip(b"\xef\xbb\xbf \t\r\n")
+    except OSError:
+        return None
+    if text.startswith(b"{"):
+        return geometry_json
+    if text.startswith(b"<"):
+        if b"<svg" in text:
+            return svg
+        if b"<xml" in text or b"<Geometry" in text:
+            return gismo_curves
+    return None

@@ -80,9 +80,16 @@ def test_the_old_constructors_build_the_same_boundaries(tmp_path):
     assert (tmp_path / "old.xml").read_bytes() == (tmp_path / "new.xml").read_bytes()
 
 
-def test_from_file_names_the_formats_it_reads(tmp_path):
+def test_from_file_reads_by_the_suffix_else_by_the_contents(tmp_path):
+    from paramopt import examples
+
+    folder = pathlib.Path(examples.__file__).parent
+    for name in ("hexagon.json", "plate_with_hole.xml", "fillet_bracket_mm.svg"):
+        unnamed = tmp_path / name.replace(".", "_")
+        unnamed.write_bytes((folder / name).read_bytes())
+        assert same(Boundary.from_file(unnamed), Boundary.from_file(folder / name)), name
     path = tmp_path / "domain.step"
-    path.write_text("x")
+    path.write_text("ISO-10303-21;")
     with pytest.raises(BoundaryError, match=r"domain.step: cannot tell the geometry format.*\.json or \.xml"):
         Boundary.from_file(path)
 
