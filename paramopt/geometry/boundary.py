@@ -22,8 +22,8 @@ segments ``k`` and ``k + 1`` (corner ``b`` between ``b`` and ``1``).
 One constructor, ``Boundary(segments, meta=None, reverse=False, validate=True,
 ...)``: ``segments`` are :class:`~paramopt.geometry.segments.Segment` objects
 or ``(degree, knots, control points)`` triples.  :meth:`Boundary.from_file`
-reads a file by its suffix (the readers are :mod:`paramopt.io`, one module per
-format); from data in Python: :func:`polygon` (corners),
+reads a file by its suffix, else by its contents (the readers are
+:mod:`paramopt.io`, one module per format); from data in Python: :func:`polygon` (corners),
 :func:`fitted_to_points` (points per segment), :func:`from_control_points`
 (control point arrays, default degree and knots) and :func:`counter_clockwise`
 (any segments, reversed if clockwise).  ``Boundary.from_json``,
@@ -79,10 +79,10 @@ class Boundary:
     # ----------------------------------------------------------- from a file
     @classmethod
     def from_file(cls, path, **options):
-        """The boundary in the file ``path``, read by the reader of its suffix
-        (:func:`paramopt.io.read_boundary`): ``.json`` our schema, ``.xml`` G+Smo
-        curves, ``.svg`` one closed path, ``.csv`` polygon corners or points per
-        segment.  ``options``: ``fit`` (SVG arcs, CSV points;
+        """The boundary in the file ``path``, read by the reader of its suffix, else
+        of its contents (:func:`paramopt.io.read_boundary`): ``.json`` our schema,
+        ``.xml`` G+Smo curves, ``.svg`` one closed path, ``.csv`` polygon corners or
+        points per segment.  ``options``: ``fit`` (SVG arcs, CSV points;
         :class:`~paramopt.geometry.fits.FitChoice`), ``join_smooth`` (SVG),
         ``rel_tol_nurbs`` (G+Smo NURBS curves approximated), and the keywords of
         the constructor (``reverse``, ``validate``, ...)."""

@@ -14,7 +14,7 @@ the writers take :class:`~paramopt.geometry.multipatch.MultiPatch` objects and
 results, so this package sits above the mathematics (:mod:`paramopt.geometry`
 never imports it).  :func:`read_boundary` (and
 :meth:`Boundary.from_file <paramopt.geometry.boundary.Boundary.from_file>`)
-picks the reader by the file's suffix.
+picks the reader by the file's suffix, else by its first bytes.
 """
 from __future__ import annotations
 
