@@ -71,7 +71,7 @@ def test_the_packaged_drawings_are_listed_and_read():
 @pytest.mark.slow  # about 5 s: 3 valid PAGs of degree 3 with 7 control points per side
 def test_the_bracket_is_solved_in_mm_with_its_tangent_joints_non_convex(tmp_path):
     from paramopt.io.gismo_multipatch import read_multipatch_xml
-    from tests.paramopt.export.test_result_file import validate
+    from tests.paramopt.io.test_result_file import validate
 
     code, out, err = run_main(main, ["-q", "solve", "fillet_bracket_mm", "--no-times", "-o", str(tmp_path / "o")])
     assert code == 0, err

@@ -77,7 +77,7 @@ def test_fit_errors_are_printed_by_check_and_solve_and_stored_beside_the_segment
     assert code == 0, err
     assert sum("max error" in x and "segment 'right'" in x for x in out.splitlines()) == 1
     res = json.loads((tmp_path / "out" / "result.json").read_text())
-    from tests.paramopt.export.test_result_file import validate
+    from tests.paramopt.io.test_result_file import validate
 
     validate(res, "result")
     seg = res["boundary"]["segments"][1]

@@ -10,7 +10,7 @@ from paramopt.cli import main
 from paramopt.layout_search.pruned import threshold
 from paramopt.layout_search.search import search
 from tests.helpers import run_main
-from tests.paramopt.export.test_result_file import L_SHAPE, validate
+from tests.paramopt.io.test_result_file import L_SHAPE, validate
 
 
 def compare(name, **kw):
