@@ -280,7 +280,7 @@ OWN_DOMAIN = DOCS / "guide" / "own-domain.md"
 
 def test_l_shape_script(tmp_path, monkeypatch, capsys):
     pytest.importorskip("pygismo")
-    (code,) = [code for _, code, _, path, _ in blocks("python") if path == OWN_DOMAIN and "Boundary.polygon" in code]
+    (code,) = [code for _, code, _, path, _ in blocks("python") if path == OWN_DOMAIN and "L = polygon(" in code]
     assert len(code.strip().splitlines()) <= 10
     monkeypatch.chdir(tmp_path)
     exec(compile(code, str(OWN_DOMAIN), "exec"), {"__name__": "__main__"})  # noqa: S102  (the docs' own code)

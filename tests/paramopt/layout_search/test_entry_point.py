@@ -9,7 +9,7 @@ import paramopt
 from paramopt import Budget, Execution, SearchOptions, SearchResult
 from paramopt.cli import main
 from paramopt.errors import ParamoptError, SearchError
-from paramopt.export.result import result_json
+from paramopt.io.result_json import result_json
 from paramopt.layout_search.search import search
 from tests.helpers import run_main
 
