@@ -33,7 +33,7 @@ def main():
     print("|---|---|---|---|---|---|---|---|---|")
     for name in args.names:
         t0 = time.perf_counter()
-        how = {"settings": {"steps": 25}, "execution": Execution(workers=args.workers),
+        how = {"settings": {"scheme": "undamped", "steps": 25}, "execution": Execution(workers=args.workers),
                "options": SearchOptions(corners=args.corners)}
         full = search(name, **how)
         t_full = time.perf_counter() - t0

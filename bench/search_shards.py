@@ -26,7 +26,7 @@ from paramopt import Execution, SearchOptions, search
 name, mode, workers, address, out = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4], sys.argv[5]
 where = {"current": {}, "sharded": {"shards": True}, "dask": {"scheduler": address}}[mode]
 t0 = time.perf_counter()
-r = search(name, settings={"steps": 25}, execution=Execution(workers=workers, **where),
+r = search(name, settings={"scheme": "undamped", "steps": 25}, execution=Execution(workers=workers, **where),
            options=SearchOptions(corners="groups"))
 wall = time.perf_counter() - t0
 json.dump({"wall": wall, "best": r.best.label, "objective": r.best.objective,

@@ -119,18 +119,18 @@ def solved(args, given, inputs, request):
     """``paramopt solve`` once its options and the output folder are checked."""
     from pagenum.io.outputs import output_folder
 
-    from .export.gismo import write_multipatch_xml
-    from .export.plot import save_layout_png
-    from .export.result import write_result_json
-    from .export.vtk import write_vtu
     from .geometry.corners import describe
+    from .io.gismo_multipatch import write_multipatch_xml
+    from .io.result_json import write_result_json
+    from .io.vtk import write_vtu
+    from .pictures.plot import save_layout_png
     from pagenum.model.corner_pattern import CornerPattern
 
     from .layout_search.search import search
     from .layout_search.options import SearchOptions
     from .solver.problem import Problem
 
-    problem = problem_of(args, steps=args.steps)
+    problem = problem_of(args, scheme=None if args.steps is None else "undamped", steps=args.steps)
     if given:
         problem = Problem.of(problem, problem.settings.but(
             weights=merged_weights(problem.settings.weights, given)))
@@ -138,7 +138,7 @@ def solved(args, given, inputs, request):
     chosen = corners_of(args, B)
     if not args.quiet:
         print(f"{B.name or args.geometry}: b = {B.b}; weights of (6): {s.weights}; linear start (5): "
-              f"{s.start_weights}; {s.scheme}", flush=True)
+              f"{s.start_weights}; {s.scheme_text}", flush=True)
         print("\n".join(describe_space(problem, args.default_space)), flush=True)
         print(f"non-convex corners: {', '.join(str(k + 1) for k, f in enumerate(chosen[0]) if f) or 'none'}; "
               + describe(B, chosen=chosen).splitlines()[-1], flush=True)
@@ -176,8 +176,8 @@ def solved(args, given, inputs, request):
 
 
 def cmd_check(args):
-    from .export.boundary_report import check_json, summary_line
-    from .export.result import input_description, space_json
+    from .io.check_json import check_json, summary_line
+    from .io.result_json import input_description, space_json
     from .geometry.corners import describe
 
     check_input_options(args)
@@ -221,7 +221,7 @@ def cmd_examples(args):
 
 
 def cmd_show(args):
-    from .export.result import read_result
+    from .io.result_json import read_result
 
     res = read_result(args.dir)
     rows = sorted((c for c in res["candidates"] if c["objective"] is not None),
@@ -261,7 +261,7 @@ def cmd_show(args):
 
 
 def cmd_plot(args):
-    from .export.redraw import redraw
+    from .pictures.redraw import redraw
 
     out = redraw(args.dir, args.output, force=args.force, quantity="det" if args.det else "scaled", dpi=args.dpi)
     print(f"wrote {out}")

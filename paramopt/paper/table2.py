@@ -47,11 +47,11 @@ def compute(examples=EXAMPLES, workers=1, quiet=True):
         raise ParamoptError("Table 2 needs ../shared/geometries; set $PAG_SHARED")
     rows = []
     for name in examples:
-        B = Boundary.from_json(os.path.join(root, "geometries", f"{name}.json"))
+        B = Boundary.from_file(os.path.join(root, "geometries", f"{name}.json"))
         meta, b = B.meta, B.b
         counts = valid_counts(B)
         where = Execution(workers=workers)
-        grouped = search(B, settings={"steps": PAPER_STEPS}, execution=where, progress=not quiet,
+        grouped = search(B, settings={"scheme": "undamped", "steps": PAPER_STEPS}, execution=where, progress=not quiet,
                          options=SearchOptions(corners="groups"))
         geometric = search(B, execution=where, progress=not quiet, options=SearchOptions(corners="geometry"))
         paper = meta["paper_result"]

@@ -9,7 +9,7 @@ import pytest
 from jsonschema import Draft7Validator
 
 from pagenum.io.jsonio import schema
-from paramopt import Boundary, Budget, Execution, SearchOptions, SearchResult
+from paramopt import Budget, Execution, SearchOptions, SearchResult, polygon
 from paramopt.cli import main
 from paramopt.errors import SearchError
 from paramopt.layout_search.search import search
@@ -32,7 +32,7 @@ def exhaustive(boundary, p_max=None, workers=1):
     return search(boundary, p_max, execution=Execution(workers=workers), options=SearchOptions(authors=False))
 
 
-L_SHAPE = Boundary.polygon([(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)], degree=2, n_ctrl=5)
+L_SHAPE = polygon([(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)], degree=2, n_ctrl=5)
 
 
 def agree(local, full):

@@ -6,9 +6,9 @@ import json
 import numpy as np
 import pytest
 
+from pagenum.io.gismo_xml import read_gismo_catalog
 from paramopt.geometry.boundary import Boundary
 from paramopt.solver.solve import solve
-from pagenum.io.gismo_xml import read_gismo_catalog
 
 TABLE1 = [(name, label) for name in ("hexagon", "tunnel", "yacht") for label in ("(6|6|16)", "(6|4|1)", "(6|6|19)")]
 
@@ -21,12 +21,12 @@ def top6(reference_catalogs):
 @pytest.mark.parametrize("name,label", TABLE1)
 def test_table1(shared_dir, top6, name, label):
     path = shared_dir / "geometries" / f"{name}.json"
-    geometry = Boundary.from_json(path)
+    geometry = Boundary.from_file(path)
     paper_value, paper_regular = json.loads(path.read_text())["paper_table1"][label]
     _, p, row = (int(v) for v in label.strip("()").split("|"))
     pag = top6[(6, p)][row - 1]
     weights = geometry.meta["weights"]
-    fixed = solve(geometry, pag, weights=weights, steps=25)
+    fixed = solve(geometry, pag, weights=weights, scheme="undamped", steps=25)
     assert abs(fixed.objective - paper_value) <= 0.02 * paper_value
     assert (fixed.certificate.status == "certified-regular") == paper_regular
     damped = solve(geometry, pag, weights=weights)
@@ -40,7 +40,7 @@ def test_table1(shared_dir, top6, name, label):
 
 
 def test_solution_is_a_multipatch_with_the_boundary(shared_dir, top6):
-    geometry = Boundary.from_json(shared_dir / "geometries" / "hexagon.json")
+    geometry = Boundary.from_file(shared_dir / "geometries" / "hexagon.json")
     pag = top6[(6, 6)][15]
     s = solve(geometry, pag)
     mp = s.multipatch
