@@ -26,7 +26,7 @@ import json, sys, time
 from paramopt import Execution, SearchOptions, search
 name, mode, workers, prune = sys.argv[1], sys.argv[2], int(sys.argv[3]), sys.argv[4] == "1"
 t0 = time.perf_counter()
-r = search(name, method="prune" if prune else "exhaustive", settings={"steps": 25} if mode == "25" else None,
+r = search(name, method="prune" if prune else "exhaustive", settings={"scheme": "undamped", "steps": 25} if mode == "25" else None,
            execution=Execution(workers=workers), options=SearchOptions(corners="groups"))
 wall = time.perf_counter() - t0
 b = r.best

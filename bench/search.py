@@ -49,7 +49,7 @@ t = os.times(); c0 = t.user + t.system + t.children_user + t.children_system; t0
 if Execution is None:
     r = search(name, corners="groups", steps=25 if mode == "25" else None, workers=workers, progress=False)
 else:
-    r = search(name, settings={"steps": 25} if mode == "25" else None, execution=Execution(workers=workers),
+    r = search(name, settings={"scheme": "undamped", "steps": 25} if mode == "25" else None, execution=Execution(workers=workers),
                options=SearchOptions(corners="groups"))
 wall = time.perf_counter() - t0
 t = os.times(); cpu = t.user + t.system + t.children_user + t.children_system - c0

@@ -36,11 +36,11 @@ def stand_in(problem, pags):
 def polygon14():
     import numpy as np
 
-    from paramopt.geometry.boundary import Boundary
+    from paramopt.geometry.boundary import Boundary, polygon
     from paramopt.solver.problem import Problem
 
     k = np.arange(14)
-    return Problem.of(Boundary.polygon(np.c_[np.cos(2 * np.pi * k / 14), np.sin(2 * np.pi * k / 14)]))
+    return Problem.of(polygon(np.c_[np.cos(2 * np.pi * k / 14), np.sin(2 * np.pi * k / 14)]))
 
 
 class TreePeak:
@@ -82,7 +82,7 @@ def child(spec):
         tracemalloc.start()
     t0 = time.perf_counter()
     if spec["kind"] == "solve":
-        res = search("flow_passage", spec["p_max"], settings={"steps": 25}, options=SearchOptions(corners="groups"),
+        res = search("flow_passage", spec["p_max"], settings={"scheme": "undamped", "steps": 25}, options=SearchOptions(corners="groups"),
                      execution=Execution(workers=2, shards=spec["mode"] == "sharded"))
         n, best = res.valid_pags, f"{res.best.label} {res.best.objective:.6f}"
     else:

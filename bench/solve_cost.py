@@ -52,7 +52,7 @@ t0 = time.process_time()
 if Execution is None:
     r = search(B, steps=25, workers=1, progress=False)
 else:
-    r = search(B, settings={"steps": 25}, execution=Execution(workers=1))
+    r = search(B, settings={"scheme": "undamped", "steps": 25}, execution=Execution(workers=1))
 whole = time.process_time() - t0
 print(json.dumps({"cold": cold, "warm": warm, "inside": whole / r.valid_pags, "objective": s.objective,
                   "valid": r.valid_pags}))

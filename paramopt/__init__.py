@@ -9,7 +9,9 @@ The subpackages read as the pipeline:
 * :mod:`paramopt.regularity`: the certificate of det J > 0;
 * :mod:`paramopt.layout_search`: the valid layouts solved, the best chosen (:func:`paramopt.search`, one
   entry point with ``method=``, one :class:`SearchResult`);
-* :mod:`paramopt.export`: G+Smo XML, VTK, pictures, result.json;
+* :mod:`paramopt.io`: the file formats, one module each (geometry JSON, G+Smo XML, SVG, CSV,
+  result.json, VTK), readers and writers side by side;
+* :mod:`paramopt.pictures`: the layout picture, drawn and redrawn;
 * :mod:`paramopt.paper`: Tables 1 and 2 of the paper;
 * :mod:`paramopt.reference`: the independent reference the tests compare with.
 
@@ -23,6 +25,9 @@ import importlib
 
 _EXPORTS = {
     "Boundary": "paramopt.geometry.boundary",
+    "polygon": "paramopt.geometry.boundary",
+    "fitted_to_points": "paramopt.geometry.boundary",
+    "from_control_points": "paramopt.geometry.boundary",
     "SplineSpace": "paramopt.geometry.spline",
     "MultiPatch": "paramopt.geometry.multipatch",
     "load_boundary": "paramopt.geometry.resolve",

@@ -20,8 +20,8 @@ SHOWN_FIELDS = ("format", "schema_version", "upgraded_from", "tool", "input", "g
 
 def cmd_check(geometry, *, as_json, **input_options):
     """``paramopt check``: the boundary, its corners and its space, as text or JSON."""
-    from ..export.boundary_report import check_json, summary_line
-    from ..export.result import input_description, space_json
+    from ..io.check_json import check_json, summary_line
+    from ..io.result_json import input_description, space_json
     from ..geometry.corners import describe
 
     inputs = InputOptions.of(geometry, **input_options)
@@ -74,7 +74,7 @@ def cmd_examples(*, as_json):
 
 def cmd_show(folder, *, top, as_json):
     """``paramopt show``: the search, the best layout and the ``top`` candidates of a solve folder."""
-    from ..export.result import read_result
+    from ..io.result_json import read_result
 
     res = read_result(folder)
     rows = sorted((c for c in res["candidates"] if c["objective"] is not None),
@@ -128,7 +128,7 @@ def written_by(res):
 
 def cmd_plot(folder, *, output, force, det, dpi):
     """``paramopt plot``: the picture of a solve folder redrawn from its files."""
-    from ..export.redraw import redraw
+    from ..pictures.redraw import redraw
 
     out = redraw(folder, output, force=force, quantity="det" if det else "scaled", dpi=dpi)
     print(f"wrote {out}")

@@ -60,7 +60,8 @@ def prepared_problem(inputs, steps, given, quiet):
     from ..geometry.corners import describe
     from ..solver.problem import Problem
 
-    problem, default_space = problem_and_default_space(inputs, steps=steps)
+    problem, default_space = problem_and_default_space(inputs, scheme=None if steps is None else "undamped",
+                                                        steps=steps)
     if given:
         problem = Problem.of(problem, problem.settings.but(
             weights=merged_weights(problem.settings.weights, given)))
@@ -68,7 +69,7 @@ def prepared_problem(inputs, steps, given, quiet):
     chosen = inputs.corners_of(B)
     if not quiet:
         print(f"{B.name or inputs.geometry}: b = {B.b}; weights of (6): {s.weights}; linear start (5): "
-              f"{s.start_weights}; {s.scheme}", flush=True)
+              f"{s.start_weights}; {s.scheme_text}", flush=True)
         print("\n".join(describe_space(problem, default_space)), flush=True)
         print(f"non-convex corners: {', '.join(str(k + 1) for k, f in enumerate(chosen[0]) if f) or 'none'}; "
               + describe(B, chosen=chosen).splitlines()[-1], flush=True)
@@ -78,10 +79,10 @@ def prepared_problem(inputs, steps, given, quiet):
 def write_outputs(folder, result, geometry, corner_sources, *, times, title):
     """``result.json`` and, where a layout was solved, the best one (or the best uncertified one, marked so)
     as ``multipatch.xml``, ``multipatch.vtu`` and ``layout.png`` (titled ``title``) into ``folder``."""
-    from ..export.gismo import write_multipatch_xml
-    from ..export.plot import save_layout_png
-    from ..export.result import write_result_json
-    from ..export.vtk import write_vtu
+    from ..io.gismo_multipatch import write_multipatch_xml
+    from ..io.result_json import write_result_json
+    from ..io.vtk import write_vtu
+    from ..pictures.plot import save_layout_png
 
     shown = result.best or result.best_uncertified
     write_result_json(folder / "result.json", result, times=times, given=geometry, corner_sources=corner_sources)
