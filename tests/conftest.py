@@ -29,3 +29,73 @@ def reference_catalogs(shared_dir):
     if not (path / "Top6.xml").is_file():
         pytest.skip(f"the authors' catalogs are not in {path}")
     return path
+
+
+# ------------------------------------------------------------------ the fast/slow split
+# `pytest -m "not slow"` is the loop a developer runs (README); CI runs it and then `-m slow`.  A test
+# without the marker should take well under FAST_LIMIT seconds on a quiet machine: the summary lists
+# those that took longer, and `--fast-limit S` (used by .ci/run, generous because the machine may be
+# busy) fails the run when one took longer than S.  In a `-m "not slow"` run a test file whose every
+# test is marked slow fails the run too: every area keeps some fast coverage.
+FAST_LIMIT = 2.0
+SLOW_ONLY_FILES = {  # test file -> where its area has fast tests
+    "tests/test_fuzz.py": "the readers and options: test_hostile_input.py and the test_bad_input.py files",
+    "tests/test_install.py": "the editable install every test imports; the examples: paramopt/test_examples.py",
+    "tests/pagenum/tables/test_table_a3.py": "`pagenum table` on small ranges: pagenum/tables/test_kept.py",
+    "tests/pagenum/generators/test_properties_pags.py": "G1-G3 of every PAG of small cells: pagenum/oracles/test_check.py",
+}
+_split = {"times": {}, "deselected": set(), "slow_only": []}
+
+
+def pytest_addoption(parser):
+    parser.addoption("--fast-limit", type=float, default=None, metavar="SECONDS",
+                     help="fail the run if a test not marked slow takes longer than SECONDS "
+                          "(setup + call + teardown); those over 2 s are listed in any case")
+
+
+def pytest_configure(config):
+    _split.update(times={}, deselected=set(), slow_only=[])
+
+
+def pytest_deselected(items):
+    _split["deselected"].update(item.path for item in items)
+
+
+@pytest.hookimpl(trylast=True)
+def pytest_collection_modifyitems(config, items):
+    """After `-m "not slow"` has deselected: the test files left without a test."""
+    if "not slow" in (config.getoption("markexpr") or ""):
+        left = _split["deselected"] - {item.path for item in items}
+        _split["slow_only"] = sorted(name for name in (str(p.relative_to(config.rootpath)) for p in left)
+                                     if name not in SLOW_ONLY_FILES)
+
+
+def pytest_runtest_logreport(report):
+    if "slow" not in report.keywords:
+        _split["times"][report.nodeid] = _split["times"].get(report.nodeid, 0.0) + report.duration
+
+
+def _over(limit):
+    return sorted(((t, nodeid) for nodeid, t in _split["times"].items() if t > limit), reverse=True)
+
+
+def pytest_terminal_summary(terminalreporter, config):
+    over = _over(FAST_LIMIT)
+    if over:
+        terminalreporter.section(f"tests not marked slow that took over {FAST_LIMIT:g} s")
+        for t, nodeid in over:
+            terminalreporter.write_line(f"{t:7.2f} s  {nodeid}")
+        terminalreporter.write_line("mark them @pytest.mark.slow (keeping a fast test of their area) or make them "
+                                    "faster; a busy machine inflates these times")
+    limit = config.getoption("--fast-limit")
+    if limit is not None and _over(limit):
+        terminalreporter.write_line(f"{len(_over(limit))} test(s) not marked slow took over --fast-limit {limit:g} s",
+                                    red=True)
+    for name in _split["slow_only"]:
+        terminalreporter.write_line(f"{name}: every test is marked slow; keep a fast test of its area", red=True)
+
+
+def pytest_sessionfinish(session, exitstatus):
+    limit = session.config.getoption("--fast-limit")
+    if exitstatus == 0 and (_split["slow_only"] or (limit is not None and _over(limit))):
+        session.exitstatus = pytest.ExitCode.TESTS_FAILED

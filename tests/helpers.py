@@ -86,3 +86,12 @@ def nth_pag(b, p, ident):
         if k == ident:
             return pag
     raise LookupError((b, p, ident))
+
+
+def slow_params(params, slow):
+    """``params`` for ``pytest.mark.parametrize``, those in ``slow`` marked slow (same test ids): the
+    fast set (``-m "not slow"``) keeps the others."""
+    import pytest
+
+    return [pytest.param(*(v if isinstance(v, tuple) else (v,)), marks=pytest.mark.slow) if v in slow else v
+            for v in params]

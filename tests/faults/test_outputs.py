@@ -20,7 +20,7 @@ from pagenum.io import claims
 from pagenum.io.outputs import check_folder, output_folder
 from paramopt.cli import main as paramopt
 
-from ..helpers import snapshot
+from ..helpers import snapshot, slow_params
 from .procs import SQUARE, debris, dead_pid, error_lines, refused, run, start, wait_until
 
 SOLVE_FILES = [".pagtoolkit", "layout.png", "multipatch.vtu", "multipatch.xml", "result.json"]
@@ -75,6 +75,7 @@ def test_force_refuses_a_folder_of_user_files_and_leaves_them(work):
                                                                  ("notes.txt", "draft.tex", "fig.pdf")}
 
 
+@pytest.mark.slow
 def test_force_replaces_our_own_folders(work):
     for main, args, files in ((paramopt, ["solve", "sq.json", "-o", "out"], SOLVE_FILES),
                               (pagenum, ["export", "c.jsonl", "gml", "-o", "g"],
@@ -94,6 +95,7 @@ def test_an_empty_folder_may_be_used(work):
     assert code == 0 and sorted(p.name for p in (work / "out").iterdir()) == SOLVE_FILES, err
 
 
+@pytest.mark.slow
 def test_a_solve_folder_of_the_earlier_version_is_ours(work, solved):
     shutil.copytree(solved, work / "out")
     (work / "out" / ".pagtoolkit").unlink()  # the earlier version wrote no marker
@@ -103,6 +105,7 @@ def test_a_solve_folder_of_the_earlier_version_is_ours(work, solved):
     refused(paramopt, ["solve", "sq.json", "-o", "out", "--force"], work, "mine.txt")
 
 
+@pytest.mark.slow
 def test_a_picture_redrawn_by_plot_keeps_the_folder_ours(work):
     assert run(paramopt, ["solve", "sq.json", "-o", "out"], work)[0] == 0
     refused(paramopt, ["plot", "out"], work, "layout.png: exists; use --force")
@@ -330,6 +333,7 @@ def test_the_temporaries_of_a_dead_run_are_removed(work, capsys):
     assert debris(work) == [alive.name]
 
 
+@pytest.mark.slow
 def test_a_temporary_without_the_marker_is_left_alone(work):
     stale = work / f".out.pagtoolkit-tmp-{dead_pid()}-abc123"
     stale.mkdir()
@@ -350,7 +354,8 @@ def test_an_output_set_aside_by_a_killed_force_run_is_restored(work, solved):
 
 
 # ------------------------------------------------------------------ modes
-@pytest.mark.parametrize("mask,folder_mode,file_mode", [(0o022, 0o755, 0o644), (0o077, 0o700, 0o600)])
+@pytest.mark.parametrize("mask,folder_mode,file_mode", slow_params([(0o022, 0o755, 0o644), (0o077, 0o700, 0o600)],
+                                                                  [(0o077, 0o700, 0o600)]))
 def test_modes_follow_the_umask(work, mask, folder_mode, file_mode):
     old = os.umask(mask)
     try:
@@ -382,6 +387,7 @@ def tiny_disk(tmp_path):
         subprocess.run(["umount", str(disk)], check=False)
 
 
+@pytest.mark.slow
 def test_a_full_disk_names_the_file_and_leaves_nothing(work, tiny_disk):
     assert run(pagenum, ["catalog", "10", "8", "-o", "big.jsonl"], work)[0] == 0
     cases = [(paramopt, ["solve", "sq.json", "-o", "small/out"], "small/out/layout.png"),

@@ -33,6 +33,7 @@ def test_empty_below_euler_bound(b):
         assert next(iter_codes(b, p), None) is None
 
 
+@pytest.mark.slow
 def test_facts_from_independent_computation():
     # given in the issue, computed independently of this project
     assert sum(1 for _ in iter_codes(2, 6)) == 1  # the cube cut open along one edge

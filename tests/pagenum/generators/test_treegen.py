@@ -94,7 +94,7 @@ def test_separators_and_gapped(n, k):
 
 # ------------------------------------------------------------------ T against G
 @pytest.mark.parametrize("b", EVEN_B)
-@pytest.mark.parametrize("p", range(1, 8))
+@pytest.mark.parametrize("p", [*range(1, 7), pytest.param(7, marks=pytest.mark.slow)])
 def test_T_equals_G(b, p):
     from pagenum.generators.g import iter_codes
 
@@ -177,7 +177,8 @@ def _short_faces(pag):
     return [f for i, f in enumerate(dm.faces) if i != dm.outer_face and len(f) <= 2]
 
 
-@pytest.mark.parametrize("b,p", [(b, p) for b in EVEN_B for p in range(1, 7)] + [(6, 7), (12, 7)])
+@pytest.mark.parametrize("b,p", [(b, p) for b in EVEN_B for p in range(1, 7)]
+                         + [pytest.param(6, 7, marks=pytest.mark.slow), pytest.param(12, 7, marks=pytest.mark.slow)])
 def test_T_is_planar_without_short_faces(b, p):
     for pag in iter_pags_tree(b, p, mode="dedup"):
         assert pag.darts.euler_characteristic == 2
@@ -252,7 +253,8 @@ def _networkx_trees(pag):
     return round(nx.number_of_spanning_trees(G)) if pag.p > 1 else 1
 
 
-@pytest.mark.parametrize("b,p", [(2, 6), (4, 6), (8, 6), (12, 6), (6, 7), (2, 7)])
+@pytest.mark.parametrize("b,p", [(2, 6), (4, 6), (8, 6)] + [pytest.param(b, p, marks=pytest.mark.slow)
+                                                            for b, p in [(12, 6), (6, 7), (2, 7)]])
 def test_raw_multiplicity_is_number_of_spanning_trees(b, p):
     st = tree_stats(b, p)
     assert st["multiplicity"]

@@ -15,6 +15,7 @@ from pagenum.io.draw import (
     side_ends,
 )
 from pagenum.theory.lemma1 import lemma1
+from tests.helpers import slow_params
 
 PNG_MAGIC = b"\x89PNG\r\n\x1a\n"
 
@@ -28,7 +29,8 @@ def _disc_area(b):
     return _area(np.vstack([segment_arc(b, k)[1:] for k in range(1, b + 1)]))
 
 
-@pytest.mark.parametrize("b,p", [(2, 6), (2, 8), (4, 5), (4, 7), (6, 4), (6, 6), (8, 6), (10, 5)])
+@pytest.mark.parametrize("b,p", slow_params([(2, 6), (2, 8), (4, 5), (4, 7), (6, 4), (6, 6), (8, 6), (10, 5)],
+                                             [(2, 8), (10, 5)]))
 def test_quads_tile_the_disc_without_folds(b, p):
     """Signed quad areas add up to the domain and every one is positive, so every
     quad is drawn counter-clockwise, matching the corner order of the layout.
@@ -127,6 +129,7 @@ def test_save_png_replaces_atomically_and_cleans_up_on_error(tmp_path, monkeypat
     assert os.listdir(tmp_path) == ["pag.png"]
 
 
+@pytest.mark.slow
 def test_drawing_never_loads_pyplot(tmp_path):
     code = ("import sys; from pagenum.io.draw import save_png; from pagenum.theory.lemma1 import lemma1; "
             "save_png(lemma1(6), sys.argv[1], dpi=30); print('matplotlib.pyplot' in sys.modules)")
@@ -153,8 +156,8 @@ _pag = nth_pag
 
 def _sample_pags():
     """The hexagon's best PAG and, for p = 6..8, the first, a middle and the last PAG of some cells
-    (four of them in the fast subset, the others marked slow)."""
-    fast = {(8, 6, 1), (4, 7, 10), (2, 8, 15), (6, 8, 121)}
+    (three of them in the fast subset, the others marked slow)."""
+    fast = {(4, 7, 10), (2, 8, 15), (6, 8, 121)}
     out = [pytest.param("hexagon", _pag(*HEXAGON_BEST), id="hexagon")]
     for b, p in [(2, 6), (8, 6), (4, 7), (6, 7), (2, 8), (6, 8)]:
         pags = list(iter_pags(b, p))

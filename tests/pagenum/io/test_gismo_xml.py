@@ -215,6 +215,7 @@ def test_round_trip_ours(tmp_path, b, ps):
     assert path.read_text().startswith('<?xml version="1.0" encoding="UTF-8"?>\n<!--')
 
 
+@pytest.mark.slow
 def test_round_trip_authors_rows(authors, tmp_path):
     cat = authors[6]
     path = tmp_path / "Top6.xml"
@@ -278,7 +279,7 @@ def test_every_row_maps_b_le_8(authors):
 @pytest.mark.parametrize("b, p, rows, distinct, duplicates, missing", [
     (2, 6, 5, 1, 4, 0), (2, 9, 99, 21, 78, 31), (4, 7, 39, 18, 21, 0), (4, 9, 511, 176, 335, 59),
     (6, 6, 20, 20, 0, 0), (6, 8, 382, 240, 142, 0), (6, 9, 1476, 787, 689, 63),
-    (8, 8, 825, 810, 15, 0), (8, 9, 3792, 2808, 984, 0),
+    (8, 8, 825, 810, 15, 0), pytest.param(8, 9, 3792, 2808, 984, 0, marks=pytest.mark.slow),
 ])
 def test_reconcile_counts(authors, b, p, rows, distinct, duplicates, missing):
     rec = reconcile(authors[b][(b, p)], b, p)

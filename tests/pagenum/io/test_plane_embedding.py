@@ -14,6 +14,7 @@ from scipy.spatial.distance import pdist
 from pagenum import Cell, iter_pags
 from pagenum.cli import main
 from pagenum.io.plane_embedding import METHODS, corner_angle, cycle_edge, layout_drawing, segment_arc
+from tests.helpers import slow_params
 
 # ------------------------------------------------------------------ independent geometry
 
@@ -187,7 +188,7 @@ def check_drawing(pag, drawing):
 CELLS = [(b, p) for b in (2, 4, 6, 8) for p in range(1, 7)]
 
 
-@pytest.mark.parametrize("b,p", CELLS, ids=[f"{b}-{p}" for b, p in CELLS])
+@pytest.mark.parametrize("b,p", slow_params(CELLS, [(8, 6)]), ids=[f"{b}-{p}" for b, p in CELLS])
 def test_every_pag_of_the_small_cells(b, p):
     for n, pag in enumerate(iter_pags(b, p), 1):
         assert check_drawing(pag, layout_drawing(pag)) == [], f"({b}|{p}|{n})"
@@ -208,6 +209,7 @@ def test_every_pag_of_4_8(n):
     assert check_drawing(PAGS_4_8[n - 1], drawing) == [], f"(4|8|{n}) by {drawing.method}"
 
 
+@pytest.mark.slow
 def test_the_old_drawing_of_4_8_collapses_and_the_check_says_so():
     """The check can fail: Tutte's embedding of the layout graph alone (the drawing before) puts interior
     vertices on one point in 28 of the 66 layouts of (4, 8); none of those is drawn so now."""
@@ -218,7 +220,7 @@ def test_the_old_drawing_of_4_8_collapses_and_the_check_says_so():
     assert {"tutte", "stars", "subdivided", "subdivided stars"} <= methods <= set(METHODS)
 
 
-@pytest.mark.parametrize("b,p", [(4, 7), (2, 8)])
+@pytest.mark.parametrize("b,p", slow_params([(4, 7), (2, 8)], [(2, 8)]))
 def test_cells_with_doubled_layout_edges_and_pinched_quads(b, p):
     for n, pag in enumerate(iter_pags(b, p), 1):
         assert check_drawing(pag, layout_drawing(pag)) == [], f"({b}|{p}|{n})"
@@ -262,6 +264,7 @@ def catalog_4_8(tmp_path_factory):
     return path
 
 
+@pytest.mark.slow
 def test_show_png_of_a_pag_that_is_not_3_connected(tmp_path, catalog_4_8):
     catalog, n = catalog_4_8, 5  # a quad of (4|8|5) touches itself: Tutte's drawing collapses there
     assert check_drawing(PAGS_4_8[n - 1], drawing_4_8(n, "tutte"))
@@ -273,6 +276,7 @@ def test_show_png_of_a_pag_that_is_not_3_connected(tmp_path, catalog_4_8):
     assert pixels.shape[0] > 100 and len(np.unique(pixels.reshape(-1, pixels.shape[-1]), axis=0)) > 20
 
 
+@pytest.mark.slow
 def test_layout_json_has_no_quad_without_area(tmp_path, catalog_4_8):
     catalog = catalog_4_8
     out = tmp_path / "layouts.json"
@@ -309,6 +313,7 @@ def test_layout_json_has_no_quad_without_area(tmp_path, catalog_4_8):
     assert not list(validator.iter_errors(doc))
 
 
+@pytest.mark.slow
 def test_layout_json_of_a_relaxed_drawing_is_the_same_bytes_twice(tmp_path, catalog_4_8):
     """In this process and in a fresh one."""
     import subprocess
@@ -354,6 +359,7 @@ def test_grid_start_where_equal_weights_collapse():
     assert drawing.method == "subdivided stars" and check_drawing(pag, drawing) == []
 
 
+@pytest.mark.slow
 def test_double_edges_of_the_pag_are_two_curves():
     """Where two patches share two sides (Fig. 3), their two edges pass through two different side midpoints,
     far apart (and, by check_drawing, meet only at their ends)."""

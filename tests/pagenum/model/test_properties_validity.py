@@ -10,6 +10,7 @@
 """
 from functools import lru_cache
 
+import pytest
 from hypothesis import example, given, settings
 from hypothesis import strategies as st
 
@@ -100,6 +101,7 @@ def test_b2_needs_both_corners():
     assert found == 2
 
 
+@pytest.mark.slow
 @settings(max_examples=40, deadline=None)
 @given(st.integers(1, 100).map(lambda h: 2 * h))
 @example(2)

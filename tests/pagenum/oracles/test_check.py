@@ -11,6 +11,7 @@ from pagenum import PAG, PAGError, canonical_code, count, iter_pags
 from pagenum.oracles.check import CheckReport, PAGCheckError, check_pag, is_pag
 from pagenum.theory.lemma1 import lemma1
 from pagenum.io.graphs import from_networkx, to_networkx
+from tests.helpers import slow_params
 
 CELLS = [(b, p) for b in (2, 4, 6, 8, 10) for p in range(1, 7)]
 ROUND_TRIP_CELLS = [(2, 6), (2, 7), (2, 8), (4, 5), (4, 6), (6, 4), (6, 6), (8, 6), (10, 5)]
@@ -35,7 +36,7 @@ def _failing(report):
 
 
 # ------------------------------------------------------------------ acceptance
-@pytest.mark.parametrize("b,p", CELLS)
+@pytest.mark.parametrize("b,p", slow_params(CELLS, [(10, 5), (10, 6)]))
 def test_checker_accepts_every_pag_of_the_cell(b, p):
     pags = _cell(b, p)
     assert len(pags) == count(b, p)
@@ -101,7 +102,7 @@ def _swap_sides(pag, P, s, t):
     return _map(b, pag.I, nbr, mate)
 
 
-@pytest.mark.parametrize("b,p", [(6, 4), (4, 6), (8, 5)])
+@pytest.mark.parametrize("b,p", slow_params([(6, 4), (4, 6), (8, 5)], [(8, 5)]))
 def test_perturbed_maps_are_accepted_only_if_they_are_in_the_cell(b, p):
     codes = {pag.code for pag in _cell(b, p)}
     rejected = 0

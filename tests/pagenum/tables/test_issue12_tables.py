@@ -34,6 +34,7 @@ def test_counts_large_small_against_the_filling_polynomial(tmp_path):
         assert int(r["count"]) == count_filling(int(r["b"]), int(r["p"]))
 
 
+@pytest.mark.slow
 def test_asymptotics_small(tmp_path):
     path = write_asymptotics_table(tmp_path, i_max=6, p_max=30, n_check=12)
     text = pathlib.Path(path).read_text()

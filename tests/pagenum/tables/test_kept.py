@@ -14,7 +14,7 @@ import pytest
 
 from pagenum.cli import main as pagenum_main
 from paramopt.cli import main as paramopt_main
-from tests.helpers import run_main, snapshot
+from tests.helpers import run_main, snapshot, slow_params
 
 ROOT = pathlib.Path(__file__).resolve().parents[3]
 
@@ -46,7 +46,7 @@ def files(folder):
     return {p.name: p.read_bytes() for p in sorted(pathlib.Path(folder).iterdir())}
 
 
-@pytest.mark.parametrize("name", sorted(SMALL))
+@pytest.mark.parametrize("name", slow_params(sorted(SMALL), ["definitions", "diagonals"]))
 def test_a_table_written_with_shared_is_rewritten_the_same_without(name, shared_dir, tmp_path, monkeypatch):
     with_shared, without = tmp_path / "with", tmp_path / "without"
     code, _, err = run(SMALL[name], with_shared)
