@@ -8,11 +8,12 @@ from scipy.stats import chisquare
 
 from pagenum import Cell, CellError, PAGError, PagError
 from pagenum.generators.t import iter_codes_tree
+from tests.helpers import slow_params
 
 SMALL = [(4, 1), (6, 3), (6, 4), (8, 5), (2, 7), (10, 6), (12, 6)]
 
 
-@pytest.mark.parametrize("b,p", SMALL)
+@pytest.mark.parametrize("b,p", slow_params(SMALL, [(2, 7), (10, 6), (12, 6)]))
 def test_unrank_is_the_listing_and_rank_inverts_it(b, p):
     cell = Cell(b, p)
     listed = list(cell.codes())
@@ -52,7 +53,8 @@ def test_bad_cells(b, p):
         Cell(b, p)
 
 
-@pytest.mark.parametrize("b,p,method,draws", [(10, 5, "counting", 1056), (6, 6, "unrank", 2000)])
+@pytest.mark.parametrize("b,p,method,draws", slow_params([(10, 5, "counting", 1056), (6, 6, "unrank", 2000)],
+                                                        [(6, 6, "unrank", 2000)]))
 def test_random_element_is_uniform(b, p, method, draws):
     cell = Cell(b, p)
     n = cell.cardinality()

@@ -66,7 +66,7 @@ def test_a_table_written_with_shared_is_rewritten_the_same_without(name, shared_
         assert all(ln.startswith("wrote ") for ln in out.splitlines()), out
 
 
-@pytest.mark.parametrize("name", sorted(KEEPS))
+@pytest.mark.parametrize("name", slow_params(sorted(KEEPS), ["definitions"]))
 def test_what_cannot_be_kept_is_not_overwritten(name, shared_dir, tmp_path, monkeypatch):
     folder = tmp_path / "t"
     assert run(SMALL[name], folder)[0] == 0

@@ -3,6 +3,7 @@
 import math
 from fractions import Fraction
 
+import pytest
 import sympy as sp
 
 from pagenum.theory import asymptotics as A
@@ -19,6 +20,7 @@ def test_filler_singularity_is_beyond_one_twelfth():
     assert 11.3 < f.E[160] / f.E[159] < 1 / float(roots[0])
 
 
+@pytest.mark.slow
 def test_values_at_one_twelfth_against_partial_sums():
     Estar, Fstar = A.fillers_at_twelfth()
     f = filler_series(200)
@@ -27,6 +29,7 @@ def test_values_at_one_twelfth_against_partial_sums():
         assert 0 < float(value) - partial < 1e-3
 
 
+@pytest.mark.slow
 def test_row_growth_constant():
     g = A.row_growth()
     mu = float(g["mu"])

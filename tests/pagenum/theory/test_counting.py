@@ -11,6 +11,7 @@ from pagenum.generators.g import count_filling
 from pagenum.generators.t import count_tree
 from pagenum.theory import counting, fillers, general_layouts
 from pagenum.theory.diagonals import closed_form
+from tests.helpers import slow_params
 
 TABLE = counting.count_table(16, 12)
 
@@ -35,8 +36,8 @@ def test_count_cell_is_the_table_entry():
             assert counting.count_cell(b, p) == table[(b, p)]
 
 
-@pytest.mark.parametrize("b,p", [(b, p) for (b, p), v in sorted(TABLE.items()) if 0 < v <= 3000 or
-                                  (v == 0 and p <= 8 and b <= 12)])
+@pytest.mark.parametrize("b,p", slow_params([(b, p) for (b, p), v in sorted(TABLE.items()) if 0 < v <= 3000 or
+                                              (v == 0 and p <= 8 and b <= 12)], [(2, 11), (2, 12), (4, 10), (4, 11)]))
 def test_against_generator_G_small(b, p):
     assert counting.count_cell(b, p) == sum(1 for _ in iter_codes(b, p))
 

@@ -18,6 +18,7 @@ def test_the_kernel_closed_forms_again(i):
     assert sp.simplify(DR.diagonal_ratio(i) - stated_ratio(i)) == 0
 
 
+@pytest.mark.slow
 def test_values_are_the_counts():
     table = count_table(40, 29)
     for i in range(10):

@@ -12,6 +12,7 @@ from pagenum import Cell, CellError, iter_codes
 from pagenum.theory import sampling
 from pagenum.theory.core import layout_to_pag, reduce_layout
 from pagenum.theory.layouts import all_layouts
+from tests.helpers import slow_params
 
 
 def _chi2(draws, support):
@@ -29,7 +30,7 @@ def test_general_layouts_are_uniform():
         assert _chi2(got, support) > 1e-3
 
 
-@pytest.mark.parametrize("b,p,per_pag", [(6, 4, 60), (6, 5, 30), (10, 5, 8)])
+@pytest.mark.parametrize("b,p,per_pag", slow_params([(6, 4, 60), (6, 5, 30), (10, 5, 8)], [(6, 5, 30), (10, 5, 8)]))
 def test_random_pags_are_uniform(b, p, per_pag):
     support = list(iter_codes(b, p))
     rng = random.Random(2)
@@ -46,6 +47,7 @@ def test_random_pags_are_uniform_more_cells(b, p, per_pag):
     assert _chi2(got, support) > 1e-3
 
 
+@pytest.mark.slow
 def test_acceptance_is_the_exact_rate():
     # the number of layouts drawn per accepted one is geometric with the exact rate
     b, p = 8, 5
