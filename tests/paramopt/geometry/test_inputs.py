@@ -241,6 +241,7 @@ def test_gismo_planar_domain_and_equal_weights(tmp_path):
         load_boundary(path)
 
 
+@pytest.mark.slow
 def test_rational_to_bspline_refuses_an_impossible_tolerance():
     with pytest.raises(BoundaryError, match="halved 8 times"):
         rational_to_bspline(2, [0, 0, 0, 1, 1, 1], [[1, 0], [1, 1], [0, 1]], [1, 0.7, 1], tol=1e-15)

@@ -43,6 +43,7 @@ def test_pruned_equals_exhaustive(name):
     compare(name, steps=25)
 
 
+@pytest.mark.slow
 def test_cli_prune_writes_a_valid_result(tmp_path):
     geo = tmp_path / "L.csv"
     geo.write_text(L_SHAPE)

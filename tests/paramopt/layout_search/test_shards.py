@@ -101,6 +101,7 @@ def hexagon_full():
     return search("hexagon", steps=STEPS, workers=1, progress=False)
 
 
+@pytest.mark.slow
 def test_sharded_search_equals_the_in_process_search(hexagon_full):
     ex = Recording()
     sharded = search("hexagon", steps=STEPS, shards=True, executor=ex, progress=False)

@@ -9,7 +9,8 @@ from paramopt.geometry.boundary import Boundary
 from paramopt.solver.solve import solve
 
 
-@pytest.mark.parametrize("geometry,label", [("jet", "(6|7|20)"), ("hexagon", "(6|6|16)"), ("muffin", "(6|8|157)")])
+@pytest.mark.parametrize("geometry,label", [pytest.param("jet", "(6|7|20)", marks=pytest.mark.slow), ("hexagon", "(6|6|16)"),
+                                            pytest.param("muffin", "(6|8|157)", marks=pytest.mark.slow)])
 def test_converted_row_solves_like_our_pag(tmp_path, shared_dir, reference_catalogs, geometry, label):
     jsonl = tmp_path / "top6.jsonl"
     assert pagenum_main(["-q", "convert", str(reference_catalogs / "Top6.xml"), str(jsonl)]) == 0

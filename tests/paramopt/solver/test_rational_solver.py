@@ -77,7 +77,7 @@ def test_structure_weights(plate):
     assert np.all(pw[interior] == 1) and np.any(pw < 1)
 
 
-@pytest.mark.parametrize("mode", [{}, {"steps": 25}, {"n_ctrl": 5}])
+@pytest.mark.parametrize("mode", [{}, {"steps": 25}, pytest.param({"n_ctrl": 5}, marks=pytest.mark.slow)])
 def test_engine_agrees_with_the_reference_oracle(plate, mode):
     problem, pags = plate
     for pag in pags:
