@@ -69,6 +69,7 @@ def kernel_fits(d, n):
     return 56 * (2 * d * (n - d)) ** 2 * n ** 2 <= GIB
 
 
+@pytest.mark.slow
 @CASES
 @given(n=whole(st.integers(20, 50)), d=st.one_of(st.none(), st.integers(1, 6)))
 def test_ctrl(square, n, d):

@@ -156,7 +156,7 @@ def test_raw_multiplicity_is_the_number_of_spanning_trees(b, p):
         assert st["max_repeats_within_tree"] == 1  # PAGs from one tree are different
 
 
-@pytest.mark.parametrize("b,p", SMALL + [(2, 7), (12, 7)])
+@pytest.mark.parametrize("b,p", SMALL + [(2, 7), pytest.param(12, 7, marks=pytest.mark.slow)])
 def test_canonical_tree_keeps_the_bfs_tree_once_per_pag(b, p):
     kept = [(I, nbr, mate) for _, I, nbr, mate in iter_candidates(b, p, "canonical-tree")]
     assert Counter(kept) == Counter(_as_candidate(pag, _bfs_tree(pag)) for pag in cell(b, p))

@@ -144,7 +144,8 @@ def test_exact_numbers_and_the_first_two_bounds(b, p):
 
 
 # ------------------------------------------------------ against generator T
-@pytest.mark.parametrize("b,p", CELLS)
+@pytest.mark.parametrize("b,p", [pytest.param(b, p, marks=pytest.mark.slow) if p == 7 and b > 2 else (b, p)
+                                 for b, p in CELLS])
 def test_tree_stats_against_exact_numbers_and_bounds(b, p):
     st = tree_stats(b, p)
     L, M = 2 * p + 1, 2 * p - b + 2

@@ -88,6 +88,7 @@ def _inner_edges_between_boundary_vertices(flat):
     return [e for e, uv in _edges(flat).items() if e not in be and uv <= bv]
 
 
+@pytest.mark.slow
 def test_fillers_by_exhaustion():
     # section 5 by definition: edge fillers = 2-gon layouts without core; prime ones have no inner
     # pole-to-pole edge; face fillers = 4-gon layouts whose core is the single face, with no inner

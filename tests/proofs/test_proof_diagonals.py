@@ -101,6 +101,7 @@ def test_kernel_census():
     assert kernels_mod.kernel_census(4) == (2234, 80)
 
 
+@pytest.mark.slow
 def test_kernel_census_j5():
     assert kernels_mod.kernel_census(5) == (57098, 656)
 
@@ -146,7 +147,7 @@ def test_rooted_kernel_maps_are_plane_and_distinct():
 # ---- section 3: the closed forms --------------------------------------------------------------
 
 
-@pytest.mark.parametrize("i", range(6))
+@pytest.mark.parametrize("i", [*range(5), pytest.param(5, marks=pytest.mark.slow)])
 def test_symbolic_closed_forms(i):
     R, n0 = kernels_mod.derived_ratio(i)
     assert sp.simplify(R - D.stated_ratio(i)) == 0

@@ -193,7 +193,7 @@ def test_theorem7_dp_is_the_least_number_of_stars(b):
 
 
 # --------------------------------------------- Theorem 8 (the algorithm)
-@pytest.mark.parametrize("b", [2, 4, 6, 8])
+@pytest.mark.parametrize("b", [2, 4, 6, pytest.param(8, marks=pytest.mark.slow)])
 def test_theorem8_algorithm_equals_brute_force_for_every_pattern(b):
     brute = brute_least_p(b)
     for s in patterns_up_to_rotation(b):
@@ -207,6 +207,7 @@ def test_theorem8_algorithm_equals_brute_force_for_every_pattern(b):
             assert p == b // 2 - 1 + bounds.stars
 
 
+@pytest.mark.slow
 def test_theorem8_algorithm_equals_brute_force_b10():
     """b = 10: every pattern whose least p is at most 9 (all but two up to
     rotation); the two others must have bounds and brute force beyond 9."""

@@ -33,7 +33,7 @@ def test_lemma_2_translation():
     assert sp.expand(numerator(P1 - c1 * W, P2 - c2 * W, W) - numerator(P1, P2, W)) == 0
 
 
-@pytest.mark.parametrize("d", [1, 2, 3])
+@pytest.mark.parametrize("d", [1, 2, pytest.param(3, marks=pytest.mark.slow)])
 def test_degrees(d):
     rng = random.Random(d)
     poly = lambda: sum(rng.randint(-9, 9) * u ** i * v ** j for i in range(d + 1) for j in range(d + 1))  # noqa: E731
@@ -56,7 +56,7 @@ def bspline_patch_sympy(space, C, w):
     return P[0], P[1], W
 
 
-@pytest.mark.parametrize("d", [1, 2, 3])
+@pytest.mark.parametrize("d", [1, 2, pytest.param(3, marks=pytest.mark.slow)])
 def test_exact_coefficients_equal_sympy(d):
     space = SplineSpace.uniform(d, d + 1)  # one element: the net is the Bezier net
     rng = np.random.default_rng(d)
@@ -94,6 +94,7 @@ def test_exact_coefficients_on_a_multi_element_space_match_sympy_per_element():
         assert ours == value
 
 
+@pytest.mark.slow
 def test_float_bound_contains_the_exact_coefficients():
     space = SplineSpace.uniform(2, 5)
     rng = np.random.default_rng(11)

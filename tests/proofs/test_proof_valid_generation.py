@@ -81,7 +81,7 @@ def test_lemma3_pattern_filling_counts_the_valid_pags(b, p):
         assert initial_count(b, p, pat) == sum(1 for c in codes if pat.admits_code(c)), str(pat)
 
 
-@pytest.mark.parametrize("p", range(1, 8))
+@pytest.mark.parametrize("p", [*range(1, 7), pytest.param(7, marks=pytest.mark.slow)])
 def test_theorem1_every_pattern_of_b6(p):
     codes = list(iter_codes(6, p))
     for pat in all_patterns(6):
