@@ -264,6 +264,7 @@ def test_segment_sizes_are_bounded(tmp_path):
             "at most 1000")
 
 
+@pytest.mark.slow
 def test_many_control_points_are_checked_quickly(tmp_path):
     """1000 control points per segment (32000 sampled edges) passed the intersection test in 23 GB before."""
     import math
@@ -318,6 +319,7 @@ def test_a_long_formula_run_needs_yes(tmp_path):
     assert "counting formula" in line
 
 
+@pytest.mark.slow
 def test_the_real_commands_print_one_line(tmp_path):
     """The same policy in real processes: no traceback, no warning, one line (a DTD, a huge coordinate)."""
     svg = write(tmp_path, "d.svg", LAUGHS)

@@ -33,6 +33,7 @@ def test_l_shape_script(tmp_path, monkeypatch, capsys):
     assert int(out[-1]) == int(re.match(r"\(6\|(\d+)\|", out[0]).group(1))  # pygismo sees every patch
 
 
+@pytest.mark.slow
 def test_l_shape_svg_through_the_cli(tmp_path):
     gs = pytest.importorskip("pygismo")
     text = README.read_text(encoding="utf-8")

@@ -51,6 +51,7 @@ def test_result_validates_and_describes_itself(l_result):
         assert best["terms_normalised"][name] == pytest.approx(best["terms"][name] / A ** (e / 2))
 
 
+@pytest.mark.slow
 def test_normalised_terms_do_not_depend_on_the_scale(tmp_path):
     # the linear start (5) is scale-equivariant, so with 0 Gauss-Newton steps the normalised terms agree
     big = "x,y\n" + "\n".join(f"{10 * float(x)},{10 * float(y)}" for x, y in

@@ -91,6 +91,7 @@ def test_paper_counts_from_the_authors_rows(shared_dir, reference_catalogs):
         assert sum(count_valid(corner_flags(B), p_max, cat).values()) == paper, name
 
 
+@pytest.mark.slow
 def test_ours_distinct_at_most_the_authors_rows(shared_dir, reference_catalogs):
     for name in PAPER_COUNTS:
         v = valid_counts(load(shared_dir, name))
