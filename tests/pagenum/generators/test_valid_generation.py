@@ -46,7 +46,7 @@ def check(b, p, pattern):
 SMALL = [(b, p) for b in range(2, 11, 2) for p in range(1, 9)] + [(2, 9), (4, 9), (6, 9)]
 
 
-@pytest.mark.parametrize("b,p", slow_params(SMALL, [(8, 8), (4, 9), (6, 9)]))
+@pytest.mark.parametrize("b,p", slow_params(SMALL, [(8, 8), (10, 8), (4, 9), (6, 9)]))
 def test_valid_only_g_is_the_filter_of_the_full_catalog(b, p):
     chosen = patterns(b, 3, p)
     for pattern in chosen if len(full(b, p)) < 500 else chosen[1:3]:
