@@ -44,7 +44,7 @@ SLOW_ONLY_FILES = {  # test file -> where its area has fast tests
     "tests/pagenum/tables/test_table_a3.py": "`pagenum table` on small ranges: pagenum/tables/test_kept.py",
     "tests/pagenum/generators/test_properties_pags.py": "G1-G3 of every PAG of small cells: pagenum/oracles/test_check.py",
 }
-_split = {"times": {}, "deselected": set(), "slow_only": []}
+_split = {"times": {}, "slow_only": []}
 
 
 def pytest_addoption(parser):
@@ -54,19 +54,19 @@ def pytest_addoption(parser):
 
 
 def pytest_configure(config):
-    _split.update(times={}, deselected=set(), slow_only=[])
+    _split.update(times={}, slow_only=[])
 
 
-def pytest_deselected(items):
-    _split["deselected"].update(item.path for item in items)
-
-
-@pytest.hookimpl(trylast=True)
+@pytest.hookimpl(tryfirst=True)
 def pytest_collection_modifyitems(config, items):
-    """After `-m "not slow"` has deselected: the test files left without a test."""
-    if "not slow" in (config.getoption("markexpr") or ""):
-        left = _split["deselected"] - {item.path for item in items}
-        _split["slow_only"] = sorted(name for name in (str(p.relative_to(config.rootpath)) for p in left)
+    """Before `-m` deselects, in a `-m "not slow"` run over whole files: the files with no fast test."""
+    whole_files = not config.getoption("keyword") and not any("::" in arg for arg in config.args)
+    if whole_files and "not slow" in (config.getoption("markexpr") or ""):
+        fast = {}
+        for item in items:
+            fast[item.path] = fast.get(item.path, False) or item.get_closest_marker("slow") is None
+        _split["slow_only"] = sorted(name for name in (str(path.relative_to(config.rootpath))
+                                                       for path, has_fast in fast.items() if not has_fast)
                                      if name not in SLOW_ONLY_FILES)
 
 
