@@ -333,7 +333,7 @@ def resolves(dotted):
 
 
 def test_every_module_and_name_the_docs_mention_exists():
-    """`pagenum.generators.g.count_filling` and the like: a renamed module or function fails here, so the
+    """`pagenum.generators.canonical_growth.count_filling` and the like: a renamed module or function fails here, so the
     guide cannot keep an old name (file names such as `paramopt/schemas/...` are paths, not names)."""
     missing = set()
     for path in pages():

@@ -7,8 +7,8 @@ import pytest
 
 import pagenum
 from pagenum import CellError, PagError, iter_codes
-from pagenum.generators.g import count_filling
-from pagenum.generators.t import count_tree
+from pagenum.generators.canonical_growth import count_filling
+from pagenum.generators.tree_gluing import count_tree
 from pagenum.theory import counting, fillers, general_layouts
 from pagenum.theory.diagonals import closed_form
 from tests.helpers import slow_params
@@ -99,7 +99,7 @@ def test_empty_and_bad_cells():
 
 
 def test_targets_cold():
-    # issue 12: (12, 10) in < 1 s; (30, 25) and (40, 30) exact in seconds (caches emptied first)
+    # targets: (12, 10) in < 1 s; (30, 25) and (40, 30) exact in seconds (caches emptied first)
     for cached in (general_layouts.general_tables, fillers.filler_series, counting.core_row):
         cached.cache_clear()
     t0 = time.perf_counter()
