@@ -57,7 +57,7 @@ def test_against_generator_G():
 # ---- section 1: bridges and cores -------------------------------------------------------------
 
 
-@pytest.mark.parametrize("j,k_max", [(0, 5), (1, 6), (2, 6), (3, 5), (4, 5), (5, 4)])
+@pytest.mark.parametrize("j,k_max", [(0, 5), (1, 6), (2, 6), (3, 5), (4, 5), pytest.param(5, 4, marks=pytest.mark.slow)])
 def test_core_counts_are_the_bridgeless_PAGs(j, k_max):
     # a core with 2k stubs and j bounded faces, its stubs made spokes, is a PAG of
     # (2k, k - 1 + j) whose inner graph has no bridge, and conversely
