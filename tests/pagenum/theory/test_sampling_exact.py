@@ -218,7 +218,7 @@ def _biased_draw(original, kind_from, kind_to, tenths):
     return draw
 
 
-@pytest.mark.parametrize("kind_from,kind_to", [("3", "2"), ("2", "3")])
+@pytest.mark.parametrize("kind_from,kind_to", [pytest.param("3", "2", marks=pytest.mark.slow), ("2", "3")])
 def test_a_55_45_bias_between_types_2_and_3_is_caught(monkeypatch, kind_from, kind_to):
     # (6, 3) has two PAGs; the bias moves their probabilities from 1/2 each by 120/2401
     # (about 0.05: 55/45).  Cells with a symmetry that swaps types 2 and 3, e.g. (6, 2)
