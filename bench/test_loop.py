@@ -9,6 +9,18 @@ a quiet 2-core machine (the README says so).
     python bench/test_loop.py                 # collection only
     python bench/test_loop.py --sets fast     # and the fast set (minutes)
     python bench/test_loop.py --sets fast slow
+
+Measured 2026-12-24 on the shared 2-core development machine (load 5-12: five other runs), fresh clones,
+PYTHONDONTWRITEBYTECODE=1; CPU = user + sys of the pytest process tree, the figure a quiet machine's wall
+time approaches (wall here was 4-5 times CPU):
+
+    run                               before (main 64dcbc9)           after (this branch)
+    collect, no bytecode cache        8.8 s CPU, 37-43 s wall          8.5-9 s CPU (unchanged)
+    collect, bytecode cached          4.3-5.0 s CPU                    the same
+    fast set (-m "not slow")          2494 tests, 275 s CPU, 21:38     2410 tests, about 165 s CPU
+                                      wall at load 10                  (2591 after merging main: ~180 s)
+    slow set (-m slow)                233 tests, 541 s CPU, 32:07      317 tests, about 665 s CPU
+                                      wall at load 5-10
 """
 import argparse
 import os
