@@ -154,6 +154,7 @@ def test_symbolic_closed_forms(i):
     assert n0 <= 11
 
 
+@pytest.mark.slow
 def test_small_n_and_far_n_exactly():
     # below n0 the symbolic coefficient extraction is not used: compare exactly, and far beyond
     indep = kernels_mod.independent_counts(40, 5)
