@@ -10,17 +10,16 @@ a quiet 2-core machine (the README says so).
     python bench/test_loop.py --sets fast     # and the fast set (minutes)
     python bench/test_loop.py --sets fast slow
 
-Measured 2026-12-24 on the shared 2-core development machine (load 5-12: five other runs), fresh clones,
-PYTHONDONTWRITEBYTECODE=1; CPU = user + sys of the pytest process tree, the figure a quiet machine's wall
-time approaches (wall here was 4-5 times CPU):
+Measured 2026-12-24 on the shared 2-core development machine, fresh clones, PYTHONDONTWRITEBYTECODE=1;
+CPU = user + sys of the pytest process tree (children included), wall = pytest's own figure:
 
-    run                               before (main 64dcbc9)           after (this branch)
-    collect, no bytecode cache        8.8 s CPU, 37-43 s wall          8.5-9 s CPU (unchanged)
-    collect, bytecode cached          4.3-5.0 s CPU                    the same
-    fast set (-m "not slow")          2494 tests, 275 s CPU, 21:38     2410 tests, about 165 s CPU
-                                      wall at load 10                  (2591 after merging main: ~180 s)
-    slow set (-m slow)                233 tests, 541 s CPU, 32:07      317 tests, about 665 s CPU
-                                      wall at load 5-10
+    run                        before (main 64dcbc9)                 after (this branch, main 166cf14 merged)
+    collect, no bytecode       8.8 s CPU, 37-43 s wall (load 5-7)    8.5-9 s CPU (the same)
+    collect, bytecode cached   4.3-5.0 s CPU                         the same
+    fast set, -m "not slow"    2494 tests, 275 s CPU,                2591 tests, 195 s CPU,
+                               20:52 wall at load 10-12              3:58 wall at load 3.4 -> 1.7
+    slow set, -m slow          233 tests, 541 s CPU,                 340 tests, about 670 s CPU (the 233
+                               31:52 wall at load 5-10               plus the moved ones, not re-run)
 """
 import argparse
 import os
