@@ -57,7 +57,7 @@ def test_against_generator_G():
 # ---- section 1: bridges and cores -------------------------------------------------------------
 
 
-@pytest.mark.parametrize("j,k_max", [(0, 5), (1, 6), (2, 6), (3, 5), (4, 5), (5, 4)])
+@pytest.mark.parametrize("j,k_max", [(0, 5), (1, 6), (2, 6), (3, 5), (4, 5), pytest.param(5, 4, marks=pytest.mark.slow)])
 def test_core_counts_are_the_bridgeless_PAGs(j, k_max):
     # a core with 2k stubs and j bounded faces, its stubs made spokes, is a PAG of
     # (2k, k - 1 + j) whose inner graph has no bridge, and conversely
@@ -101,6 +101,7 @@ def test_kernel_census():
     assert kernels_mod.kernel_census(4) == (2234, 80)
 
 
+@pytest.mark.slow
 def test_kernel_census_j5():
     assert kernels_mod.kernel_census(5) == (57098, 656)
 
@@ -146,13 +147,14 @@ def test_rooted_kernel_maps_are_plane_and_distinct():
 # ---- section 3: the closed forms --------------------------------------------------------------
 
 
-@pytest.mark.parametrize("i", range(6))
+@pytest.mark.parametrize("i", [*range(5), pytest.param(5, marks=pytest.mark.slow)])
 def test_symbolic_closed_forms(i):
     R, n0 = kernels_mod.derived_ratio(i)
     assert sp.simplify(R - D.stated_ratio(i)) == 0
     assert n0 <= 11
 
 
+@pytest.mark.slow
 def test_small_n_and_far_n_exactly():
     # below n0 the symbolic coefficient extraction is not used: compare exactly, and far beyond
     indep = kernels_mod.independent_counts(40, 5)
