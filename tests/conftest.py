@@ -34,8 +34,8 @@ def reference_catalogs(shared_dir):
 # ------------------------------------------------------------------ the fast/slow split
 # `pytest -m "not slow"` is the loop a developer runs (README); CI runs it and then `-m slow`.  A test
 # without the marker should take well under FAST_LIMIT seconds on a quiet machine: the summary lists
-# those that took longer, and `--fast-limit S` (used by .ci/run, generous because the machine may be
-# busy) fails the run when one took longer than S.  In a `-m "not slow"` run a test file whose every
+# those that took longer, and the run fails when one took longer than `--fast-limit` (default 20 s:
+# generous, because the machine may be busy; `--fast-limit inf` turns it off).  In a `-m "not slow"` run a test file whose every
 # test is marked slow fails the run too: every area keeps some fast coverage.
 FAST_LIMIT = 2.0
 SLOW_ONLY_FILES = {  # test file -> where its area has fast tests
@@ -48,9 +48,9 @@ _split = {"times": {}, "slow_only": []}
 
 
 def pytest_addoption(parser):
-    parser.addoption("--fast-limit", type=float, default=None, metavar="SECONDS",
-                     help="fail the run if a test not marked slow takes longer than SECONDS "
-                          "(setup + call + teardown); those over 2 s are listed in any case")
+    parser.addoption("--fast-limit", type=float, default=20.0, metavar="SECONDS",
+                     help="fail the run if a test not marked slow takes longer than SECONDS (default 20; "
+                          "setup + call + teardown; inf: never); those over 2 s are listed in any case")
 
 
 def pytest_configure(config):

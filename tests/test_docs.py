@@ -257,6 +257,14 @@ def test_readme_is_a_short_start():
             assert (ROOT / target).exists(), f"README links to a missing file {target}"
 
 
+def test_ci_runs_exactly_the_readme_test_command():
+    """.ci/run installs from scratch and runs the README's test command as it is written (then the slow set)."""
+    command = readme_bash_blocks()[0].strip().splitlines()[1]
+    ci = (ROOT / ".ci" / "run").read_text(encoding="utf-8").splitlines()
+    assert command in ci, f".ci/run does not run the README's test command {command!r}"
+    assert "-m slow" in "\n".join(ci[ci.index(command):]) and "pip install" in "\n".join(ci[:ci.index(command)])
+
+
 @pytest.mark.slow
 def test_readme_commands_run(tmp_path):
     """The five commands, as a shell script in an empty folder (the minutes-long `pagenum table` left out)."""
