@@ -35,11 +35,13 @@ from scipy.linalg import lapack
 
 from ..errors import SearchError
 from .assembly import Assembly
+from .bound_certificate import certified_bounds, multiplier_blocks
 from .kernel import coordinate_major, patch_kernel
 from .structure import ControlStructure
 
 GUARD = 1e-9
-"""Relative safety margin for rounding (proofs/lower_bounds.md §4)."""
+"""Relative margin of :func:`layout_free_bound` only (proofs/lower_bounds.md §4.4): the per-layout bounds
+carry the derived a-posteriori rounding margin of :mod:`paramopt.solver.bound_certificate`."""
 ITERATIONS = 20
 """Ascent steps on (μ, ν) per PAG (each one linear solve); see bench/pruning.py."""
 FIRST_STEP = 0.25
@@ -103,17 +105,13 @@ def cholesky_ok(H):
 
 
 def dual_values(kernel, batch, lam_a, lam_o, mu, nu):
-    """min_x L_{μ,ν}(x) (module docstring) for the stacked PAGs, NaN where L_{μ,ν} is not positive
-    definite, and D_q, P_q ``(n, p, m²)`` at the minimisers."""
+    """min_x L_{μ,ν}(x) (module docstring) for the stacked PAGs as computed (not yet certified), NaN
+    where L_{μ,ν} is not positive definite, D_q, P_q ``(n, p, m²)`` and the patch coordinates ``(n, p, 2N²)``
+    at the computed minimisers (what :func:`~paramopt.solver.bound_certificate.certified_bounds` certifies)."""
     n, p, m2 = mu.shape
     N2, I, Bd = kernel.N2, batch.interior, batch.side
     W = kernel.W
-    Q = np.zeros((2, 2, 3, n * p, m2))                     # per Gauss point: xx, xy, yy over (u, v)
-    Q[0, 1, 0] = Q[1, 0, 0] = Q[0, 1, 2] = Q[1, 0, 2] = (lam_o * W) * nu.reshape(n * p, m2)
-    Q[0, 1, 1] = (lam_a * W) * mu.reshape(n * p, m2)
-    Q[1, 0, 1] = -Q[0, 1, 1]
-    blocks = kernel.blocks(Q)                              # (n p, 2N², 2N²)
-    blocks += kernel.H_lin
+    blocks = multiplier_blocks(kernel, lam_a, lam_o, mu, nu)   # (n p, 2N², 2N²)
     ok = np.ones(n, dtype=bool)
     L = blocks.shape[1]
     flat = blocks.reshape(len(blocks), L * L)
@@ -146,13 +144,13 @@ def dual_values(kernel, batch, lam_a, lam_o, mu, nu):
     Ku, Kv = np.split(kernel.K, 5)[:2]
     ux, vx, uy, vy = zx @ Ku.T, zx @ Kv.T, zy @ Ku.T, zy @ Kv.T
     D, P = (ux * vy - uy * vx).reshape(n, p, m2), (ux * vx + uy * vy).reshape(n, p, m2)
-    margin = GUARD * np.maximum(np.abs(value), np.abs(const))
-    return value - margin, D, P
+    return value, D, P, z.reshape(n, p, 2 * N2)
 
 
 def shor_bounds(problem, pags, iterations=ITERATIONS, above=None, A=None) -> np.ndarray:
     """The bound of the module docstring for PAGs of one p, after ``iterations`` ascent steps
-    (a PAG stops early once its bound exceeds ``above``); NaN where no positive definite point was found."""
+    (a PAG stops early once its computed bound exceeds ``above``); NaN where no positive definite point was
+    found or its value could not be certified."""
     check_polynomial(problem)
     w = problem.settings.weights
     k = patch_kernel(problem.space, w, w)
@@ -163,8 +161,8 @@ def shor_bounds(problem, pags, iterations=ITERATIONS, above=None, A=None) -> np.
     lam_a, lam_o = w.area, w.orthogonality
     mu = np.full((n, p, m2), (area(problem) if A is None else A) / p)
     nu = np.zeros((n, p, m2))
-    best, D, P = dual_values(k, batch, lam_a, lam_o, mu, nu)
-    best_mu, best_nu = mu, nu
+    best, D, P, best_z = dual_values(k, batch, lam_a, lam_o, mu, nu)
+    best_mu, best_nu, asms = mu, nu, batch.asms
     dmu, dnu = (D - mu) * (lam_a > 0), (P - nu) * (lam_o > 0)
     t = np.full(n, FIRST_STEP)
     live = np.arange(n)                      # the PAGs still ascending; batch holds them
@@ -176,13 +174,18 @@ def shor_bounds(problem, pags, iterations=ITERATIONS, above=None, A=None) -> np.
             break
         tl = t[live, None, None]
         mu, nu = best_mu[live] + tl * dmu[live], best_nu[live] + tl * dnu[live]
-        value, D, P = dual_values(k, batch, lam_a, lam_o, mu, nu)
+        value, D, P, z = dual_values(k, batch, lam_a, lam_o, mu, nu)
         up = np.isfinite(value) & ~(value <= best[live])
         j = live[up]
-        best[j], best_mu[j], best_nu[j] = value[up], mu[up], nu[up]
+        best[j], best_mu[j], best_nu[j], best_z[j] = value[up], mu[up], nu[up], z[up]
         dmu[j], dnu[j] = (D[up] - mu[up]) * (lam_a > 0), (P[up] - nu[up]) * (lam_o > 0)
         t[live] = np.where(up, np.minimum(1.0, 1.5 * t[live]), 0.5 * t[live])
-    return best
+    # the ascent compares computed values; what is returned is certified (proofs/lower_bounds.md §4)
+    ok = np.flatnonzero(np.isfinite(best))
+    out = np.full(n, np.nan)
+    if ok.size:
+        out[ok] = certified_bounds(k, [asms[j] for j in ok], lam_a, lam_o, best_mu[ok], best_nu[ok], best_z[ok])
+    return out
 
 
 def check_polynomial(problem):
