@@ -84,6 +84,14 @@ def _values_and_residuals(kernel, lam_a, lam_o, mu, nu, z):
     return value, bar, np.hstack([gx, gy]), np.hstack([bx, by])
 
 
+def depths(N2, m2, m, p):
+    """Upper bounds of the number of roundings on any path of the evaluation of L(x̂), of r and of the
+    blocks of H (proofs/lower_bounds.md §4.2): a dot of N² (gradients) or 2N² (H_lin z, then z · H_lin z)
+    terms, the coefficients λ W μ 2, D or P 2, the sums over the m² Gauss points (4 kinds of terms) and
+    over ≤ p patches, the sum factorisation over m and 4m; 16 to spare."""
+    return 4 * N2 + 4 * m2 + p + 16, 2 * N2 + m2 + p + 16, 5 * m + p + 16
+
+
 def certified_bounds(kernel, asms, lam_a, lam_o, mu, nu, z, sign=-1.0):
     """A certified lower bound of min_x L_{μ,ν} for each PAG (its :class:`~paramopt.solver.assembly.Assembly`
     ``asms[j]``, multipliers ``mu[j]``, ``nu[j]`` ``(p, m²)``, patch coordinates ``z[j]`` ``(p, 2N²)`` at an
@@ -93,11 +101,7 @@ def certified_bounds(kernel, asms, lam_a, lam_o, mu, nu, z, sign=-1.0):
     N2, N, m = kernel.N2, kernel.N, kernel.m
     zf = z.reshape(n * p, 2 * N2)
     val, bar, g, gb = _values_and_residuals(kernel, lam_a, lam_o, mu, nu, zf)
-    # depths (proofs/lower_bounds.md §4.2): basis products 1, a dot of N² or 2N² terms, the
-    # multiplier's coefficient 2, D or P 2, a sum over the m² Gauss points and 4 kinds, over p patches
-    d_value = 4 * N2 + 4 * m2 + p + 16
-    d_grad = 2 * N2 + m2 + p + 16
-    d_matrix = 5 * m + p + 16
+    d_value, d_grad, d_matrix = depths(N2, m2, m, p)
     blocks = multiplier_blocks(kernel, lam_a, lam_o, mu, nu)
     unit = _absolute_unit_blocks(kernel)
     qmax = np.maximum(np.abs(lam_a * kernel.W * mu.reshape(n * p, m2)).max(axis=1),
