@@ -128,3 +128,24 @@ def test_theorem_4_stop_rule_brute_force():
         mine = choose([objs[j] for j in solved], [regular[j] for j in solved], [keys[j] for j in solved], tol)
         expect = choose(objs, regular, keys, tol)
         assert (None if mine is None else solved[mine]) == expect
+
+
+def test_residual_identity_of_the_certificate():
+    """§4.1: for any x̂ and r = H x̂ + h, L(x̂) − rᵀH⁻¹r = c − hᵀH⁻¹h (the exact minimum), symbolically."""
+    a, b_, d, h0, h1, c, y0, y1 = sp.symbols("a b d h0 h1 c y0 y1", real=True)
+    H, h, xh = sp.Matrix([[a, b_], [b_, d]]), sp.Matrix([h0, h1]), sp.Matrix([y0, y1])
+    r = H * xh + h
+    L = (xh.T * H * xh)[0] + 2 * (h.T * xh)[0] + c
+    assert sp.simplify(L - (r.T * H.inv() * r)[0] - (c - (h.T * H.inv() * h)[0])) == 0
+
+
+def test_shifted_factor_lemma_f():
+    """§4.3 Lemma F: H = sI + RRᵀ + E ⇒ λ_min(H) ≥ s − ‖E‖_F (Weyl), on random instances, E of both signs."""
+    rng = np.random.default_rng(8)
+    for _ in range(200):
+        n = int(rng.integers(2, 9))
+        R, E = rng.normal(size=(n, n)), rng.normal(scale=rng.uniform(1e-3, 1), size=(n, n))
+        E = (E + E.T) / 2
+        s = float(rng.uniform(0, 3))
+        H = s * np.eye(n) + R @ R.T + E
+        assert np.linalg.eigvalsh(H)[0] >= s - np.linalg.norm(E) - 1e-12
