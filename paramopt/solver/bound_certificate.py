@@ -108,35 +108,49 @@ def certified_bounds(kernel, asms, lam_a, lam_o, mu, nu, z, sign=-1.0):
                       np.abs(lam_o * kernel.W * nu.reshape(n * p, m2)).max(axis=1))
     absH = np.abs(kernel.H_lin)
     out = np.full(n, np.nan)
+    by_dim = {}
     for j, a in enumerate(asms):
-        sl = slice(j * p, (j + 1) * p)
-        value = float(np.sum(val[sl]))
-        err_value = gamma(d_value) * up(float(np.sum(bar[sl])), d_value)
-        r, rb = a.vector(g[sl]), a.vector(gb[sl])
-        e = gamma(d_grad) * up(rb, d_grad)
-        rn2 = up(float(np.sum((np.abs(r) + e) ** 2)), r.size + 4)
-        sigma = _lambda_min_below(a.matrix(blocks[sl]), a.matrix(absH + qmax[sl, None, None] * unit),
-                                  d_matrix)
-        if not sigma > 0:
-            continue
-        margin = up(err_value + up(rn2 / sigma, 2), 2)
-        out[j] = np.nextafter(value + sign * margin, -np.inf)
+        by_dim.setdefault(a.n_unknowns, []).append(j)
+    for idx in by_dim.values():
+        sl = [slice(j * p, (j + 1) * p) for j in idx]
+        H = np.stack([asms[j].matrix(blocks[t]) for j, t in zip(idx, sl)])
+        hbar = np.array([np.linalg.norm(asms[j].matrix(absH + qmax[t, None, None] * unit)) for j, t in zip(idx, sl)])
+        sigma = lambda_min_below(H, hbar, d_matrix)
+        for j, t, sg in zip(idx, sl, sigma):
+            if not sg > 0:
+                continue
+            value = float(np.sum(val[t]))
+            err_value = gamma(d_value) * up(float(np.sum(bar[t])), d_value)
+            r, rb = asms[j].vector(g[t]), asms[j].vector(gb[t])
+            e = gamma(d_grad) * up(rb, d_grad)
+            rn2 = up(float(np.sum((np.abs(r) + e) ** 2)), r.size + 4)
+            margin = up(err_value + up(rn2 / sg, 2), 2)
+            out[j] = np.nextafter(value + sign * margin, -np.inf)
     return out
 
 
-def _lambda_min_below(H, Hbar, depth):
-    """σ ≤ λ_min of the exact matrix H_ex with |H_ex − H| ≤ γ_depth · Hbar (entrywise), or NaN: from a
-    Cholesky factor R of H − sI, H_ex ⪰ (s − ‖H − sI − RRᵀ‖_F − γ_depth ‖Hbar‖_F) I."""
-    dim = len(H)
-    dH = gamma(depth) * up(float(np.linalg.norm(Hbar)), dim * dim + depth + 4)
-    s = 4 * (gamma(dim + 2) * up(float(np.trace(np.abs(H))), dim) + dH)
-    Hs = H - s * np.eye(dim)
+def lambda_min_below(H, hbar, depth):
+    """σ ≤ λ_min of each exact matrix H_ex with ‖H_ex − H‖_F ≤ γ_depth · ``hbar`` (``H`` ``(k, n, n)``), NaN
+    where not certified: from a Cholesky factor R of H − sI, H_ex ⪰ (s − ‖H − sI − RRᵀ‖_F − γ_depth hbar) I
+    (Lemma F of proofs/lower_bounds.md §4.3; R is only a witness, checked by its residual)."""
+    k, dim = H.shape[:2]
+    dH = gamma(depth) * up(np.asarray(hbar, dtype=float), dim * dim + depth + 4)
+    diag = np.abs(np.diagonal(H, axis1=1, axis2=2))
+    s = 4 * (gamma(dim + 2) * up(diag.sum(axis=1), dim) + dH)
+    Hs = H - s[:, None, None] * np.eye(dim)
     try:
         R = np.linalg.cholesky(Hs)
+        ok = np.ones(k, dtype=bool)
     except np.linalg.LinAlgError:
-        return np.nan
-    E = Hs - R @ R.T
-    rf2 = up(float(np.sum(R * R)), dim * dim)
-    err = (up(float(np.linalg.norm(E)), dim * dim + 4) * (1 + 4 * U) + U * up(float(np.linalg.norm(np.diag(Hs))), dim + 4)
-           + gamma(dim + 2) * rf2)
-    return (s - up(err + dH, 2)) * (1 - 4 * U)
+        R, ok = np.zeros_like(Hs), np.zeros(k, dtype=bool)
+        for i in range(k):
+            try:
+                R[i], ok[i] = np.linalg.cholesky(Hs[i]), True
+            except np.linalg.LinAlgError:
+                pass
+    E = Hs - R @ R.transpose(0, 2, 1)
+    rf2 = up((R * R).sum(axis=(1, 2)), dim * dim)
+    err = (up(np.linalg.norm(E, axis=(1, 2)), dim * dim + 4) * (1 + 4 * U)
+           + U * up(np.linalg.norm(np.diagonal(Hs, axis1=1, axis2=2), axis=1), dim + 4) + gamma(dim + 2) * rf2)
+    sigma = (s - up(err + dH, 2)) * (1 - 4 * U)
+    return np.where(ok, sigma, np.nan)

@@ -137,10 +137,12 @@ def test_lambda_min_certificate():
     rng = np.random.default_rng(0)
     A = rng.normal(size=(40, 40))
     H = A @ A.T + 1e-3 * np.eye(40)
-    sigma = C._lambda_min_below(H, np.abs(H), 10)
+    sigma = C.lambda_min_below(H[None], [np.linalg.norm(H)], 10)[0]
     assert 0 < sigma <= np.linalg.eigvalsh(H)[0]
-    H[0, 0] = -1.0                                    # indefinite: nothing certified
-    assert np.isnan(C._lambda_min_below(H, np.abs(H), 10))
+    bad = H.copy()
+    bad[0, 0] = -1.0                                  # indefinite: nothing certified, the other one still is
+    both = C.lambda_min_below(np.stack([bad, H]), [np.linalg.norm(bad), np.linalg.norm(H)], 10)
+    assert np.isnan(both[0]) and both[1] == sigma
 
 
 def test_dot_product_rounding_bound():
