@@ -20,6 +20,10 @@ relaxation): from μ_q = A/p, ν_q = 0, where it is q_min + λ_a A²/p (A the
 domain's area, Σ_patches ∫ det = A by Green), towards μ_q = D_q(x*),
 ν_q = P_q(x*) at the minimiser x*, keeping the best value found.
 
+Every value returned is certified against rounding (:mod:`paramopt.solver.bound_certificate`,
+``proofs/lower_bounds.md`` §4): the best (μ, ν) of the ascent is re-evaluated at its computed minimiser
+with a derived a-posteriori margin; a PAG whose Hessian is singular to rounding is not certified.
+
 :func:`layout_free_bound` is λ_a A²/p: every PAG with p patches is above it.
 
 Rational (NURBS) boundaries are refused (:func:`check_polynomial`): the
