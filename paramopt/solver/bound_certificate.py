@@ -49,11 +49,9 @@ class _Absolute:
         self.N, self.m, self.N2 = kernel.N, kernel.m, kernel.N2
         self.CU, self.CV = np.abs(kernel.CU), np.abs(kernel.CV)
 
-    blocks = None
-
 
 def _absolute_unit_blocks(kernel):
-    """Σ_a Σ_{s,t} |D_a|ᵀ|D_a| per block (xx, xy, yy) with every |Q| = 1, ``(2N², 2N²)``."""
+    """The blocks ``(2N², 2N²)`` of Σ_a Σ_{s,t} abs(D_a)ᵀ abs(D_a) (xx, xy, yy) with every multiplier 1."""
     from .kernel import PatchKernel
     a = _Absolute(kernel)
     Q = np.ones((2, 2, 3, 1, kernel.m2))

@@ -125,7 +125,7 @@ def test_lower_bounds_use_the_certificate(cases, monkeypatch):
     """lower_bounds returns the certified value: with the margin's sign flipped inside the certificate,
     the returned bound rises (and the hexagon's bound stays below the engine's solved (6), tested elsewhere)."""
     name, pr, k, batch, w, *_ = cases[0]
-    pags = [a for a in [Cell(pr.b, 4).random_element(random.Random(2))]]
+    pags = [Cell(pr.b, 4).random_element(random.Random(2))]
     lb = lower_bounds(pr, pags, iterations=3)
     real = C.certified_bounds
     monkeypatch.setattr("paramopt.solver.bounds.certified_bounds",
