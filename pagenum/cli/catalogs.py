@@ -10,12 +10,12 @@ An output is checked before any work and replaced only with ``--force``
 from __future__ import annotations
 
 from ..errors import UsageError
-from .listing import add_yes, announce, check_listable, progress
+from .listing import add_stats, add_yes, announce, check_listable, progress, search_counter
 from .options import POSITIVE, add_cell, add_force, add_workers, set_command
 from .pattern import add_pattern, parse_pattern, valid_ids
 
 
-def cmd_catalog(b, p, *, p_min, output, workers, force, yes, pattern, quiet):
+def cmd_catalog(b, p, *, p_min, output, workers, force, yes, pattern, quiet, stats=False):
     """``pagenum catalog B P -o FILE``: the cells ``(b, p_min..p)``, or only the PAGs valid for ``pattern``."""
     from .. import count
     from ..generators.parallel_listing import iter_codes_sharded
@@ -35,14 +35,15 @@ def cmd_catalog(b, p, *, p_min, output, workers, force, yes, pattern, quiet):
         total = sum(count(b, q) for b, q in cell_list)
     bar = progress(f"catalog b={b}", quiet, total)
 
-    def cells():
+    def cells(counted):
         for q in range(p_min, p + 1):
             bar.set_description(f"catalog b={b} p={q}")
-            yield q, (iter_codes_sharded(b, q, workers, progress=bar.update) if pattern is None
-                      else valid_ids(b, q, pattern, workers, bar.update))
+            yield q, (iter_codes_sharded(b, q, workers, progress=bar.update, stats=counted) if pattern is None
+                      else valid_ids(b, q, pattern, workers, bar.update, counted))
 
-    with bar:
-        header = write_catalog(output, b, cells(), pattern=pattern)
+    with search_counter(stats, f"generator G on ({b}, {p_min}..{p})" + (f" under {pattern}" if pattern else "")) \
+            as counted, bar:
+        header = write_catalog(output, b, cells(counted), pattern=pattern)
     valid = f" valid for {pattern} (ids: positions in the full cells)" if pattern is not None else ""
     print(f"wrote {header['count']} PAGs{valid} ({', '.join(f'p={q}: {n}' for q, n in header['cells'].items())}) "
           f"to {output}")
@@ -145,6 +146,7 @@ def add_catalog(sub):
     add_force(c, "catalog file")
     add_yes(c)
     add_pattern(c, "write only the PAGs valid for it, with their ids in the full cell; the header records it")
+    add_stats(c)
     set_command(c, cmd_catalog)
 
 

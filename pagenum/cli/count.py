@@ -13,7 +13,7 @@ import json
 
 from ..errors import UsageError
 from ..model.cells import check_cell
-from .listing import LISTING_LIMIT, add_yes, announce, check_listable, duration, progress
+from .listing import LISTING_LIMIT, add_stats, add_yes, announce, check_listable, duration, progress, search_counter
 from .options import NON_NEGATIVE, POSITIVE, add_cell, add_workers, set_command
 from .pattern import add_pattern, parse_pattern, print_valid_count
 
@@ -44,12 +44,15 @@ def formula_count(b, p, yes, quiet):
         return count_cell_with_progress(b, p, lambda f: bar.update(100 * f - bar.n))
 
 
-def cmd_count(b, p, *, method, workers, yes, as_json, pattern, quiet):
-    """``pagenum count B P``: the count is the last line (or one JSON object)."""
+def cmd_count(b, p, *, method, workers, yes, as_json, pattern, quiet, stats=False):
+    """``pagenum count B P``: the count is the last line (or one JSON object); ``stats``:
+    generator G's search reported on stderr."""
     check_cell(b, p)
+    if stats and method == "T" or stats and method == "formula" and pattern is None:
+        raise UsageError(f"--stats reports generator G's search: add --method G (not {method})")
     if pattern is not None:
         return print_valid_count(b, p, parse_pattern(pattern, b), method=method, workers=workers, as_json=as_json,
-                           quiet=quiet)
+                                 quiet=quiet, stats=stats)
     if method == "formula":
         n = formula_count(b, p, yes, quiet)
     else:
@@ -62,8 +65,9 @@ def cmd_count(b, p, *, method, workers, yes, as_json, pattern, quiet):
         else:
             from ..generators.parallel_listing import iter_codes_sharded
 
-            with progress(f"G b={b} p={p}", quiet, total) as bar:
-                n = sum(1 for _ in iter_codes_sharded(b, p, workers, progress=bar.update))
+            with search_counter(stats, f"generator G on ({b}, {p})") as counted, \
+                    progress(f"G b={b} p={p}", quiet, total) as bar:
+                n = sum(1 for _ in iter_codes_sharded(b, p, workers, progress=bar.update, stats=counted))
     if as_json:
         print(json.dumps({"b": b, "p": p, "count": n, "method": method}))
         return
@@ -103,6 +107,7 @@ def add_count(sub):
                f"{FORMULA_LIMIT:.0f} s (refused otherwise, with the estimate)")
     c.add_argument("--json", dest="as_json", action="store_true", help="print one JSON object instead")
     add_pattern(c, "count only the PAGs valid for it")
+    add_stats(c)
     set_command(c, cmd_count)
 
 

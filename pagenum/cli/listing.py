@@ -66,6 +66,39 @@ def progress(desc, disable, total=None):
     return tqdm(desc=desc, unit=" PAG", total=total, disable=disable, leave=False, mininterval=0.5)
 
 
+def add_stats(c):
+    """``--stats``: report generator G's search on stderr (:func:`search_counter`)."""
+    c.add_argument("--stats", action="store_true",
+                   help="print one line on stderr: the branches generator G entered, the dead ones (no PAG below), "
+                        "their share, the PAGs and the seconds (the output is unchanged)")
+
+
+class search_counter:
+    """``with search_counter(wanted) as stats:`` a
+    :class:`~pagenum.generators.search_stats.SearchStats` for the listing (None unless
+    ``wanted``), timed, and its line printed on stderr when the listing has finished."""
+
+    def __init__(self, wanted, what="generator G"):
+        self.wanted, self.what = wanted, what
+
+    def __enter__(self):
+        import time
+
+        from ..generators.search_stats import SearchStats
+
+        self.t0 = time.perf_counter()
+        self.stats = SearchStats() if self.wanted else None
+        return self.stats
+
+    def __exit__(self, kind, *_):
+        import sys
+        import time
+
+        if self.stats is not None and kind is None:
+            self.stats.seconds = time.perf_counter() - self.t0
+            print(self.stats.line(self.what), file=sys.stderr)
+
+
 def add_yes(c, help=None):
     """``--yes``: go ahead with a listing above :data:`LISTING_LIMIT` (``help``: where it allows more)."""
     c.add_argument("--yes", action="store_true",

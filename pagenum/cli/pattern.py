@@ -11,7 +11,7 @@ from __future__ import annotations
 import json
 
 from ..errors import UsageError
-from .listing import check_listable, progress
+from .listing import check_listable, progress, search_counter
 
 
 def add_pattern(c, what):
@@ -30,15 +30,17 @@ def parse_pattern(text, b):
     return CornerPattern.parse(text, b)
 
 
-def print_valid_count(b, p, pattern, *, method, workers, as_json, quiet):
-    """``pagenum count B P --pattern NC...``: the count is the last line (or one JSON object)."""
+def print_valid_count(b, p, pattern, *, method, workers, as_json, quiet, stats=False):
+    """``pagenum count B P --pattern NC...``: the count is the last line (or one JSON object);
+    ``stats``: G's search reported on stderr (:func:`pagenum.cli.listing.search_counter`)."""
     from ..generators.parallel_listing import iter_codes_sharded
 
     if method == "T":
         raise UsageError("--pattern counts with generator G under the pattern; leave out --method T")
     check_listable(b, p)
-    with progress(f"G b={b} p={p} {pattern}", quiet) as bar:
-        n = sum(1 for _ in iter_codes_sharded(b, p, workers, progress=bar.update, pattern=pattern))
+    with search_counter(stats, f"generator G on ({b}, {p}) under {pattern}") as counted, \
+            progress(f"G b={b} p={p} {pattern}", quiet) as bar:
+        n = sum(1 for _ in iter_codes_sharded(b, p, workers, progress=bar.update, pattern=pattern, stats=counted))
     if as_json:
         print(json.dumps({"b": b, "p": p, "count": n, "method": "G", "pattern": str(pattern)}))
         return
@@ -47,14 +49,15 @@ def print_valid_count(b, p, pattern, *, method, workers, as_json, quiet):
     print(n)
 
 
-def valid_ids(b, p, pattern, workers, update):
+def valid_ids(b, p, pattern, workers, update, stats=None):
     """``(full-cell id, code)`` of the PAGs of ``(b, p)`` valid for ``pattern``, in
-    catalog order; ``update`` advances a bar by the full-cell positions passed."""
+    catalog order; ``update`` advances a bar by the full-cell positions passed;
+    ``stats``: a :class:`~pagenum.generators.search_stats.SearchStats` for G's search."""
     from ..generators.parallel_listing import iter_codes_sharded
     from ..theory.counting import count_cell
 
     done = 0
-    for rank, code in iter_codes_sharded(b, p, workers, pattern=pattern, ranked=True):
+    for rank, code in iter_codes_sharded(b, p, workers, pattern=pattern, ranked=True, stats=stats):
         update(rank + 1 - done)
         done = rank + 1
         yield rank + 1, code

@@ -40,6 +40,7 @@ from .filling import filling_polynomial, product_coefficient
 from .growth_rules import FullRules, GrowthRules
 from .pattern_rules import PatternRules
 from .regions import initial_region, shape, sumset
+from .search_stats import SearchStats
 
 __all__ = ["CanonicalGrowth", "EXACT", "MASK_BITS", "PATTERN_EXACT", "STREAM_DEPTH", "count_filling", "iter_codes",
            "iter_pags", "iter_ranked_codes", "rules_for", "search_stats"]
@@ -81,8 +82,9 @@ class CanonicalGrowth:
     ``ranked``: codes come with their 0-based position in the FULL cell,
     ``rank`` being the number of full-cell codes before the next one (a branch
     not entered adds its full completions, the product of its regions' plain
-    filling polynomials).  ``stats``: a dict that gets the numbers of branches
-    ``entered`` and ``dead`` (no code below).
+    filling polynomials).  ``stats``: a :class:`~pagenum.generators.search_stats.SearchStats`
+    that gets the branches entered and dead (no code below) and the codes emitted
+    (None: the plain search, nothing counted).
     """
 
     def __init__(self, b: int, p: int, rules: GrowthRules, ranked=False, stats=None):
@@ -110,6 +112,8 @@ class CanonicalGrowth:
         self.rank = start or 0
         self.count_before = start is None
         self._step(1, 0)
+        if self.stats is not None:
+            self.stats.codes += len(self.out) if split_depth is None else sum(it[0] == "code" for it in self.out)
         return self.out
 
     def stream(self, prefix=(), split_depth=None, start=None):
@@ -118,11 +122,18 @@ class CanonicalGrowth:
         if split_depth is not None:
             yield from self.run(prefix, split_depth, start)
             return
-        for item in self.run(prefix, len(prefix) + STREAM_DEPTH, start):
+        plan = self.run(prefix, len(prefix) + STREAM_DEPTH, start)
+        live = []
+        for item in plan:
             if item[0] == "code":
+                live.append(True)
                 yield item[1]
             else:
-                yield from self.run(item[1], None, item[2] if self.ranked else None)
+                codes = self.run(item[1], None, item[2] if self.ranked else None)
+                live.append(bool(codes))
+                yield from codes
+        if self.stats is not None:
+            self.stats.settle(live)
 
     def _emit(self, code):
         if self.ranked:
@@ -159,11 +170,20 @@ class CanonicalGrowth:
                 self.rank += 1
 
     def _counted_step(self, pos, depth):
+        """:meth:`_step`, counting the branch (one at or above the prefix was counted
+        by the plan that made the prefix; one whose items are all prefixes is
+        settled once its shards have run, :meth:`SearchStats.settle`)."""
+        if depth <= self.n_prefix:
+            return self._step(pos, depth)
         out = self.out
         before = len(out)
         self._step(pos, depth)
-        self.stats["entered"] += 1
-        self.stats["dead"] += len(out) == before
+        stats = self.stats
+        stats.entered += 1
+        if len(out) == before:
+            stats.dead += 1
+        elif self.split_depth is not None and all(item[0] == "prefix" for item in out[before:]):
+            stats.pending.append((before, len(out)))
 
     def _step(self, pos, depth):
         """Decide the first open dart at or after code position ``pos``, ``depth``
@@ -247,7 +267,7 @@ class CanonicalGrowth:
                 self.rank += self._full_count(rest + [succ.full_shape(b)], spare - 1)
 
 
-def iter_codes(b: int, p: int, prefix=(), split_depth=None, pattern=None):
+def iter_codes(b: int, p: int, prefix=(), split_depth=None, pattern=None, stats=None):
     """Yield the canonical codes of all PAGs of ``(b, p)`` in increasing order.
 
     ``prefix``: only the codes whose first decisions (the partner values
@@ -256,12 +276,15 @@ def iter_codes(b: int, p: int, prefix=(), split_depth=None, pattern=None):
     codes complete before it), in the same order; see :mod:`pagenum.generators.parallel_listing`.
     ``pattern``: a :class:`~pagenum.model.corner_pattern.CornerPattern` (or its N/C
     string): only the PAGs valid for it (condition (2)), never building another.
+    ``stats``: a :class:`~pagenum.generators.search_stats.SearchStats` that gets
+    the branches entered and dead (with ``split_depth``, call its ``settle`` once
+    the prefixes' shards have run).
 
     The search itself is a plain recursion collecting into a list; streaming
     comes from running it shard by shard (prefixes ``STREAM_DEPTH`` deep).
     """
     check_cell(b, p)
-    yield from CanonicalGrowth(b, p, rules_for(b, p, pattern)).stream(tuple(prefix), split_depth)
+    yield from CanonicalGrowth(b, p, rules_for(b, p, pattern), stats=stats).stream(tuple(prefix), split_depth)
 
 
 def iter_ranked_codes(b: int, p: int, pattern, prefix=(), split_depth=None, start=None, stats=None):
@@ -272,21 +295,21 @@ def iter_ranked_codes(b: int, p: int, pattern, prefix=(), split_depth=None, star
     ``split_depth`` as :func:`iter_codes` (a "prefix" item carries the rank of
     its first code as a third entry, ``("code", (rank, code))`` the codes
     finished earlier); ``start``: that rank, if known (else the branches
-    before ``prefix`` are counted); ``stats``: a dict that gets the numbers of
-    branches ``entered`` and ``dead`` (no code below).  ``pattern`` None: every
-    PAG of the cell."""
+    before ``prefix`` are counted); ``stats`` as :func:`iter_codes`.  ``pattern``
+    None: every PAG of the cell."""
     check_cell(b, p)
     search = CanonicalGrowth(b, p, rules_for(b, p, pattern), True, stats)
     yield from search.stream(tuple(prefix), split_depth, start)
 
 
-def search_stats(b, p, pattern=None, ranked=False):
+def search_stats(b, p, pattern=None, ranked=False, rules=None):
     """``{"codes", "entered", "dead"}``: the codes G emits on ``(b, p)`` (valid
     ones under ``pattern``) and how many branches it entered, and how many of
-    them held no code."""
-    stats = {"entered": 0, "dead": 0}
-    codes = CanonicalGrowth(b, p, rules_for(b, p, pattern), ranked, stats).run()
-    return {"codes": len(codes), **stats}
+    them held no code (one unsplit search; ``rules``: other rules than
+    :func:`rules_for`'s, e.g. with a weaker oracle)."""
+    stats = SearchStats()
+    CanonicalGrowth(b, p, rules or rules_for(b, p, pattern), ranked, stats).run()
+    return {"codes": stats.codes, "entered": stats.entered, "dead": stats.dead}
 
 
 def iter_pags(b: int, p: int, pattern=None):
