@@ -1,6 +1,7 @@
 """Benchmark: generator G against generator T (the paper's method), per cell.
 
     python bench/enumerate.py [--b-max 12] [--p-max 9] [--t-cap 20] [--big] [--cold] [--no-t]
+                              [--pattern NC...] [--only-b B]
 
 For every cell it times G (streaming the codes, counting them) and, in the
 same run, T (the paper's ternary-tree method with de-duplication) unless a
@@ -12,6 +13,11 @@ memoised) beside those of a second listing in this process (warm: the regions
 met are known); CPU time, so that other load on the machine counts less.  G is
 imported from :mod:`pagenum`'s public API, so the script also times an older
 checkout (``PYTHONPATH=OLD python bench/enumerate.py --cold --no-t``: the baseline).
+``branches (dead)``: the branches G's search enters on the full cell and how many
+of them hold no PAG (``search_stats``, one more search, not timed).  ``--pattern``
+(repeatable; default the Flow Passage's ``CNNCCCCNNCCC``, b = 12): on the cells of
+its b also the valid-only search under it: its PAGs, branches (dead) and, with
+``--cold``, its cold CPU seconds.  ``--only-b``: only the cells of this b.
 Prints a Markdown table; the README quotes it.
 """
 from __future__ import annotations
@@ -26,12 +32,13 @@ import tracemalloc
 from pagenum import iter_codes
 
 COLD = """import sys, time
-from pagenum import iter_codes
-b, p = int(sys.argv[1]), int(sys.argv[2])
+from pagenum.generators.canonical_growth import iter_codes
+b, p, pattern = int(sys.argv[1]), int(sys.argv[2]), sys.argv[3] if len(sys.argv) > 3 else None
 t0 = time.process_time()
-n = sum(1 for _ in iter_codes(b, p))
+n = sum(1 for _ in iter_codes(b, p, pattern=pattern))
 print(n, time.process_time() - t0)
 """
+FLOW_PASSAGE = "CNNCCCCNNCCC"  # paramopt's corner_flags of the Flow Passage (corners="geometry")
 
 
 def timed(gen):
@@ -58,10 +65,19 @@ def cpu(gen):
     return time.process_time() - t0
 
 
-def cold_cpu(b, p):
-    """G's CPU seconds on ``(b, p)`` in a fresh process."""
-    out = subprocess.run([sys.executable, "-c", COLD, str(b), str(p)], capture_output=True, text=True, check=True)
+def cold_cpu(b, p, pattern=None):
+    """G's CPU seconds on ``(b, p)`` (valid-only under ``pattern``) in a fresh process."""
+    args = [str(b), str(p)] + ([pattern] if pattern else [])
+    out = subprocess.run([sys.executable, "-c", COLD, *args], capture_output=True, text=True, check=True)
     return float(out.stdout.split()[1])
+
+
+def branches(b, p, pattern=None):
+    """``(codes, "entered (dead)")`` of G's search on ``(b, p)``, under ``pattern`` if given."""
+    from pagenum.generators.canonical_growth import search_stats
+
+    st = search_stats(b, p, pattern)
+    return st["codes"], f"{st['entered']} ({st['dead']})"
 
 
 def main():
@@ -73,19 +89,28 @@ def main():
     ap.add_argument("--no-memory", action="store_true")
     ap.add_argument("--cold", action="store_true", help="add G's CPU s cold (fresh process) and warm")
     ap.add_argument("--no-t", action="store_true", help="do not run T")
+    ap.add_argument("--pattern", action="append", default=None,
+                    help=f"a corner pattern (N/C per corner): also G under it on the cells of its b "
+                         f"(default {FLOW_PASSAGE}, the Flow Passage)")
+    ap.add_argument("--only-b", type=int, default=None, help="only the cells of this b")
     args = ap.parse_args()
+    patterns = {len(pat): pat.upper() for pat in (args.pattern or [FLOW_PASSAGE])}
     if not args.no_t:
         from pagenum.generators.tree_gluing import iter_codes_tree
 
     extra = " G cold CPU s | G warm CPU s |" if args.cold else ""
+    extra += " G branches (dead) | pattern | valid PAGs | valid-only branches (dead) |"
+    extra += " valid-only cold CPU s |" if args.cold else ""
     print("| b | p | PAGs | G s | G PAGs/s | G peak KiB | T s | T PAGs/s | T/G |" + extra)
-    print("|---|---|---|---|---|---|---|---|---|" + "---|" * (2 if args.cold else 0))
+    print("|---|---|---|---|---|---|---|---|---|" + "---|" * (extra.count("|")))
     tot_cold = tot_warm = 0.0
     tot_g = tot_t_common = tot_g_common = 0.0
     n_all = 0
     cells = [(b, p) for b in range(2, args.b_max + 1, 2) for p in range(1, args.p_max + 1)]
     if args.big:
         cells.append((12, 10))
+    if args.only_b is not None:
+        cells = [(b, p) for b, p in cells if b == args.only_b]
     t_blocked = set()
     for b, p in cells:
         n, tg = timed(iter_codes(b, p))
@@ -108,6 +133,15 @@ def main():
             tot_cold += cold
             tot_warm += warm
             extra = f" {cold:.3f} | {warm:.3f} |"
+        else:
+            extra = ""
+        extra += f" {branches(b, p)[1]} |"
+        pat = patterns.get(b)
+        if pat:
+            n_valid, br = branches(b, p, pat)
+            extra += f" {pat} | {n_valid} | {br} |" + (f" {cold_cpu(b, p, pat):.3f} |" if args.cold else "")
+        else:
+            extra += " - | - | - |" + (" - |" if args.cold else "")
         print(f"| {b} | {p} | {n} | {tg:.3f} | {rate} | {mem} | {t_text} | {tr_text} | {ratio} |{extra}", flush=True)
     print()
     if args.cold:
