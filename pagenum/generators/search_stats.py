@@ -1,4 +1,4 @@
-"""What generator G's search did: the branches it entered and the dead ones (issue 19).
+"""What generator G's search did: the branches it entered and the dead ones.
 
 A *branch* is a node of G's search tree below its root (``proofs/generator_g.md``):
 a partial map reached by one more decision at the next open dart.  It is *dead*
