@@ -51,14 +51,25 @@ def _bound_bits(lb, lo, qmax) -> int:
     return ((2 << qmax) - 1) & ~((1 << lb) - 1) if lb <= qmax else 0
 
 
+def hopeless(labels, gaps) -> bool:
+    """A region shape that no number of new patches completes (``proofs/generator_g.md``,
+    *Pruning*): all its open darts are spokes (new patches hang on patch darts only,
+    and two spokes never join), or one gap holds two boundary edges (they end up in
+    the same face, which would separate the inner graph, §2.2)."""
+    return max(labels) == 0 or max(gaps) >> 8 > 1
+
+
 def feasible_mask(items, gaps, b, exact, qmax):
     """Bit ``q`` (``q <= qmax``) set where the region might be completed with
     exactly ``q`` new patches: decided exactly for ``q <= exact`` by the
     filling polynomial, and by the Euler bound above
     (:func:`~pagenum.generators.regions.lower_bound`; an over-estimate, so
     nothing that can be completed is ever cut)."""
+    labels, capped_gaps = shape(items, gaps, b)
+    if hopeless(labels, capped_gaps):
+        return 0
     lb = lower_bound(len(items), sum(gaps))
-    mask = _coefficient_bits(filling_polynomial(*shape(items, gaps, b), exact)) if lb <= exact else 0
+    mask = _coefficient_bits(filling_polynomial(labels, capped_gaps, exact)) if lb <= exact else 0
     return mask | _bound_bits(lb, exact + 1, qmax) if qmax > exact else mask
 
 
@@ -68,6 +79,8 @@ def pattern_mask(key, exact, qmax, plain=None):
     polynomial for ``exact < q <= plain`` (condition (2) ignored: an over-estimate),
     the Euler bound above (an over-estimate)."""
     labels, gaps, cons = key
+    if hopeless(labels, gaps):
+        return 0
     plain = exact if plain is None else max(plain, exact)
     lb = lower_bound(len(labels), sum(gaps))
     mask = 0

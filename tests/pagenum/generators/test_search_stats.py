@@ -124,3 +124,29 @@ def test_cli_stats_needs_generator_g(capsys):
     for method in ("formula", "T"):
         code, out, err = _run(["-q", "count", "8", "7", "--method", method, "--stats"], capsys)
         assert code == 2 and out == "" and "--method G" in err and len(err.strip().splitlines()) == 1
+
+
+@pytest.mark.parametrize("b,p", [(6, 6), (8, 7)])
+def test_the_masks_are_sound_and_hopeless_regions_have_none(b, p):
+    """Every region G met: its mask holds every q with a completion (the filling
+    polynomial to q = p - 1, exact, computed here beyond the oracle's EXACT), and a
+    region of spokes only, or with two boundary edges in a gap, has mask 0 and no completion."""
+    from pagenum.generators.feasibility import hopeless
+    from pagenum.generators.filling import filling_polynomial
+    from pagenum.generators.growth_rules import region_table
+    from pagenum.generators.regions import shape
+
+    rules = FullRules(b, BoundedOracle(b, mask_bits(p)))
+    list(CanonicalGrowth(b, p, rules).run())
+    seen = hopeless_seen = 0
+    for (items, gaps), reg in list(region_table(rules.oracle.key).items()):
+        labels, capped = shape(items, gaps, b)
+        if len(items) > 8:
+            continue
+        exact = filling_polynomial(labels, capped, p - 1)
+        assert all(reg.mask >> q & 1 for q, c in enumerate(exact) if c)
+        if hopeless(labels, capped):
+            hopeless_seen += 1
+            assert reg.mask == 0 and not any(exact)
+        seen += 1
+    assert seen > 100 and hopeless_seen > 0
