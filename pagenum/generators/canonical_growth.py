@@ -35,7 +35,7 @@ from __future__ import annotations
 
 from ..model.cells import check_cell
 from ..model.pag import PAG
-from .feasibility import EXACT, MASK_BITS, PATTERN_EXACT, BoundedOracle, PatternOracle, mask_bits
+from .feasibility import EXACT, MASK_BITS, PATTERN_EXACT, SMALL, BoundedOracle, PatternOracle, mask_bits
 from .filling import filling_polynomial, product_coefficient
 from .growth_rules import FullRules, GrowthRules
 from .pattern_rules import PatternRules
@@ -63,14 +63,15 @@ def rules_for(b: int, p: int, pattern=None) -> GrowthRules:
     """G's rules for the cell ``(b, p)``: the full cell's, or those of a corner
     ``pattern`` (a :class:`~pagenum.model.corner_pattern.CornerPattern` or its
     N/C string), with the default filling oracle (the pattern known up to
-    ``PATTERN_EXACT`` new patches)."""
+    ``PATTERN_EXACT`` new patches; exact up to the cell's patches for regions with
+    at most ``SMALL`` open darts)."""
     bits = mask_bits(p)
     if pattern is None:
-        return FullRules(b, BoundedOracle(b, bits, EXACT))
+        return FullRules(b, BoundedOracle(b, bits, EXACT, SMALL, p - 1))
     from ..model.corner_pattern import CornerPattern
 
     pattern = CornerPattern.parse(pattern, b)
-    return PatternRules(b, pattern, PatternOracle(b, bits, pattern.flags, PATTERN_EXACT, EXACT))
+    return PatternRules(b, pattern, PatternOracle(b, bits, pattern.flags, PATTERN_EXACT, EXACT, SMALL, p - 1))
 
 
 class CanonicalGrowth:

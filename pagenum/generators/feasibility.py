@@ -26,6 +26,7 @@ from .pattern_regions import pattern_shape
 from .regions import lower_bound, shape
 
 EXACT = 2  # the oracle is exact for regions that get at most this many patches
+SMALL = 4  # ... and for regions with at most this many open darts, up to the cell's patches (bench/enumerate.py)
 PATTERN_EXACT = 1  # ... and knows the corner pattern up to this many (bench/valid_generation.py)
 MASK_BITS = 15  # feasibility masks cover 0..MASK_BITS new patches
 
@@ -59,12 +60,15 @@ def hopeless(labels, gaps) -> bool:
     return max(labels) == 0 or max(gaps) >> 8 > 1
 
 
-def feasible_mask(items, gaps, b, exact, qmax):
+def feasible_mask(items, gaps, b, exact, qmax, small=0, depth=0):
     """Bit ``q`` (``q <= qmax``) set where the region might be completed with
     exactly ``q`` new patches: decided exactly for ``q <= exact`` by the
-    filling polynomial, and by the Euler bound above
+    filling polynomial (for ``q <= depth`` where the region has at most ``small``
+    open darts), and by the Euler bound above
     (:func:`~pagenum.generators.regions.lower_bound`; an over-estimate, so
     nothing that can be completed is ever cut)."""
+    if len(items) <= small:
+        exact = max(exact, depth)
     labels, capped_gaps = shape(items, gaps, b)
     if hopeless(labels, capped_gaps):
         return 0
@@ -73,12 +77,15 @@ def feasible_mask(items, gaps, b, exact, qmax):
     return mask | _bound_bits(lb, exact + 1, qmax) if qmax > exact else mask
 
 
-def pattern_mask(key, exact, qmax, plain=None):
+def pattern_mask(key, exact, qmax, plain=None, small=0, depth=0):
     """Feasibility mask of a pattern shape ``key``: bit ``q`` exact for ``q <= exact``
-    (:func:`~pagenum.generators.filling.pattern_filling`), from the plain filling
+    (:func:`~pagenum.generators.filling.pattern_filling`; for ``q <= depth`` where the
+    region has at most ``small`` open darts), from the plain filling
     polynomial for ``exact < q <= plain`` (condition (2) ignored: an over-estimate),
     the Euler bound above (an over-estimate)."""
     labels, gaps, cons = key
+    if len(labels) <= small:
+        exact = max(exact, depth)
     if hopeless(labels, gaps):
         return 0
     plain = exact if plain is None else max(plain, exact)
@@ -107,18 +114,22 @@ class FillingOracle(Protocol):
 
 @dataclass(frozen=True)
 class BoundedOracle:
-    """Exact by the filling polynomial up to ``exact`` new patches, the Euler bound beyond."""
+    """Exact by the filling polynomial up to ``exact`` new patches, and up to ``depth``
+    for the regions with at most ``small`` open darts (cheap: few darts, few shapes
+    below), the Euler bound beyond."""
 
     b: int
     bits: int
     exact: int = EXACT
+    small: int = 0
+    depth: int = 0
 
     @property
     def key(self) -> tuple:
-        return ("bounded", self.b, self.exact, self.bits)
+        return ("bounded", self.b, self.exact, self.bits) + ((self.small, self.depth) if self.small else ())
 
     def mask(self, darts, gaps, forbidden=None) -> int:
-        return feasible_mask(darts, gaps, self.b, self.exact, self.bits)
+        return feasible_mask(darts, gaps, self.b, self.exact, self.bits, self.small, self.depth)
 
 
 @dataclass(frozen=True)
@@ -131,12 +142,15 @@ class PatternOracle:
     flags: tuple
     pattern_exact: int = PATTERN_EXACT
     exact: int = EXACT
+    small: int = 0
+    depth: int = 0
 
     @property
     def key(self) -> tuple:
         mask = sum(1 << k for k, f in enumerate(self.flags) if f)
-        return ("pattern", self.b, self.exact, self.bits, mask, min(self.pattern_exact, self.exact))
+        key = ("pattern", self.b, self.exact, self.bits, mask, min(self.pattern_exact, self.exact))
+        return key + ((self.small, self.depth) if self.small else ())
 
     def mask(self, darts, gaps, forbidden) -> int:
         shape = pattern_shape(darts, gaps, forbidden, self.b, self.flags)
-        return pattern_mask(shape, min(self.pattern_exact, self.exact), self.bits, self.exact)
+        return pattern_mask(shape, min(self.pattern_exact, self.exact), self.bits, self.exact, self.small, self.depth)

@@ -43,7 +43,7 @@ def live_branches(b, p, codes):
     return len({path[:k] for path in (decisions(b, p, c) for c in codes) for k in range(1, len(path) + 1)})
 
 
-CELLS = [(2, 4), (2, 7), (4, 6), (6, 6), (8, 6), (10, 6)]  # (2, 4) is empty: every branch is dead
+CELLS = [(2, 4), (2, 6), (4, 6), (6, 6), (8, 6), (10, 6)]  # (2, 4) is empty: every branch is dead
 
 
 @pytest.mark.parametrize("b,p", CELLS)
@@ -126,17 +126,19 @@ def test_cli_stats_needs_generator_g(capsys):
         assert code == 2 and out == "" and "--method G" in err and len(err.strip().splitlines()) == 1
 
 
-@pytest.mark.parametrize("b,p", [(6, 6), (8, 7)])
-def test_the_masks_are_sound_and_hopeless_regions_have_none(b, p):
+@pytest.mark.parametrize("b,p,small", [(6, 6, 0), (8, 7, 0), (8, 7, 4)])
+def test_the_masks_are_sound_and_hopeless_regions_have_none(b, p, small):
     """Every region G met: its mask holds every q with a completion (the filling
     polynomial to q = p - 1, exact, computed here beyond the oracle's EXACT), and a
-    region of spokes only, or with two boundary edges in a gap, has mask 0 and no completion."""
+    region of spokes only, or with two boundary edges in a gap, has mask 0 and no completion;
+    with ``small``, a region of at most that many open darts has exactly the bits q <= p - 1
+    of its completions."""
     from pagenum.generators.feasibility import hopeless
     from pagenum.generators.filling import filling_polynomial
     from pagenum.generators.growth_rules import region_table
     from pagenum.generators.regions import shape
 
-    rules = FullRules(b, BoundedOracle(b, mask_bits(p)))
+    rules = FullRules(b, BoundedOracle(b, mask_bits(p), small=small, depth=p - 1))
     list(CanonicalGrowth(b, p, rules).run())
     seen = hopeless_seen = 0
     for (items, gaps), reg in list(region_table(rules.oracle.key).items()):
@@ -145,8 +147,24 @@ def test_the_masks_are_sound_and_hopeless_regions_have_none(b, p):
             continue
         exact = filling_polynomial(labels, capped, p - 1)
         assert all(reg.mask >> q & 1 for q, c in enumerate(exact) if c)
+        if len(items) <= small:
+            assert all(bool(reg.mask >> q & 1) == bool(c) for q, c in enumerate(exact))
         if hopeless(labels, capped):
             hopeless_seen += 1
             assert reg.mask == 0 and not any(exact)
         seen += 1
     assert seen > 100 and hopeless_seen > 0
+
+
+@pytest.mark.parametrize("b,p", [(8, 7), (10, 7), pytest.param(10, 8, marks=pytest.mark.slow)])
+def test_no_dead_branch_on_these_full_cells(b, p):
+    """Measured, not proven: with the regions of at most 6 open darts exact G enters no
+    dead branch on these cells (nor on (12, 9)); with 4 (the default ``SMALL``) a few, with
+    none (``small = 0``) more.  A regression check of the oracle's sharpness."""
+    from pagenum.generators.feasibility import EXACT, SMALL
+
+    def dead(small):
+        return search_stats(b, p, rules=FullRules(b, BoundedOracle(b, mask_bits(p), EXACT, small, p - 1)))["dead"]
+
+    assert dead(6) == 0 <= search_stats(b, p)["dead"] == dead(SMALL) <= dead(0)
+    assert dead(0) > 0
