@@ -10,7 +10,7 @@ Every figure of a cell comes from a **fresh interpreter** (cold caches):
   (imports excluded); ``G warm``: the same listing again in that process (regions,
   moves and masks cached), which is how the README's per-cell G times were taken;
 * ``count() cold / warm``: :func:`pagenum.count` (this tree: the substitution
-  formula; before issue 12: G's filling polynomial), first and second call, in the
+  formula; before the substitution formula, commit 25f1fe4: G's filling polynomial), first and second call, in the
   same fresh process before G runs there (so the filling polynomial starts cold too).
 
 ``--region`` adds the README's region b <= 12, p <= 9: the sum over its 54 cells of
@@ -91,7 +91,7 @@ def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("--cells", nargs="*", default=["2,9", "10,9", "12,8", "12,9", "12,10"])
     ap.add_argument("--region", action="store_true")
-    ap.add_argument("--baseline", default=None, help="a commit to run side by side (e.g. the one before issue 12)")
+    ap.add_argument("--baseline", default=None, help="a commit to run side by side (e.g. 25f1fe4, the one before the substitution formula)")
     args = ap.parse_args()
     with contextlib.ExitStack() as stack:
         trees = [("this tree", ROOT)]

@@ -8,7 +8,7 @@ the command uses the formula), :func:`pagenum.count` cold (first call in a fresh
 warm (second call), the whole table ``b <= 40, p <= 30`` cold, and a uniform random
 PAG: the first one (it builds the tables of (R) for the sample size) and the mean
 of ``--samples`` more.  Side by side, generator G's filling polynomial (the count
-before issue 12, :func:`pagenum.generators.canonical_growth.count_filling`) on the cells it can do
+before the substitution formula, :func:`pagenum.generators.canonical_growth.count_filling`) on the cells it can do
 in reasonable time.  Prints Markdown and the load average.
 """
 from __future__ import annotations

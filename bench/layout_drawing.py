@@ -1,5 +1,5 @@
 """Benchmark: the positions of ``pagenum show --png`` and ``pagenum export ... layout-json`` per PAG,
-this tree beside a baseline (by default the commit before issue 17's crossing-free drawings).
+this tree beside a baseline (by default f8a8bd2, the commit before the crossing-free drawings).
 
     python bench/layout_drawing.py [--cells 4,8 6,8 2,10 4,10] [--baseline REV]
 
@@ -31,7 +31,7 @@ try:
     def outlines(pag):
         d = layout_drawing(pag)
         return d.method, [d.outline(j) for j in range(pag.p)]
-except ImportError:  # before issue 17: straight quads through layout_positions
+except ImportError:  # before the crossing-free drawings: straight quads through layout_positions
     from pagenum.io.draw import layout_positions, quad_outline
     def outlines(pag):
         layout, xy = layout_positions(pag)

@@ -1,4 +1,4 @@
-"""Measure what the limits of issue 16 are derived from, beside their models.
+"""Measure what the limits on options and input sizes are derived from, beside their models.
 
 Three tables, every row in a fresh interpreter (cold) and, where it means
 something, again in the same interpreter (warm):

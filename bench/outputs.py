@@ -1,4 +1,4 @@
-"""What the output guarantees cost (issue 16): the marker check of --force and the lock, beside a baseline.
+"""What the output guarantees cost: the marker check of --force and the lock, beside a baseline.
 
     python bench/outputs.py [--b 10 --p 9]
 

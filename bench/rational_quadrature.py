@@ -1,4 +1,4 @@
-"""Measurement: the quadrature error of (6) on NURBS patches (issue 17), and what the exact arc costs.
+"""Measurement: the quadrature error of (6) on NURBS patches, and what the exact arc costs.
 
     python bench/rational_quadrature.py [--p-max 6] [--n-ctrl N]
 

@@ -1,4 +1,4 @@
-"""Peak memory of a search as the number of PAGs grows: the current search beside the sharded one (issue 11).
+"""Peak memory of a search as the number of PAGs grows: the current search beside the sharded one.
 
 Every run is a fresh interpreter (``--child``).  Measured there: the parent's peak RSS
 (``resource.getrusage``), the largest worker's peak RSS (``RUSAGE_CHILDREN`` after the pool is shut down),

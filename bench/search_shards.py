@@ -1,4 +1,4 @@
-"""Wall time of the sharded search beside the current one, and how far their (6) values are apart (issue 11).
+"""Wall time of the sharded search beside the current one, and how far their (6) values are apart.
 
     python bench/search_shards.py [NAME ...] [--workers 2] [--repeat 2]
 

@@ -5,6 +5,7 @@ reference are not used by the production code."""
 import ast
 import pathlib
 import re
+import sys
 
 import networkx as nx
 import pytest
@@ -126,18 +127,54 @@ def test_moved_module_shims_point_at_a_module():
 
 
 ISSUE_NUMBER = re.compile(r"\bissues?\s*#?\s*\d+|#\d{2,}\b", re.IGNORECASE)
-ISSUE_NUMBER_PENDING = set()  # files allowed to keep one for now (none)
+ISSUE_NUMBER_PENDING = {
+    # owned by the helper turning paramopt/cli*.py into a package; its docstring says "(issue 10)"
+    "tests/test_cli_behaviour.py",
+}
+"""Files allowed to keep an issue number for now."""
+WRITTEN_BY_HAND = ("pagenum", "paramopt", "bench", "proofs", "tests", "docs", "README.md")
+GENERATED = ("docs/proofs/", "docs/reference/api/", "docs/_build/")
+"""Under docs/, copied from proofs/ or written by the Sphinx build (git-ignored)."""
 
 
-def test_no_issue_numbers_in_pagenum():
-    """Comments and docstrings say what a thing is, not which issue brought it."""
-    bad = []
-    for name, path in MODULES.items():
-        rel = path.relative_to(ROOT).as_posix()
-        if name.startswith("pagenum") and rel not in ISSUE_NUMBER_PENDING:
-            bad += [f"{rel}:{k}" for k, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1)
-                    if ISSUE_NUMBER.search(line)]
-    assert not bad
+def prose_files():
+    """The tracked .py, .md and .rst files of :data:`WRITTEN_BY_HAND` (every such file when
+    there is no git checkout), less the generated ones and this file, which defines the pattern."""
+    import subprocess
+
+    try:
+        listed = subprocess.run(["git", "ls-files", "-z", "--", *WRITTEN_BY_HAND], cwd=ROOT, capture_output=True,
+                                check=True).stdout.decode().split("\0")
+    except (OSError, subprocess.CalledProcessError):
+        listed = [p.relative_to(ROOT).as_posix() for top in WRITTEN_BY_HAND for p in
+                  ([ROOT / top] if (ROOT / top).is_file() else (ROOT / top).rglob("*"))]
+    this = pathlib.Path(__file__).resolve().relative_to(ROOT).as_posix()
+    return sorted(ROOT / rel for rel in listed if rel.endswith((".py", ".md", ".rst")) and rel != this
+                  and not rel.startswith(GENERATED) and (ROOT / rel).is_file())
+
+
+def issue_numbers(paths):
+    """``file:line`` of every line that names an issue by its number."""
+    return [f"{path.relative_to(ROOT).as_posix()}:{k}" for path in paths
+            for k, line in enumerate(path.read_text(encoding="utf-8").splitlines(), 1) if ISSUE_NUMBER.search(line)]
+
+
+def test_no_issue_numbers():
+    """Code, docstrings, proofs, docs and the README say what a thing is, not which issue brought it:
+    "issue 12" tells a newcomer nothing."""
+    files = prose_files()
+    assert {"README.md", "bench/common.py", "proofs/README.md", "docs/index.md", "pagenum/__init__.py",
+            "paramopt/__init__.py", "tests/conftest.py"} <= {p.relative_to(ROOT).as_posix() for p in files}
+    assert not [where for where in issue_numbers(files) if where.rpartition(":")[0] not in ISSUE_NUMBER_PENDING]
+
+
+def test_the_issue_number_rule_can_fail(tmp_path, monkeypatch):
+    """The rule finds an issue number written the usual ways."""
+    monkeypatch.setattr(sys.modules[__name__], "ROOT", tmp_path)
+    lines = ["before issue 12 the count was slow", "(Issue 17, item 2)", "see issues 3, 12", "fixed in #123",
+             "an issue with 3 patches", "the 12 issues", "colour #1f77b4"]
+    (tmp_path / "a.py").write_text("\n".join(lines), encoding="utf-8")
+    assert issue_numbers([tmp_path / "a.py"]) == ["a.py:1", "a.py:2", "a.py:3", "a.py:4"]
 
 
 def test_generator_rules_and_oracles_follow_their_protocol():

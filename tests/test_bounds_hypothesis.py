@@ -1,4 +1,4 @@
-"""Hypothesis for the bounds of issue 16: random values on both sides of every limit.
+"""Hypothesis for the bounds on options and input sizes: random values on both sides of every limit.
 
 A value out of range must be refused with one line that states the limit
 (exit 2 through the command line, the package's error through the API); a

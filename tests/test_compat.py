@@ -1,4 +1,4 @@
-"""Files of earlier versions still load, and mean what they meant (issue 16, item 5).
+"""Files of earlier versions still load, and mean what they meant.
 
 The corpus ``tests/data/compat`` (its README says which commit wrote or read each
 file, and how): geometry files that earlier versions accepted, catalogs and

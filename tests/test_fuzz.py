@@ -1,4 +1,4 @@
-"""Fuzzing the readers and options of both commands (issue 9): random byte-level and
+"""Fuzzing the readers and options of both commands: random byte-level and
 structural mutations of valid geometry JSON, G+Smo XML (B-spline and NURBS), SVG, CSV
 and catalog files, and random
 option values.  The only outcomes allowed are success or a domain error with exit

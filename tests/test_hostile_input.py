@@ -1,4 +1,4 @@
-"""Extreme and hostile input through the real command line (issue 16, items 3, 4, 7 and 8).
+"""Extreme and hostile input through the real command line.
 
 Every case must end in exit code 2 and exactly one line on stderr that names
 the file or option and the place, is at most :data:`LINE` characters once the

@@ -1,4 +1,4 @@
-"""A plain (non-editable) install works from any folder (issue 10): the wheel carries the examples and the
+"""A plain (non-editable) install works from any folder: the wheel carries the examples and the
 schemas, so `paramopt solve hexagon -o out` runs in an empty folder far from the checkout."""
 import json
 import os

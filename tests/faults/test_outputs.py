@@ -1,4 +1,4 @@
-"""An output is replaced only if the tools wrote it (issue 16): markers, --force, symlinks,
+"""An output is replaced only if the tools wrote it: markers, --force, symlinks,
 locks, the temporaries of killed runs, modes under the umask, a full disk."""
 import contextlib
 import fcntl

@@ -1,7 +1,7 @@
 """Signals to real processes: SIGTERM, SIGHUP and Ctrl-C stop a command with one line
 and the signal's exit code, leave no temporary, lock or output behind, and no worker
 process outlives its parent (not even a SIGKILLed one).  Also the --workers bound and
-a dask "scheduler" that accepts the connection and never answers (issue 16)."""
+a dask "scheduler" that accepts the connection and never answers."""
 import json
 import signal
 import socket

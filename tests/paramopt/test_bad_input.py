@@ -1,4 +1,4 @@
-"""Bad input to paramopt, tried as a user would (issue 9): every case ends in one
+"""Bad input to paramopt, tried as a user would: every case ends in one
 line naming the file or option, exit code 2, and no file left behind; output
 folders are checked before any work and replaced only as a whole."""
 import json

@@ -1,4 +1,4 @@
-"""The packaged drawings (issue 17, item 9): an Inkscape-style SVG in mm with fillets is solved in mm, its tangent
+"""The packaged drawings: an Inkscape-style SVG in mm with fillets is solved in mm, its tangent
 joints non-convex, its boundary within 1e-4 of the diagonal of the exact shape; a points CSV whose fits report
 their error and follow --ctrl.
 

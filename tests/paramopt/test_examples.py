@@ -1,4 +1,4 @@
-"""The examples ship inside the package (issue 10): equal to ../shared/geometries, listed, solvable by name
+"""The examples ship inside the package: equal to ../shared/geometries, listed, solvable by name
 from any folder."""
 import json
 import subprocess

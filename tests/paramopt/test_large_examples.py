@@ -1,4 +1,4 @@
-"""The three large examples (issue 11): built by bench/make_large_examples.py (the files are what it builds),
+"""The three large examples (b = 14, 16, 20): built by bench/make_large_examples.py (the files are what it builds),
 shipped and listed, valid boundaries with the documented corners, and solvable with few patches."""
 import json
 import subprocess

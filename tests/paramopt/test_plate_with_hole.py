@@ -1,4 +1,4 @@
-"""The packaged quarter plate with a hole (issue 17): `paramopt solve plate_with_hole` gives a certified
+"""The packaged quarter plate with a hole: `paramopt solve plate_with_hole` gives a certified
 regular NURBS multipatch whose hole is the exact circle and whose corners are right angles, and the files
 (multipatch.xml, result.json, multipatch.vtu, layout.png) say so; checked against the circle itself."""
 import json

@@ -1,4 +1,4 @@
-"""The certificate and the sampled Jacobian of NURBS patches (issue 17), against independent computations:
+"""The certificate and the sampled Jacobian of NURBS patches, against independent computations:
 finite differences of the rational map, W^3 det J from the sampler, exact rationals."""
 from fractions import Fraction
 from math import comb

@@ -1,4 +1,4 @@
-"""Property test (issues 3, 12): a local change -- a diagonal flip in the quad
+"""Property test: a local change -- a diagonal flip in the quad
 layout -- changes the canonical code exactly when the result is a different
 PAG, which is decided here independently by a networkx isomorphism test on
 the rotation system.  Exhaustive: every flip (both turns) of every inner edge

@@ -1,4 +1,4 @@
-"""``paramopt check --json`` (issue 17, item 7): the boundary as read, validated against the shipped schema
+"""``paramopt check --json``: the boundary as read, validated against the shipped schema
 (jsonschema directly) for every input format, with what a user needs to trust it.
 
 Oracles: the schema file itself, the shapes' areas and corners computed here by hand."""

@@ -1,4 +1,4 @@
-"""Visible fits and the solved numbers (issue 17, items 4, 5, 6): a fit follows --degree/--ctrl/--fit, its
+"""Visible fits and the solved numbers: a fit follows --degree/--ctrl/--fit, its
 largest error is printed and stored beside the segment, the numbers are the solved ones with the file's own
 order said, and what enlarges the spline space says so.
 

@@ -1,4 +1,4 @@
-"""Boundaries from what users have: polygons, point lists, CSV, SVG, G+Smo NURBS (issue 10).
+"""Boundaries from what users have: polygons, point lists, CSV, SVG, G+Smo NURBS.
 
 Oracles: exact geometry (a line, a circle), svgelements' own evaluation of
 the path pieces, and the reader's reported errors checked against measured ones.

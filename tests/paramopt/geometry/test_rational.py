@@ -1,4 +1,4 @@
-"""NURBS segments kept exact (issue 17): standard form, homogeneous knot insertion, elevation, reversal,
+"""NURBS segments kept exact: standard form, homogeneous knot insertion, elevation, reversal,
 the common space, the area; every check against the exact circle or the curve before the operation."""
 import math
 

@@ -1,4 +1,4 @@
-"""The patches' spline space (issue 10): visible, never bilinear, closed under t -> 1 - t,
+"""The patches' spline space: visible, never bilinear, closed under t -> 1 - t,
 and any knot vectors of the segments (non-symmetric, non-uniform, per segment) handled exactly."""
 import numpy as np
 import pytest

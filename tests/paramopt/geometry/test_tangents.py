@@ -1,4 +1,4 @@
-"""Exact tangents (issue 17, item 2): arcs keep their end points and end tangent directions exactly, fits keep
+"""Exact tangents: arcs keep their end points and end tangent directions exactly, fits keep
 the tangents the user asks for, tangent joints are non-convex (§2.1), and every corner can be overridden.
 
 Oracles: ellipses built from their centre, radii and angles (the SVG arcs are written from these numbers), the

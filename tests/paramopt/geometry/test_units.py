@@ -1,4 +1,4 @@
-"""The drawing's own units (issue 17, item 1): SVG coordinates are the user units after the transforms inside
+"""The drawing's own units: SVG coordinates are the user units after the transforms inside
 the drawing, never the viewport's scaling; every reader records a unit; --units/--scale convert or name it.
 
 Oracles: the numbers written in the test drawings (and the transforms applied by hand), the CSS unit table."""

@@ -1,4 +1,4 @@
-"""result.json explains itself (issue 10): validated against its shipped schema with jsonschema directly,
+"""result.json explains itself: validated against its shipped schema with jsonschema directly,
 the input digest, the spline space, units and normalisation, the best PAG's record; exit 3 when nothing is
 certified regular."""
 import hashlib

@@ -1,4 +1,4 @@
-"""paramopt.layout_search.shards and .cluster: the search split by generator prefixes (issue 11, part 4).
+"""paramopt.layout_search.shards and .cluster: the search split by generator prefixes.
 
 The units cover the catalog in order (checked against the serial listing and the valid PAGs read from the
 catalog files, condition (2) on the PAG rather than on its code); the map pass gives every valid PAG's

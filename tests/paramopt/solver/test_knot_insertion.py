@@ -1,4 +1,4 @@
-"""Issue 10, done-when: a boundary with non-uniform, non-symmetric knot vectors made by knot insertion
+"""A boundary with non-uniform, non-symmetric knot vectors made by knot insertion
 into a paper example (the same curves) is solved, certified regular, and its objective is no larger than
 the original's: the spline spaces are nested and the boundary is the same, so the finer space can only do
 as well or better."""

@@ -1,4 +1,4 @@
-"""NURBS patches with fixed weights in the engine (issue 17): the rational basis, the control structure's
+"""NURBS patches with fixed weights in the engine: the rational basis, the control structure's
 weights, the engine against the independent reference oracle, finite differences, group independence,
 and the lower bounds refused."""
 import numpy as np
