@@ -45,7 +45,7 @@ from paramopt.solver.bounds import lower_bounds
 from paramopt.solver.problem import Problem
 from paramopt.solver.solve import solve_group
 name, mode = sys.argv[1], sys.argv[2]
-pr = Problem.of(name, steps=25 if mode == "25" else None)
+pr = Problem.of(name, scheme="undamped", steps=25) if mode == "25" else Problem.of(name)
 items = list(generated(pr.b, pr.boundary.p_max, corner_pattern(pr.boundary, "groups")))
 pmax = max(p for p, _, _ in items)
 pags = [g for p, _, g in items if p == pmax][-128:]

@@ -102,7 +102,7 @@ def profile(count=320):
     from paramopt.solver.problem import Problem
     from pagenum.model.corner_pattern import CornerPattern
 
-    problem = Problem.of("flow_passage", steps=25)
+    problem = Problem.of("flow_passage", scheme="undamped", steps=25)
     B = problem.boundary
     pattern = CornerPattern(corner_flags(B, "groups"))
     items = [(k, g) for k, (p, _, g) in enumerate(itertools.islice(

@@ -40,9 +40,15 @@ except ImportError:
     from pagenum.gismo_xml import read_gismo_catalog
 from pagenum.shared import shared_dir
 root = shared_dir()
-B = Boundary.from_json(root / "geometries" / "hexagon.json")
+read = getattr(Boundary, "from_file", None) or Boundary.from_json  # from_file: since the paramopt.io readers
+B = read(root / "geometries" / "hexagon.json")
 pag = read_gismo_catalog(root / "reference-catalogs" / "Top6.xml")[(6, 6)][15]
 kw = dict(weights=B.meta["weights"], start_weights=B.meta["initial_weights"], steps=25)
+try:
+    from paramopt.solver.settings import SCHEMES  # noqa: F401  (Settings(scheme=); steps alone is older)
+    kw["scheme"] = "undamped"
+except ImportError:
+    pass
 t0 = time.process_time(); s = solve(B, pag, **kw); cold = time.process_time() - t0
 t0 = time.process_time()
 for _ in range(repeat):

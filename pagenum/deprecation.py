@@ -16,8 +16,13 @@ import sys
 import warnings
 
 
+class PagDeprecationWarning(DeprecationWarning):
+    """An old name of :mod:`pagenum` or :mod:`paramopt`, kept for one release (the project's own test run
+    makes it an error, so no test or example keeps using one)."""
+
+
 def _warn(old: str, new: str):
-    warnings.warn(f"{old} is deprecated and goes in the next release: use {new}", DeprecationWarning, stacklevel=3)
+    warnings.warn(f"{old} is deprecated and goes in the next release: use {new}", PagDeprecationWarning, stacklevel=3)
 
 
 def moved_module(old: str, new: str):

@@ -11,10 +11,12 @@ import importlib
 import sys
 import warnings
 
+from pagenum.deprecation import PagDeprecationWarning
+
 
 def warn_renamed(old, new, stacklevel=3):
     """Warn that ``old`` is deprecated in favour of ``new``."""
-    warnings.warn(f"{old} is deprecated and will be removed in the next release; use {new}", DeprecationWarning,
+    warnings.warn(f"{old} is deprecated and will be removed in the next release; use {new}", PagDeprecationWarning,
                   stacklevel=stacklevel)
 
 

@@ -319,24 +319,26 @@ def test_l_shape_svg_through_the_cli(tmp_path):
 NAME = re.compile(r"\b((?:pagenum|paramopt)(?:\.[A-Za-z_]\w*)+)")
 
 
-def resolves(dotted):
-    """Import the longest module prefix of the dotted name, then look the rest up as attributes."""
+def resolves(dotted, old_names=False):
+    """Import the longest module prefix of the dotted name, then look the rest up as attributes; a name
+    that is only an old spelling (a DeprecationWarning) resolves only with ``old_names``."""
     import importlib
     import warnings
 
     parts = dotted.split(".")
-    for k in range(len(parts), 0, -1):
-        try:
-            with warnings.catch_warnings():
-                warnings.simplefilter("ignore", DeprecationWarning)
+    with warnings.catch_warnings(record=True) as caught:
+        warnings.simplefilter("always", DeprecationWarning)
+        for k in range(len(parts), 0, -1):
+            try:
                 obj = importlib.import_module(".".join(parts[:k]))
-        except ImportError:
-            continue
-        for attr in parts[k:]:
-            if not hasattr(obj, attr):
-                return False
-            obj = getattr(obj, attr)
-        return True
+            except ImportError:
+                continue
+            moved = obj.__name__ != ".".join(parts[:k])  # an old path that is now the new module (warned once)
+            for attr in parts[k:]:
+                if not hasattr(obj, attr):
+                    return False
+                obj = getattr(obj, attr)
+            return old_names or not (moved or any(issubclass(w.category, DeprecationWarning) for w in caught))
     return False
 
 
@@ -350,6 +352,6 @@ def test_every_module_and_name_the_docs_mention_exists():
             for dotted in NAME.findall(code):
                 if dotted.endswith((".py", ".md", ".json")) or "/" in code.split(dotted)[0][-1:]:
                     continue
-                if not resolves(dotted):
+                if not resolves(dotted, old_names=path.name == "deprecations.md"):
                     missing.add(f"{path.relative_to(ROOT)}: {dotted}")
     assert not missing, "\n".join(sorted(missing))

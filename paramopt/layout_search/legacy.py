@@ -14,6 +14,7 @@ import functools
 import warnings
 from collections.abc import Mapping
 
+from ..deprecation import PagDeprecationWarning
 from ..errors import SearchError
 from ..solver.problem import Problem
 from ..solver.settings import Settings
@@ -47,7 +48,7 @@ def old_budget(**given):
 def deprecated(what):
     warnings.warn(f"{what} is deprecated (one release): give method=, execution=Execution(...), "
                   "budget=Budget(...), options=SearchOptions(...) and settings= (see paramopt.search)",
-                  DeprecationWarning, stacklevel=3)
+                  PagDeprecationWarning, stacklevel=3)
 
 
 def _translated(boundary, p_max, new, old):

@@ -11,6 +11,7 @@ from __future__ import annotations
 
 import warnings
 
+from ..deprecation import PagDeprecationWarning
 from ..solver.problem import Problem
 from .legacy import deprecated, old_budget
 from .options import Execution, SearchOptions
@@ -35,6 +36,6 @@ def local_search(boundary, settings=None, *, p_max=None, corners="geometry", max
 def __getattr__(name):
     if name == "LocalSearchResult":
         warnings.warn("paramopt.layout_search.local.LocalSearchResult is deprecated: the local search gives "
-                      "the one paramopt.SearchResult", DeprecationWarning, stacklevel=2)
+                      "the one paramopt.SearchResult", PagDeprecationWarning, stacklevel=2)
         return SearchResult
     raise AttributeError(f"module {__name__!r} has no attribute {name!r}")

@@ -20,6 +20,7 @@ from functools import cached_property
 
 from pagenum.model.corner_pattern import CornerPattern
 
+from ..deprecation import PagDeprecationWarning
 from ..solver.problem import Problem
 from ..solver.settings import Status
 from .candidates import Candidate, best_uncertified
@@ -158,7 +159,7 @@ class SearchResult:
     def __getattr__(self, name):  # the names of the local search's result before SearchResult: one release
         if name in _RENAMED or (name in _WALKED and self.__dict__.get("walk") is not None):
             new = _RENAMED.get(name, f"walk.{name}")
-            warnings.warn(f"SearchResult.{name} is deprecated: use .{new}", DeprecationWarning, stacklevel=2)
+            warnings.warn(f"SearchResult.{name} is deprecated: use .{new}", PagDeprecationWarning, stacklevel=2)
             return getattr(self, _RENAMED[name]) if name in _RENAMED else getattr(self.walk, name)
         raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 

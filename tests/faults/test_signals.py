@@ -12,7 +12,7 @@ import pytest
 from hypothesis import given
 from hypothesis import strategies as st
 
-from pagenum import cli_support
+from pagenum.cli import run as cli_run
 from pagenum.errors import UsageError
 from pagenum.processes import worker_pool
 
@@ -87,7 +87,7 @@ def test_the_watchdog_alone_ends_the_workers_of_a_killed_parent(tmp_path):
 
 WRITER = """
 import sys, time
-from pagenum.cli_support import command_parser, run_cli
+from pagenum.cli.run import command_parser, run_cli
 from pagenum.io.files import atomic_output
 from pagenum.io.outputs import check_file, output_folder
 
@@ -168,7 +168,7 @@ def test_too_many_workers_are_refused_before_any_work(monkeypatch):
 
     from ..helpers import run_main
 
-    monkeypatch.setattr(cli_support, "cores", lambda: 2)
+    monkeypatch.setattr(cli_run, "cores", lambda: 2)
     import paramopt.layout_search.search as search_module
     monkeypatch.setattr(search_module, "search", lambda *a, **k: pytest.fail("the search ran"))
     for main, prog, args in ((pagenum_main, "pagenum", ["count", "6", "4", "--method", "G"]),
@@ -186,16 +186,16 @@ def test_the_workers_bound(cores, workers, unsafe):
     import argparse
 
     args = argparse.Namespace(workers=workers, workers_unsafe=unsafe)
-    original = cli_support.cores
-    cli_support.cores = lambda: cores
+    original = cli_run.cores
+    cli_run.cores = lambda: cores
     try:
         if workers > 4 * cores and not unsafe:
             with pytest.raises(UsageError, match=f"at most {4 * cores} "):
-                cli_support.check_workers(args)
+                cli_run.check_workers(args)
         else:
-            cli_support.check_workers(args)
+            cli_run.check_workers(args)
     finally:
-        cli_support.cores = original
+        cli_run.cores = original
 
 
 # ------------------------------------------------------------------ scheduler

@@ -1,11 +1,11 @@
-"""The library's warnings on the command line: one line each, once, no source line (pagenum.cli_warnings)."""
+"""The library's warnings on the command line: one line each, once, no source line (pagenum.cli.run.printed_warnings)."""
 import contextlib
 import io
 import warnings
 
 import pytest
 
-from pagenum.cli_warnings import printed_warnings
+from pagenum.cli.run import printed_warnings
 from pagenum.errors import PagWarning
 
 

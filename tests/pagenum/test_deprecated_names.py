@@ -5,6 +5,8 @@ import warnings
 
 import pytest
 
+from pagenum.deprecation import PagDeprecationWarning
+
 MOVED = [  # old module, new module, a name it holds
     ("pagenum.generators.g", "pagenum.generators.canonical_growth", "iter_codes"),
     ("pagenum.generators.t", "pagenum.generators.tree_gluing", "iter_codes_tree"),
@@ -28,7 +30,7 @@ def _warned_get(module, name):
     with warnings.catch_warnings(record=True) as caught:
         warnings.simplefilter("always")
         obj = getattr(importlib.import_module(module), name)
-    assert [w.category for w in caught] == [DeprecationWarning], (module, name)
+    assert [w.category for w in caught] == [PagDeprecationWarning], (module, name)  # a DeprecationWarning
     return obj, str(caught[0].message)
 
 

@@ -196,9 +196,10 @@ def test_meshio_reads_the_vtu(case, tmp_path):
 @pytest.fixture(scope="module")
 def plate(tmp_path_factory):
     """(solution, path of its multipatch.xml): the NURBS plate with a hole, its best layout with p <= 4."""
+    from paramopt.layout_search.options import Execution
     from paramopt.layout_search.search import search
 
-    best = search("plate_with_hole", p_max=4, workers=1).best
+    best = search("plate_with_hole", p_max=4, execution=Execution(workers=1)).best
     path = tmp_path_factory.mktemp("plate") / "multipatch.xml"
     write_multipatch_xml(path, best.solution)
     return best.solution, path

@@ -13,7 +13,7 @@ from paramopt.io.result_json import result_json
 from paramopt.layout_search.search import search
 from tests.helpers import run_main
 
-SETTINGS = {"steps": 25}  # the authors' scheme, the fastest solves
+SETTINGS = {"scheme": "undamped", "steps": 25}  # the authors' scheme, the fastest solves
 HEX, P = "hexagon", 4  # the paper's hexagon (§4.1), its smallest cells: a few valid PAGs
 
 
@@ -117,6 +117,8 @@ def test_the_old_keywords_warn_and_give_the_same_result(exhaustive):
         old = search(HEX, P, steps=25, workers=1, screen=3)
     new = search(HEX, P, method="screen", settings=SETTINGS, execution=Execution(workers=1), budget=Budget(solves=3))
     assert old.method == "screen" and same_json(old, new)
+    with pytest.warns(DeprecationWarning), pytest.raises(SearchError, match="screen = 0"):
+        search(HEX, P, screen=0, workers=1)  # the error names the keyword the caller wrote
 
 
 def test_the_old_local_search_warns_and_gives_the_same_result():

@@ -1,4 +1,4 @@
-"""Exact pruning (search(prune=True), paramopt solve --prune): the same best PAG and (6), bit for bit, as
+"""Exact pruning (search(method="prune"), paramopt solve --prune): the same best PAG and (6), bit for bit, as
 the exhaustive search on paper examples; the stop rule (no unsolved PAG has a lower bound within the tie
 tolerance of the best, and each one's solved (6) is above it); the command line and its result.json."""
 import json
@@ -7,15 +7,19 @@ import numpy as np
 import pytest
 
 from paramopt.cli import main
+from paramopt.layout_search.options import Execution, SearchOptions
 from paramopt.layout_search.pruned import threshold
 from paramopt.layout_search.search import search
 from tests.helpers import run_main
 from tests.paramopt.io.test_result_file import L_SHAPE, validate
 
+UNDAMPED = {"scheme": "undamped", "steps": 25}  # the authors' scheme
 
-def compare(name, **kw):
-    full = search(name, corners="groups", workers=1, authors=False, **kw)
-    pruned = search(name, corners="groups", workers=1, authors=False, prune=True, **kw)
+
+def compare(name, settings):
+    how = dict(settings=settings, execution=Execution(workers=1), options=SearchOptions(corners="groups", authors=False))
+    full = search(name, **how)
+    pruned = search(name, method="prune", **how)
     assert pruned.valid_pags == full.valid_pags
     assert pruned.best.label == full.best.label and pruned.best.objective == full.best.objective
     assert pruned.solved == len(pruned.candidates) == full.valid_pags - pruned.pruning.unsolved
@@ -33,14 +37,14 @@ def compare(name, **kw):
 
 
 def test_pruned_equals_exhaustive_hexagon():
-    full, pruned = compare("hexagon", scheme="undamped", steps=25)
+    full, pruned = compare("hexagon", UNDAMPED)
     assert pruned.solved < full.valid_pags
 
 
 @pytest.mark.slow
 @pytest.mark.parametrize("name", ["jet", "muffin", "puzzle_piece_1", "tunnel", "yacht"])
 def test_pruned_equals_exhaustive(name):
-    compare(name, scheme="undamped", steps=25)
+    compare(name, UNDAMPED)
 
 
 @pytest.mark.slow
@@ -73,6 +77,6 @@ def test_prune_and_screen_exclude_each_other(tmp_path):
 def test_pruned_result_does_not_depend_on_the_workers():
     from paramopt.io.result_json import result_json
 
-    one = search("jet", corners="groups", workers=1, prune=True, scheme="undamped", steps=25)
-    two = search("jet", corners="groups", workers=2, prune=True, scheme="undamped", steps=25)
+    one, two = (search("jet", method="prune", settings=UNDAMPED, execution=Execution(workers=w),
+                       options=SearchOptions(corners="groups")) for w in (1, 2))
     assert json.dumps(result_json(one, times=False)) == json.dumps(result_json(two, times=False))

@@ -11,12 +11,15 @@ from pagenum.io.catalog import write_catalog
 from paramopt.errors import SearchError
 from paramopt.geometry.boundary import Boundary
 from paramopt.geometry.corners import corner_flags
+from paramopt.layout_search.options import Budget, Execution, SearchOptions
 from paramopt.layout_search.search import search
 from paramopt.paper.valid_counts import valid_pags
 from paramopt.solver.settings import Status
 from paramopt.solver.solve import solve
 
 STEPS = 25  # the authors' scheme: linear start (5), then 25 undamped Gauss-Newton steps on (6)
+UNDAMPED = {"scheme": "undamped", "steps": STEPS}
+ONE = Execution(workers=1)  # in this process
 
 
 @pytest.fixture(scope="module")
@@ -26,7 +29,7 @@ def hexagon(shared_dir):
 
 @pytest.fixture(scope="module")
 def full(hexagon, reference_catalogs):
-    return search(hexagon, scheme="undamped", steps=STEPS, workers=1, progress=False)
+    return search(hexagon, settings=UNDAMPED, execution=ONE, progress=False)
 
 
 def _key(result):
@@ -71,10 +74,11 @@ def test_candidates_equal_solve_run_directly(full, hexagon):
 def test_same_result_for_every_executor(full, hexagon):
     from distributed import Client, LocalCluster
 
-    two = search(hexagon, scheme="undamped", steps=STEPS, workers=2, progress=False)
+    two = search(hexagon, settings=UNDAMPED, execution=Execution(workers=2), progress=False)
     with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster, \
             Client(cluster) as client:
-        dask = search(hexagon, scheme="undamped", steps=STEPS, executor=client.get_executor(), progress=False)
+        dask = search(hexagon, settings=UNDAMPED, execution=Execution(executor=client.get_executor()),
+                      progress=False)
     for other in (two, dask):
         assert _key(other) == _key(full)  # bitwise
         assert other.best.label == full.best.label and other.best.objective == full.best.objective
@@ -83,14 +87,16 @@ def test_same_result_for_every_executor(full, hexagon):
 
 def test_jet_with_corner_groups(shared_dir):
     jet = Boundary.from_file(shared_dir / "geometries" / "jet.json")
-    # screen=1: every valid PAG gets its structure and linear start, one Gauss-Newton
-    result = search(jet, corners="groups", screen=1, workers=1, progress=False, authors=False)
+    # screening with K = 1: every valid PAG gets its structure and linear start, one Gauss-Newton
+    result = search(jet, method="screen", budget=Budget(solves=1), execution=ONE, progress=False,
+                    options=SearchOptions(corners="groups", authors=False))
     flags = corner_flags(jet, "groups")
     assert result.p_max == 7 and result.valid_pags == jet.meta["paper_result"]["valid_pags"] == 100
     assert [(c.p, c.id) for c in result.candidates] == [(v.p, v.id) for v in valid_pags(flags, 7)]
     assert result.solved == 1
     assert sum(c.solution.status == Status.SCREENED_OUT for c in result.candidates) == 99
-    geometry = search(jet, screen=1, workers=1, progress=False, authors=False)
+    geometry = search(jet, method="screen", budget=Budget(solves=1), execution=ONE, progress=False,
+                      options=SearchOptions(authors=False))
     assert geometry.valid_pags == len(valid_pags(corner_flags(jet, "geometry"), 7)) == 42
 
 
@@ -98,17 +104,17 @@ def test_jet_with_corner_groups(shared_dir):
 def test_catalog_input_gives_the_same_candidates(full, hexagon, tmp_path):
     path = tmp_path / "b6.jsonl"
     write_catalog(path, 6, ((p, iter_codes(6, p)) for p in range(1, 7)))
-    via = search(hexagon, scheme="undamped", steps=STEPS, workers=1, progress=False, catalog=[path])
+    via = search(hexagon, settings=UNDAMPED, execution=ONE, progress=False, options=SearchOptions(catalog=[path]))
     assert _key(via) == _key(full)
 
 
 def test_screening(full, hexagon):
-    wide = search(hexagon, scheme="undamped", steps=STEPS, workers=1, progress=False, screen=8)
+    wide = search(hexagon, method="screen", settings=UNDAMPED, execution=ONE, progress=False, budget=Budget(solves=8))
     # other groups than the full search's: the same to rounding
     assert wide.best.label == full.best.label and wide.best.objective == pytest.approx(full.best.objective, rel=1e-12)
     assert wide.solved == 8
     assert sum(c.solution.status != Status.SCREENED_OUT for c in wide.candidates) == 8
-    one = search(hexagon, scheme="undamped", steps=STEPS, workers=1, progress=False, screen=1)
+    one = search(hexagon, method="screen", settings=UNDAMPED, execution=ONE, progress=False, budget=Budget(solves=1))
     solved = [c for c in one.candidates if c.solution.status != Status.SCREENED_OUT]
     assert len(solved) == 1 and solved[0].solution.certificate is not None
     assert one.valid_pags == 34
@@ -122,13 +128,13 @@ def test_screening(full, hexagon):
 
 @pytest.mark.parametrize("screen", [0, -2, 1.5, True])
 def test_screen_must_be_a_positive_count(hexagon, screen):
-    with pytest.raises(SearchError, match="screen"):
-        search(hexagon, screen=screen, workers=1)
+    with pytest.raises(SearchError, match=r"Budget\(solves="):
+        search(hexagon, method="screen", budget=Budget(solves=screen), execution=ONE)
 
 
 def test_no_valid_pag_is_a_clear_error(hexagon):
     with pytest.raises(SearchError) as info:
-        search(hexagon, p_max=2, corners=[True] * 6, workers=1, progress=False)
+        search(hexagon, p_max=2, execution=ONE, progress=False, options=SearchOptions(corners=[True] * 6))
     msg = str(info.value)
     assert "p_max" in msg and "NNNNNN" in msg and "p <= 2" in msg
     if importlib.util.find_spec("pagenum.theory.fewest"):
@@ -156,12 +162,13 @@ def test_ctrl_c_cancels_and_reraises(hexagon):
 
     ex = Interrupting()
     with pytest.raises(KeyboardInterrupt):
-        search(hexagon, scheme="undamped", steps=STEPS, executor=ex, group=4, progress=False)
+        search(hexagon, settings=UNDAMPED, execution=Execution(executor=ex), options=SearchOptions(group=4),
+               progress=False)
     assert ex.futures and all(f.cancelled() for f in ex.futures)
 
 
 def test_damped_mode_no_worse_than_25_steps(full, hexagon):
-    damped = search(hexagon, workers=1, progress=False, p_max=6)
+    damped = search(hexagon, p_max=6, execution=ONE, progress=False)
     assert damped.best.regular
     assert damped.best.objective <= full.best.objective * (1 + 1e-6)
     assert np.isfinite([c.objective for c in damped.candidates]).all()
@@ -171,4 +178,4 @@ def test_catalog_must_cover_the_cells(hexagon, tmp_path):
     path = tmp_path / "b6.jsonl"
     write_catalog(path, 6, ((p, iter_codes(6, p)) for p in range(1, 5)))
     with pytest.raises(SearchError, match=r"p = \[5, 6\]"):
-        search(hexagon, catalog=path, progress=False)
+        search(hexagon, options=SearchOptions(catalog=path), progress=False)

@@ -21,13 +21,14 @@ from paramopt.cli import main
 from paramopt.errors import SearchError
 from paramopt.geometry.corners import corner_flags
 from paramopt.layout_search import cluster
+from paramopt.layout_search.options import Budget, Execution, SearchOptions
 from paramopt.layout_search.search import corner_pattern, search
-from paramopt.layout_search.options import Execution
 from paramopt.layout_search.shards import Unit, map_valid, plan_units, slices, valid_codes
 from paramopt.paper.valid_counts import valid_pags
 from paramopt.solver.problem import Problem
 
 STEPS = 25
+UNDAMPED = {"scheme": "undamped", "steps": STEPS}  # the authors' scheme
 
 
 def rows(result):
@@ -99,13 +100,13 @@ class Recording(Executor):
 
 @pytest.fixture(scope="module")
 def hexagon_full():
-    return search("hexagon", scheme="undamped", steps=STEPS, workers=1, progress=False)
+    return search("hexagon", settings=UNDAMPED, execution=Execution(workers=1), progress=False)
 
 
 @pytest.mark.slow
 def test_sharded_search_equals_the_in_process_search(hexagon_full):
     ex = Recording()
-    sharded = search("hexagon", scheme="undamped", steps=STEPS, shards=True, executor=ex, progress=False)
+    sharded = search("hexagon", settings=UNDAMPED, execution=Execution(shards=True, executor=ex), progress=False)
     full = hexagon_full
     assert sharded.best.label == full.best.label and sharded.best.objective == full.best.objective
     assert sharded.best.authors_ids == full.best.authors_ids
@@ -122,8 +123,9 @@ def test_sharded_search_equals_the_in_process_search(hexagon_full):
 def test_sharded_jet_equals_in_process_bitwise():
     """Jet, corner groups: the solving tasks cut the valid PAGs into the in-process search's groups of 16
     (solve_group's rounding depends on the make-up of a group), so every number is the same."""
-    full = search("jet", corners="groups", scheme="undamped", steps=STEPS, workers=1, progress=False, authors=False)
-    sharded = search("jet", corners="groups", scheme="undamped", steps=STEPS, shards=True, workers=1, progress=False, authors=False)
+    how = dict(settings=UNDAMPED, progress=False, options=SearchOptions(corners="groups", authors=False))
+    full = search("jet", execution=Execution(workers=1), **how)
+    sharded = search("jet", execution=Execution(shards=True, workers=1), **how)
     assert (sharded.best.label, sharded.valid_pags) == (full.best.label, 100)
     assert rows(sharded) == rows(full)
 
@@ -154,15 +156,16 @@ def test_ctrl_c_cancels_the_units():
 
     ex = Interrupting()
     with pytest.raises(KeyboardInterrupt):
-        search("hexagon", scheme="undamped", steps=STEPS, shards=True, executor=ex, workers=1, group=4, progress=False)
+        search("hexagon", settings=UNDAMPED, execution=Execution(shards=True, executor=ex, workers=1),
+               options=SearchOptions(group=4), progress=False)
     assert len(ex.futures) == 1 and all(f.cancelled() for f in ex.futures)
 
 
 def test_shards_refuse_screen_and_catalog():
     with pytest.raises(SearchError, match="screen"):
-        search("hexagon", shards=True, screen=3, progress=False)
+        search("hexagon", method="screen", budget=Budget(solves=3), execution=Execution(shards=True), progress=False)
     with pytest.raises(SearchError, match="not both"):
-        search("hexagon", scheduler="tcp://127.0.0.1:1", executor=Recording(), progress=False)
+        search("hexagon", execution=Execution(scheduler="tcp://127.0.0.1:1", executor=Recording()), progress=False)
 
 
 def closed_port():
@@ -204,8 +207,9 @@ def dask_cluster():
 @pytest.mark.slow
 def test_dask_search_equals_in_process(dask_cluster, hexagon_full):
     c, client = dask_cluster
-    by_client = search("hexagon", scheme="undamped", steps=STEPS, scheduler=client, progress=False)
-    by_address = search("hexagon", scheme="undamped", steps=STEPS, scheduler=c.scheduler_address, progress=False)
+    by_client = search("hexagon", settings=UNDAMPED, execution=Execution(scheduler=client), progress=False)
+    by_address = search("hexagon", settings=UNDAMPED, execution=Execution(scheduler=c.scheduler_address),
+                        progress=False)
     for other in (by_client, by_address):
         assert rows(other) == rows(hexagon_full)
         assert other.best.label == hexagon_full.best.label and other.best.objective == hexagon_full.best.objective
@@ -228,7 +232,7 @@ def test_pruned_search_on_dask_equals_the_exhaustive_search(dask_cluster, hexago
     """--prune --scheduler: the pruned search's bound and solve tasks on the dask workers give the
     exhaustive choice, bitwise, and the same result.json as the pruned search on the local pool."""
     c, client = dask_cluster
-    pruned = search("hexagon", scheme="undamped", steps=STEPS, scheduler=client, prune=True, progress=False)
+    pruned = search("hexagon", method="prune", settings=UNDAMPED, execution=Execution(scheduler=client), progress=False)
     assert pruned.best.label == hexagon_full.best.label and pruned.best.objective == hexagon_full.best.objective
     assert pruned.solved <= pruned.valid_pags == hexagon_full.valid_pags
 

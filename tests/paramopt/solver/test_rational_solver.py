@@ -8,7 +8,7 @@ from pagenum import iter_pags
 from paramopt.errors import SearchError
 from paramopt.geometry.rational import rational_basis
 from paramopt.geometry.spline import SplineSpace, side_indices
-from paramopt.layout_search.local import local_search
+from paramopt.layout_search.options import Budget, Execution
 from paramopt.layout_search.search import search
 from paramopt.reference.functionals import Functionals
 from paramopt.reference.solve import solve_reference
@@ -30,7 +30,7 @@ PLATE = "plate_with_hole"
 @pytest.fixture(scope="module")
 def plate():
     """(problem, the valid PAGs with p <= 4)."""
-    r = search(PLATE, p_max=4, workers=1)
+    r = search(PLATE, p_max=4, execution=Execution(workers=1))
     return r.problem, [c.pag for c in r.candidates]
 
 
@@ -125,13 +125,13 @@ def test_rational_solutions_do_not_depend_on_the_group(plate):
 def test_no_lower_bound_for_nurbs_patches(plate):
     problem, pags = plate
     with pytest.raises(SearchError, match="--prune .* segments 5, 6 are NURBS"):
-        search(PLATE, p_max=4, prune=True, workers=1)
+        search(PLATE, p_max=4, method="prune", execution=Execution(workers=1))
     with pytest.raises(SearchError, match="NURBS"):
         lower_bounds(problem, pags)
     with pytest.raises(SearchError, match="NURBS"):
         layout_free_bound(problem, 3)
-    r = local_search(PLATE, p_max=4, max_solves=3, workers=1)
-    assert r.bound == 0.0 and "NURBS" in r.bound_source
+    r = search(PLATE, p_max=4, method="local", budget=Budget(solves=3), execution=Execution(workers=1), progress=False)
+    assert r.lower_bound == 0.0 and "NURBS" in r.bound_source
 
 
 def test_rational_quadrature_rule():
