@@ -318,3 +318,24 @@ def test_one_search_entry_point():
            if isinstance(node, ast.Call) and getattr(node.func, "id", None) == "search"
            and ({k.arg for k in node.keywords} - new or len(node.args) > 2)]
     assert not old, "production code calls search() with the deprecated keywords: " + "; ".join(old)
+
+
+def test_old_names_warn_so_that_the_test_run_fails():
+    """Every DeprecationWarning of pagenum and paramopt is a ``PagDeprecationWarning`` (a DeprecationWarning),
+    and pyproject's pytest settings turn it into an error: a test that quietly uses an old name fails; the
+    tests of the old names catch it with pytest.warns."""
+    import tomllib
+
+    from pagenum.deprecation import PagDeprecationWarning
+
+    assert issubclass(PagDeprecationWarning, DeprecationWarning)
+    settings = tomllib.loads((ROOT / "pyproject.toml").read_text(encoding="utf-8"))["tool"]["pytest"]["ini_options"]
+    assert "error::pagenum.deprecation.PagDeprecationWarning" in settings["filterwarnings"]
+    def categories(call):
+        return {getattr(a, "id", None) for a in [*call.args, *(k.value for k in call.keywords)]}
+
+    plain = [f"{m}:{node.lineno}" for m, path in MODULES.items()
+             for node in ast.walk(ast.parse(path.read_text(encoding="utf-8")))
+             if isinstance(node, ast.Call) and getattr(node.func, "attr", None) == "warn"
+             and "DeprecationWarning" in categories(node)]
+    assert not plain, "warn with PagDeprecationWarning: " + ", ".join(plain)
