@@ -127,10 +127,7 @@ def test_moved_module_shims_point_at_a_module():
 
 
 ISSUE_NUMBER = re.compile(r"\bissues?\s*#?\s*\d+|#\d{2,}\b", re.IGNORECASE)
-ISSUE_NUMBER_PENDING = {
-    # owned by the helper turning paramopt/cli*.py into a package; its docstring says "(issue 10)"
-    "tests/test_cli_behaviour.py",
-}
+ISSUE_NUMBER_PENDING: set = set()  # files let off the rule for now (none)
 """Files allowed to keep an issue number for now."""
 WRITTEN_BY_HAND = ("pagenum", "paramopt", "bench", "proofs", "tests", "docs", "README.md")
 GENERATED = ("docs/proofs/", "docs/reference/api/", "docs/_build/")

@@ -1,4 +1,4 @@
-"""Both command lines behave alike (issue 10): --version, help text for every argument, global flags anywhere,
+"""Both command lines behave alike: --version, help text for every argument, global flags anywhere,
 a fast --help that imports no numerical library."""
 import argparse
 import subprocess
