@@ -1,6 +1,8 @@
 """The ``--pattern`` option of ``pagenum count`` and ``pagenum catalog``: only the
-PAGs valid for a corner pattern (condition (2) of §3), listed by generator G
-under the pattern (:mod:`pagenum.generators.pattern_rules`), so no invalid PAG is built.
+PAGs valid for a corner pattern (condition (2) of §3): counted without listing by
+the pattern filling polynomial (``--method formula``, the default), or listed by
+generator G under the pattern (:mod:`pagenum.generators.pattern_rules`), so no
+invalid PAG is built.
 
 A catalog of the valid PAGs keeps each one's id in the FULL cell (its 1-based
 catalog position, from :func:`pagenum.generators.canonical_growth.iter_ranked_codes`) and
@@ -31,21 +33,34 @@ def parse_pattern(text, b):
 
 
 def print_valid_count(b, p, pattern, *, method, workers, as_json, quiet, stats=False):
-    """``pagenum count B P --pattern NC...``: the count is the last line (or one JSON object);
-    ``stats``: G's search reported on stderr (:func:`pagenum.cli.listing.search_counter`)."""
-    from ..generators.parallel_listing import iter_codes_sharded
-
+    """``pagenum count B P --pattern NC...``: the count is the last line (or one JSON object).
+    ``method`` formula: the pattern filling polynomial of G's initial region, nothing listed
+    (:func:`pagenum.generators.pattern_rules.count_valid`); G: every valid PAG listed by
+    generator G under the pattern, ``stats``: its search reported on stderr
+    (:func:`pagenum.cli.listing.search_counter`)."""
     if method == "T":
-        raise UsageError("--pattern counts with generator G under the pattern; leave out --method T")
-    check_listable(b, p)
-    with search_counter(stats, f"generator G on ({b}, {p}) under {pattern}") as counted, \
-            progress(f"G b={b} p={p} {pattern}", quiet) as bar:
-        n = sum(1 for _ in iter_codes_sharded(b, p, workers, progress=bar.update, pattern=pattern, stats=counted))
+        raise UsageError("--pattern counts with the formula or generator G under the pattern; leave out --method T")
+    if stats and method != "G":
+        raise UsageError(f"--stats reports generator G's search: add --method G (not {method})")
+    if method == "formula":
+        from ..generators.pattern_rules import count_valid
+
+        n = count_valid(b, p, pattern)
+        how = "the pattern filling polynomial, no listing"
+    else:
+        from ..generators.parallel_listing import iter_codes_sharded
+
+        check_listable(b, p)
+        with search_counter(stats, f"generator G on ({b}, {p}) under {pattern}") as counted, \
+                progress(f"G b={b} p={p} {pattern}", quiet) as bar:
+            n = sum(1 for _ in iter_codes_sharded(b, p, workers, progress=bar.update, pattern=pattern,
+                                                  stats=counted))
+        how = "generator G under the pattern, condition (2) during the construction"
     if as_json:
-        print(json.dumps({"b": b, "p": p, "count": n, "method": "G", "pattern": str(pattern)}))
+        print(json.dumps({"b": b, "p": p, "count": n, "method": method, "pattern": str(pattern)}))
         return
     print(f"PAGs with b = {b} boundary segments and p = {p} patches valid for the corner pattern "
-          f"{pattern} (generator G under the pattern, condition (2) during the construction):")
+          f"{pattern} ({how}):")
     print(n)
 
 

@@ -41,7 +41,7 @@ def add_product(res, polys, shift=0):
         qmax = len(res) - 1
         for q1, c1 in enumerate(p1):
             if c1:
-                for q2 in range(qmax + 1 - q1):
+                for q2 in range(min(qmax + 1 - q1, len(p2))):
                     res[q1 + q2] += c1 * p2[q2]
 
 
@@ -76,21 +76,28 @@ def _filling(labels, gaps, cons, qmax):
             if new is None:
                 continue  # condition (2)
             side_cons = (new[1:j], new[j + 1:])
-        polys = []
+        sides = []
         for (it, g), cs in zip(split(labels, gaps, j), side_cons):
             if it is None:
                 if not closes(g):
                     break
+            elif cs is None:
+                sides.append(relabel(it, g) + (None,))
             else:
-                if cs is None:
-                    f = _filling(*relabel(it, g), None, qmax)
-                else:
-                    f = _filling(*relabel_constraints(it, g, cs), qmax)
+                sides.append(relabel_constraints(it, g, cs))
+        else:
+            bounds = [lower_bound(len(side[0]), sum(side[1])) for side in sides]
+            spare = qmax - sum(bounds)
+            if spare < 0:
+                continue  # the two sides need more patches than are left
+            polys = []
+            for side, lb in sorted(zip(sides, bounds), key=lambda s: len(s[0][0])):  # the cheaper side first
+                f = _filling(*side, spare + lb)  # a side's higher terms meet the other's zeros below its bound
                 if not any(f):
                     break
                 polys.append(f)
-        else:
-            add_product(res, polys)
+            else:
+                add_product(res, polys)
     if qmax >= 1:
         fresh = max(labels) + 1
         it, gp = grow(labels, gaps, (fresh, fresh, fresh))

@@ -65,9 +65,16 @@ def relabel_constraints(labels, gaps, cons):
     new, capped_gaps = relabel(labels, gaps)
     if not any(cons):
         return new, capped_gaps, None
-    lab = dict(zip(labels, new))
-    out = tuple(0 if v or not c else (c & 1) | classes_of(c & ~1, lab) for v, c in zip(labels, cons))
-    return new, capped_gaps, out if any(out) else None
+    lab = None
+    out = [0] * len(cons)
+    for i, c in enumerate(cons):
+        if c and not labels[i]:
+            if c > 1:  # forbidden classes, renumbered
+                if lab is None:
+                    lab = dict(zip(labels, new))
+                c = (c & 1) | classes_of(c & ~1, lab)
+            out[i] = c
+    return new, capped_gaps, tuple(out) if any(out) else None
 
 
 def glue_constraints(labels, cons, j):

@@ -23,9 +23,29 @@ completions of the full cell.  Proof: ``proofs/valid_generation.md``.
 from __future__ import annotations
 
 from .feasibility import PatternOracle
+from .filling import pattern_filling
 from .growth_rules import Entry, Move, Region, region_table
 from .pattern_regions import admissible, pattern_closings, pattern_shape
 from .regions import closes, closings, grow, initial_region, shape, split, sumset
+
+
+def initial_pattern_region(b, flags):
+    """G's initial region under the corner pattern ``flags`` as ``(darts, gaps, forbidden)``:
+    patch 0 on segment 1, so spokes 2 and b may not join it across corners 1 and b."""
+    items, gaps = initial_region(b)
+    forbidden = [0] * len(items)
+    forbidden[3] |= 1 if flags[0] else 0
+    forbidden[-1] |= 1 if flags[b - 1] else 0
+    return items, gaps, forbidden
+
+
+def count_valid(b, p, pattern) -> int:
+    """The number of PAGs of ``(b, p)`` valid for ``pattern`` (a
+    :class:`~pagenum.model.corner_pattern.CornerPattern`), without listing them:
+    ``[z^(p-1)]`` of the pattern filling polynomial of G's initial region
+    (``proofs/valid_generation.md``, Lemma 3 and *Counting the valid PAGs*)."""
+    labels, gaps, cons = pattern_shape(*initial_pattern_region(b, pattern.flags), b, pattern.flags)
+    return pattern_filling(labels, gaps, cons if any(cons) else None, p - 1)[p - 1]
 
 
 class PatternRules:
@@ -55,12 +75,7 @@ class PatternRules:
 
     def initial(self):
         """Patch 0 on segment 1: spokes 2 and b may not join it across corners 1 and b."""
-        b, flags = self.b, self.flags
-        items, gaps = initial_region(b)
-        forbidden = [0] * len(items)
-        forbidden[3] |= 1 if flags[0] else 0
-        forbidden[-1] |= 1 if flags[b - 1] else 0
-        return self.region_of(items, gaps, forbidden)
+        return self.region_of(*initial_pattern_region(self.b, self.flags))
 
     def entry(self, region, dart):
         """The moves of every gluing G would try in the full cell (mask 0 where

@@ -21,8 +21,11 @@ def test_count_with_a_pattern_is_the_filter(tmp_path, capsys):
     assert main(["-q", "count", "8", "6", "--pattern", PATTERN]) == 0
     out = capsys.readouterr().out.strip().splitlines()
     assert int(out[-1]) == valid and PATTERN in out[0]
-    assert main(["-q", "count", "8", "6", "--pattern", PATTERN.lower(), "--json", "--workers", "2"]) == 0
-    assert json.loads(capsys.readouterr().out) == {"b": 8, "p": 6, "count": valid, "method": "G", "pattern": PATTERN}
+    for method in ("formula", "G"):
+        assert main(["-q", "count", "8", "6", "--pattern", PATTERN.lower(), "--json", "--workers", "2",
+                     "--method", method]) == 0
+        want = {"b": 8, "p": 6, "count": valid, "method": method, "pattern": PATTERN}
+        assert json.loads(capsys.readouterr().out) == want
 
 
 def test_catalog_with_a_pattern_keeps_the_full_cell_ids(tmp_path, capsys):

@@ -116,7 +116,7 @@ def test_cli_stats_line_and_unchanged_output(tmp_path, capsys):
         assert code == 0 and a.read_bytes() == b.read_bytes() and "branches entered" in err
         want = sum(search_stats(8, q, extra[1] if extra else None, bool(extra))["dead"] for q in (5, 6, 7))
         assert f", {want:,} dead" in err
-    code, out, err = _run(["-q", "count", "8", "7", "--pattern", PATTERN, "--stats"], capsys)
+    code, out, err = _run(["-q", "count", "8", "7", "--pattern", PATTERN, "--method", "G", "--stats"], capsys)
     assert code == 0 and "under NCCNCNCC" in err
 
 
