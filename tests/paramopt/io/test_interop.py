@@ -123,21 +123,30 @@ def test_interfaces_equal_gismos_own_topology(case, tmp_path):
     assert np.allclose(back.nets, ours.nets, rtol=1e-14, atol=1e-14 * float(np.abs(ours.nets).max()))
 
 
-def test_pygismo_barrier_patchwise_keeps_boundary(case):
-    """gsBarrierPatch2 accepts our multipatch; patch-wise it keeps all sides."""
+def _barrier_nets(case, patchwise):
+    """Our multipatch and the control nets gsBarrierPatch2 makes of it (``patchwise`` or global)."""
     gs = _import("pygismo")
     s, path = case
     ours = s.multipatch
-    barrier = gs.modelling.gsBarrierPatch2(_gismo_multipatch(gs, path), True)
+    barrier = gs.modelling.gsBarrierPatch2(_gismo_multipatch(gs, path), patchwise)
     barrier.compute()
     result = barrier.result()
+    return ours, [coefs_to_net(result.patch(k).coefs(), ours.space.n + 1) for k in range(result.nPatches())]
+
+
+def _side_kept(ours, nets, j, side):
     n = ours.space.n
-    assert result.nPatches() == ours.n_patches
+    return np.allclose(nets[j][side_indices(n, side)], ours.nets[j][side_indices(n, side)], rtol=0,
+                       atol=1e-12 * float(np.abs(ours.nets).max()))
+
+
+def test_pygismo_barrier_patchwise_keeps_boundary(case):
+    """gsBarrierPatch2 accepts our multipatch; patch-wise it keeps all sides."""
+    ours, nets = _barrier_nets(case, True)
+    assert len(nets) == ours.n_patches
     for k in range(ours.n_patches):
-        net = coefs_to_net(result.patch(k).coefs(), n + 1)
         for side in range(4):
-            assert np.allclose(net[side_indices(n, side)], ours.nets[k][side_indices(n, side)], rtol=0,
-                               atol=1e-12 * float(np.abs(ours.nets).max()))
+            assert _side_kept(ours, nets, k, side)
 
 
 def test_pygismo_barrier_global_glues_our_interfaces(case):
@@ -145,19 +154,12 @@ def test_pygismo_barrier_global_glues_our_interfaces(case):
     DoF mapper, built from our direction maps and orientations: the two
     copies of every interface side, paired as we pair them, come out
     identical (whatever the method does to the interior)."""
-    gs = _import("pygismo")
-    s, path = case
-    ours = s.multipatch
-    barrier = gs.modelling.gsBarrierPatch2(_gismo_multipatch(gs, path), False)
-    barrier.compute()
-    result = barrier.result()
+    ours, nets = _barrier_nets(case, False)
     n = ours.space.n
-    nets = [coefs_to_net(result.patch(k).coefs(), n + 1) for k in range(result.nPatches())]
     for a, sa, q, sq, _ in ours.interfaces:
         assert np.array_equal(nets[a][side_indices(n, sa)], nets[q][side_indices(n, sq)][::-1])
     for j, side, _ in ours.boundary_sides:
-        assert np.allclose(nets[j][side_indices(n, side)], ours.nets[j][side_indices(n, side)], rtol=0,
-                           atol=1e-12 * float(np.abs(ours.nets).max()))
+        assert _side_kept(ours, nets, j, side)
 
 
 def test_splinepy_loads_and_evaluates(case):
