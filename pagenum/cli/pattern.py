@@ -13,7 +13,7 @@ from __future__ import annotations
 import json
 
 from ..errors import UsageError
-from .listing import check_listable, progress, search_counter
+from .listing import P_LIMIT, check_listable, progress, search_counter
 
 
 def add_pattern(c, what):
@@ -45,6 +45,9 @@ def print_valid_count(b, p, pattern, *, method, workers, as_json, quiet, stats=F
     if method == "formula":
         from ..generators.pattern_rules import count_valid
 
+        if p > P_LIMIT:  # its time grows about 2.9x per patch (bench/valid_count.py): minutes at (20, 14)
+            raise UsageError(f"p = {p}: counting under a pattern takes time exponential in p (minutes at "
+                             f"p = 14 for b = 20); at most p = {P_LIMIT}")
         n = count_valid(b, p, pattern)
         how = "the pattern filling polynomial, no listing"
     else:

@@ -82,3 +82,13 @@ def test_cli_stats_needs_generator_g_under_a_pattern(capsys):
     assert main(["-q", "count", "8", "6", "--pattern", "NCCNCCNC", "--stats"]) == 2
     captured = capsys.readouterr()
     assert captured.out == "" and "--method G" in captured.err and len(captured.err.strip().splitlines()) == 1
+
+
+def test_count_under_a_pattern_beyond_its_reach_is_one_line_exit_2(capsys):
+    """The count's time is exponential in p: p beyond the listing limit is refused before any work."""
+    from pagenum.cli import main
+    from pagenum.cli.listing import P_LIMIT
+
+    assert main(["count", "40", str(P_LIMIT + 1), "--pattern", "NC" * 20]) == 2
+    out, err = capsys.readouterr()
+    assert out == "" and len(err.strip().splitlines()) == 1 and f"at most p = {P_LIMIT}" in err
