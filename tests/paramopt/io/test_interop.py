@@ -149,17 +149,29 @@ def test_pygismo_barrier_patchwise_keeps_boundary(case):
             assert _side_kept(ours, nets, k, side)
 
 
-def test_pygismo_barrier_global_glues_our_interfaces(case):
-    """Global mode shares the interface control points through G+Smo's own
-    DoF mapper, built from our direction maps and orientations: the two
-    copies of every interface side, paired as we pair them, come out
-    identical (whatever the method does to the interior)."""
-    ours, nets = _barrier_nets(case, False)
+def test_gismo_dof_mapper_glues_our_interfaces(case):
+    """G+Smo's own conforming DoF mapper, built from the interfaces of our
+    file (direction maps and orientations), gives the two copies of every
+    interface control point one global index, paired as we pair them (the
+    second side reversed), and glues nothing else: the global size is the
+    number of distinct control points of the multipatch.
+
+    The mapper is asked directly rather than through gsBarrierPatch2's global
+    mode: that iteration diverges on every layout with an inner vertex (the
+    5-patch square, the hexagon), from our topology and from the one G+Smo
+    computes itself alike, and then returns uninitialised memory in some runs."""
+    gs = _import("pygismo")
+    ours, path = case[0].multipatch, case[1]
+    mp = _gismo_multipatch(gs, path)
+    mapper = gs.assembler.createMapper(gs.core.gsMultiBasis(mp), mp, 1, True, True)
     n = ours.space.n
+    local = coefs_to_net(np.repeat(np.arange((n + 1) ** 2), 2).reshape(-1, 2), n + 1)[..., 0].astype(int)
+    glob = [np.array([[mapper.index(int(local[i, j]), k, 0) for j in range(n + 1)] for i in range(n + 1)])
+            for k in range(ours.n_patches)]
     for a, sa, q, sq, _ in ours.interfaces:
-        assert np.array_equal(nets[a][side_indices(n, sa)], nets[q][side_indices(n, sq)][::-1])
-    for j, side, _ in ours.boundary_sides:
-        assert _side_kept(ours, nets, j, side)
+        assert np.array_equal(glob[a][side_indices(n, sa)], glob[q][side_indices(n, sq)][::-1])
+    distinct = {tuple(x) for net in ours.nets for x in np.round(net.reshape(-1, 2) / float(np.abs(ours.nets).max()), 9)}
+    assert mapper.freeSize() == len({int(g) for net in glob for g in net.ravel()}) == len(distinct)
 
 
 def test_splinepy_loads_and_evaluates(case):
