@@ -42,14 +42,11 @@ RULES = (
      "{screen} solves K PAGs ({solves}); a time budget ({seconds}) belongs to {local}"),
     (lambda m, e, b, o: m == "local" and b is None,
      "{local} needs a budget: {local_budget} (at least one)"),
-    (lambda m, e, b, o: m == "prune" and e.shards,
-     ("{prune} streams the valid PAGs from one process and does not take {shards}; give {scheduler} alone to "
-      "run its tasks on a dask cluster")),
     (lambda m, e, b, o: m == "screen" and e.split,
      "{screen} ranks all candidates at once: it does not combine with {shards} or {scheduler}"),
     (lambda m, e, b, o: m == "local" and e.split,
      "{shards} and {scheduler} split the full search; {local} runs on the local process pool"),
-    (lambda m, e, b, o: m == "exhaustive" and e.split and o.catalog is not None,
+    (lambda m, e, b, o: m in ("exhaustive", "prune") and e.split and o.catalog is not None,
      "{shards} and {scheduler} split the work of generator G: they do not take {catalog}"),
     (lambda m, e, b, o: m == "local" and o.catalog is not None,
      "{local} walks by the moves of generator G's PAGs: it does not take {catalog}"),
@@ -74,8 +71,11 @@ class Plan:
 
     @property
     def runner(self) -> str:
-        """What runs: the method, or ``"sharded"`` for the exhaustive search split by generator prefixes."""
-        return "sharded" if self.method == "exhaustive" and self.execution.split else self.method
+        """What runs: the method, or ``"sharded"`` / ``"pruned_sharded"`` for the exhaustive / pruned
+        search split by generator prefixes."""
+        if self.execution.split and self.method in ("exhaustive", "prune"):
+            return "sharded" if self.method == "exhaustive" else "pruned_sharded"
+        return self.method
 
     @property
     def group(self) -> int:
@@ -103,7 +103,7 @@ class Plan:
         elif self.options.catalog is None:
             from .candidates import check_generate
 
-            check_generate(p_max)
+            check_generate(p_max, split_prune=self.runner == "pruned_sharded")
 
 
 def plan(method="exhaustive", execution=None, budget=None, options=None, *, words=None) -> Plan:

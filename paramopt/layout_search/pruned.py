@@ -29,38 +29,21 @@ from concurrent.futures import FIRST_COMPLETED, wait
 
 import numpy as np
 
-from pagenum.model.pag import PAG
-
 from ..solver.bounds import ITERATIONS, lower_bounds
 from .candidates import Candidate, source_of
 from .cluster import progress_bar
 from .dispatch import dispatch, pin_blas_once
 from .result import Found
+from .shards import COUNT_UNITS, all_units, pack, packed_units, run_tasks, unpack
 
 CHUNK = 64
 """PAGs per bound task."""
 ROUND = 4
+"""Groups per round of the solve pass (a fixed number: the solved set does not depend on the workers)."""
 SAMPLE = 128
 """PAGs, evenly spread over the stream, whose cheap bounds choose the first ones solved."""
 FIRST = 16
 """At most this many PAGs of the sample (those of the lowest bounds) are solved first, for a first best."""
-"""Groups per round of the solve pass (a fixed number: the solved set does not depend on the workers)."""
-
-
-def pack(pag):
-    """A compact, exact record of ``pag``: its code (uint16 bytes) when the code rebuilds it in
-    the same labelling (generator G's PAGs), else the PAG itself."""
-    code = pag.code
-    if max(code, default=0) < 65536:
-        again = PAG.from_code(pag.b, code)
-        if again.nbr == pag.nbr and again.mate == pag.mate:
-            return np.asarray(code, dtype=np.uint16).tobytes()
-    return pag
-
-
-def unpack(b, item):
-    """The PAG of a :func:`pack` record."""
-    return PAG.from_code(b, np.frombuffer(item, dtype=np.uint16).tolist()) if isinstance(item, bytes) else item
 
 
 def bound_task(problem, b, items, iterations, above, worker=True):
@@ -106,39 +89,61 @@ def threshold(best, tie_rtol):
 
 class Pruned:
     """The outcome of :func:`pruned_candidates`: the solved candidates (in (p, id) order), the number
-    of valid PAGs, how the search stopped, and ``bounds`` (the LB of every valid PAG in (p, id)
-    order; an ascent stopped early once above the threshold)."""
+    of valid PAGs, how the search stopped, ``bounds`` (the LB of every valid PAG in (p, id)
+    order; an ascent stopped early once above the threshold), ``by_p``: ``{p: (valid PAGs, solved)}``, the
+    seconds of pass 1 (``list_time_s``, part of ``bound_time_s``) and the number of solving ``rounds``."""
 
-    def __init__(self, solved, valid, unsolved, stop_bound, bound_time_s, bounds=None):
+    def __init__(self, solved, valid, unsolved, stop_bound, bound_time_s, bounds=None, by_p=None, list_time_s=0.0,
+                 rounds=0):
         self.solved, self.valid, self.unsolved = solved, valid, unsolved
         self.stop_bound, self.bound_time_s = stop_bound, bound_time_s
         self.bounds = np.zeros(0) if bounds is None else bounds
+        self.by_p, self.list_time_s, self.rounds = by_p or {}, list_time_s, rounds
 
 
 BOUND_SOURCE = "paramopt.solver.bounds.lower_bounds (the least over the valid PAGs)"
 
 
 def run_pruned(problem, pattern, p_max, how, run) -> Found:
-    """``method="prune"``: the passes below on the valid PAGs; the solved ones as candidates, the least
-    bound of a valid PAG as the proven lower bound of every layout with p <= p_max."""
+    """``method="prune"``: the passes below on the valid PAGs, listed in this process; the solved ones as
+    candidates, the least bound of a valid PAG as the proven lower bound of every layout with p <= p_max."""
     source, total = source_of(problem.b, p_max, pattern, how.options.catalog, count=run.progress)
+    return pruned_found(problem, ((p, i, pack(pag)) for p, i, pag in source), total, how, run)
+
+
+def run_pruned_sharded(problem, pattern, p_max, how, run) -> Found:
+    """:func:`run_pruned` with pass 1 on the workers: generator G lists the valid PAGs unit by unit
+    (:mod:`paramopt.layout_search.shards`), the parent keeps their compact codes in unit order, which is
+    (p, id) order; the stream, and so every later pass and the result, is the in-process one."""
+    b, flags, name = problem.b, tuple(pattern.flags), problem.boundary.name or "search"
+    units = all_units(b, p_max, flags)
+    batches = [units[k:k + COUNT_UNITS] for k in range(0, len(units), COUNT_UNITS)]
+    with progress_bar(run.progress, f"{name}: listing", len(units), " unit") as bar:
+        listed = [r for rs in run_tasks(packed_units, [(b, u, flags) for u in batches], run.executor, run.window,
+                                        bar, len) for r in rs]
+    stream = ((u.p, i, code) for u, (ids, codes) in zip(units, listed) for i, code in zip(ids, codes))
+    return pruned_found(problem, stream, sum(len(ids) for ids, _ in listed), how, run)
+
+
+def pruned_found(problem, stream, total, how, run) -> Found:
+    """The passes of the module docstring on the ``(p, id, packed PAG)`` stream; the :class:`Found`."""
     name = problem.boundary.name or "search"
     with progress_bar(run.progress, name, total) as bar, progress_bar(run.progress, f"{name}: solves") as solve_bar:
-        pruning = pruned_candidates(problem, source, run.executor, how.group, bar, how.options.tie_rtol, solve_bar)
+        pruning = pruned_candidates(problem, stream, run.executor, how.group, bar, how.options.tie_rtol, solve_bar)
     least = float(np.min(pruning.bounds)) if len(pruning.bounds) else None
     lower = None if least is None else (least if np.isfinite(least) and least > 0 else 0.0)  # (6) >= 0
     return Found(pruning.solved, lower_bound=lower, bound_source=BOUND_SOURCE, pruning=pruning)
 
 
-def pruned_candidates(problem, source, executor, group, bar, tie_rtol, solve_bar):
-    """Run the passes of the module docstring on the ``(p, id, pag)`` stream ``source``."""
+def pruned_candidates(problem, stream, executor, group, bar, tie_rtol, solve_bar):
+    """Run the passes of the module docstring on the ``(p, id, packed PAG)`` stream (:func:`pack`)."""
     b = problem.b
     t0 = time.perf_counter()
-    P, ids, packed, values = [], [], [], {}
-    for p, i, pag in source:                               # 1. the stream, packed
-        P.append(p), ids.append(i), packed.append(pack(pag))
+    P, ids, packed = [], [], []
+    for p, i, item in stream:                              # 1. the stream, packed
+        P.append(p), ids.append(i), packed.append(item)
         bar.update(1)
-    n = len(packed)
+    n, list_time = len(packed), time.perf_counter() - t0
     if n == 0:
         return Pruned([], 0, 0, None, time.perf_counter() - t0)
     P, ids, lb = np.array(P), np.array(ids), np.full(n, -np.inf)
@@ -170,17 +175,20 @@ def pruned_candidates(problem, source, executor, group, bar, tie_rtol, solve_bar
                ITERATIONS, thr, put, bar)
     bound_time = time.perf_counter() - t0 - solve_time
     order = [int(j) for j in np.lexsort((ids, P, lb)) if int(j) not in solutions]
-    k = 0                                                  # 4. rounds in increasing LB
+    k, rounds = 0, 0                                       # 4. rounds in increasing LB
     while k < len(order) and lb[order[k]] <= threshold(best, tie_rtol):
         thr, take = threshold(best, tie_rtol), []
         while k < len(order) and len(take) < ROUND * group and lb[order[k]] <= thr:
             take.append(order[k])
             k += 1
         solve(take)
+        rounds += 1
     cands = []
     for j in sorted(solutions):
         c = Candidate(j, b, int(P[j]), int(ids[j]), unpack(b, packed[j]))
         c.solution, c.lower_bound = solutions[j], float(lb[j])
         cands.append(c)
     rest = order[k:]
-    return Pruned(cands, n, len(rest), float(lb[rest[0]]) if rest else None, bound_time, lb)
+    stop = float(lb[rest[0]]) if rest else None
+    by_p = {int(q): (int(np.sum(P == q)), sum(c.p == q for c in cands)) for q in np.unique(P)}
+    return Pruned(cands, n, len(rest), stop, bound_time, lb, by_p, list_time, rounds)

@@ -1,26 +1,29 @@
-"""The exhaustive search split by generator prefixes: no process holds the whole catalog.
+"""The search split by generator prefixes: no process lists the cells.
 
-Generator G visits its decision prefixes in catalog order
-(:mod:`pagenum.generators.canonical_growth`), so the cells ``(b, p)`` cut at a fixed depth
-``d`` of decisions give *work units* ``(p, prefix)`` whose codes, concatenated
-in unit order, are the catalog (codes complete before depth ``d`` form small
-units of their own).  A task carries only ``(b, unit, problem, corner
-pattern, settings of the task)``; it regenerates its unit's codes, keeps those
-valid for condition (2), and runs a task function on their PAGs:
+Generator G under the corner pattern visits its decision prefixes in catalog
+order and keeps every valid code's full-cell rank
+(:func:`pagenum.generators.canonical_growth.iter_ranked_codes`,
+``proofs/valid_generation.md``), so the cells ``(b, p)`` cut at a fixed depth
+``d`` of decisions give *work units* ``(p, prefix, rank)`` whose valid codes,
+concatenated in unit order, are the valid PAGs in (p, id) order (codes
+complete before depth ``d`` form small units of their own).  A task carries
+only ``(b, unit, problem, corner pattern, settings of the task)``; it
+regenerates its unit's valid codes, with their catalog ids, and runs a task
+function on their PAGs:
 
-* :func:`solve_unit`: :func:`paramopt.solver.solve.solve_group` in fixed
-  groups of consecutive valid PAGs *of the unit*, returning a compact row per
-  PAG (a :class:`~paramopt.solver.solution.Solution` without PAG, patches and
+* :func:`solve_slice`: :func:`paramopt.solver.solve.solve_group` in fixed
+  groups of consecutive valid PAGs, returning a compact row per PAG (a
+  :class:`~paramopt.solver.solution.Solution` without PAG, patches and
   history: p, id, (6), terms, certificate, status) and the full Solutions
   that can be the search's best (see :func:`kept`);
+* :func:`packed_units`: the units' valid PAGs as compact codes (:func:`pack`),
+  for the pruned search (:func:`paramopt.layout_search.pruned.run_pruned_sharded`);
 * :func:`map_unit`: any ``f(problem, pags) -> array`` (a bound pass, ...).
 
-Each task also returns the number of *all* codes of its unit; the parent
-turns them into offsets, so a valid PAG's id is its 1-based position in the
-full cell (the catalog id).  The depth depends on the cell only
-(:func:`plan_units`), never on the workers, and the parent combines the units
-in order: the same rows, ids and best for 1 worker, a process pool or a dask
-cluster (:mod:`paramopt.layout_search.cluster`).
+The depth depends on the cell and the pattern only (:func:`plan_units`),
+never on the workers, and the parent combines the units in order: the same
+rows, ids and best for 1 worker, a process pool or a dask cluster
+(:mod:`paramopt.layout_search.cluster`).
 """
 from __future__ import annotations
 
@@ -30,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pagenum.generators.canonical_growth import iter_codes
+from pagenum.generators.canonical_growth import iter_ranked_codes
 from pagenum.model.corner_pattern import CornerPattern
 from pagenum.model.pag import PAG
 from pagenum.theory.counting import count_cell
@@ -42,7 +45,8 @@ from .dispatch import pin_blas_once
 from .options import Execution
 from .result import Found
 
-UNIT_CODES = 200  # a unit holds about this many codes of the cell (valid or not): ~20 ms of G
+UNIT_CODES = 200  # about this many codes of the full cell per unit (fewer when the pattern rules many out)
+MAX_UNITS = 1024  # units per cell at most: enough to keep 64 workers busy
 COUNT_UNITS = 16  # units per task of the counting pass
 MAX_DEPTH = 12
 TASK_GROUPS = 4  # a solving task: this many groups of consecutive valid PAGs (64 PAGs, about 1 s of CPU)
@@ -50,58 +54,63 @@ TASK_GROUPS = 4  # a solving task: this many groups of consecutive valid PAGs (6
 
 @dataclass(frozen=True)
 class Unit:
-    """``codes`` given (codes complete before the split depth), else all
-    codes of the cell ``p`` below ``prefix`` (G's decisions)."""
+    """``codes`` given (``(id, code)`` of the valid codes complete before the
+    split depth), else the valid codes of the cell ``p`` below ``prefix`` (G's
+    decisions under the pattern), the first code there (valid or not) of
+    full-cell rank ``start``."""
 
     p: int
     prefix: tuple = ()
+    start: int = 0
     codes: tuple | None = None
 
 
-def plan_units(b, p, unit_codes=UNIT_CODES) -> list:
-    """The units of the cell ``(b, p)`` in catalog order: the least split
-    depth giving at least ``count / unit_codes`` prefixes (one unit if the
-    cell is small).  Depends on the cell only."""
+def plan_units(b, p, flags=None, unit_codes=UNIT_CODES) -> list:
+    """The units of the cell ``(b, p)`` under the corner pattern ``flags`` (None:
+    every PAG) in catalog order: the least split depth of G's valid-only
+    search giving at least ``count / unit_codes`` prefixes (``count`` the
+    full cell's; at most :data:`MAX_UNITS`), one unit if the cell is small.
+    Depends on the cell and the pattern only."""
     n = count_cell(b, p)
     if n == 0:
         return []
-    target = math.ceil(n / unit_codes)
+    pattern = None if flags is None else CornerPattern(tuple(flags))
+    target = min(MAX_UNITS, math.ceil(n / unit_codes))
     if target <= 1:
         return [Unit(p)]
     for depth in range(1, MAX_DEPTH + 1):
-        plan = list(iter_codes(b, p, split_depth=depth))
-        if sum(kind == "prefix" for kind, _ in plan) >= target or depth == MAX_DEPTH:
+        plan = list(iter_ranked_codes(b, p, pattern, split_depth=depth))
+        prefixes = sum(item[0] == "prefix" for item in plan)
+        if prefixes >= target or prefixes == 0 or depth == MAX_DEPTH:
             break
     units, run = [], []
-    for kind, value in plan:
-        if kind == "code":
-            run.append(value)
+    for item in plan:
+        if item[0] == "code":
+            rank, code = item[1]
+            run.append((rank + 1, code))
             continue
         if run:
             units.append(Unit(p, codes=tuple(run)))
             run = []
-        units.append(Unit(p, prefix=tuple(value)))
+        units.append(Unit(p, prefix=tuple(item[1]), start=item[2]))
     if run:
         units.append(Unit(p, codes=tuple(run)))
     return units
 
 
 def valid_codes(b, unit, flags, stop=None):
-    """``(number of all codes of the unit, [(1-based position in the unit, code)
-    valid for the corner pattern])``; with ``stop``, the listing ends after
-    that many valid codes (and the count is not the unit's).  The one place
-    that reads condition (2): with valid-only generation (``iter_codes(...,
-    pattern=)``) the filter below becomes that argument and the positions its
-    full-cell ranks."""
-    pattern = CornerPattern(tuple(flags))
-    codes = unit.codes if unit.codes is not None else iter_codes(b, unit.p, prefix=unit.prefix)
-    n, out = 0, []
-    for n, code in enumerate(codes, 1):
-        if pattern.admits_code(code):
-            out.append((n, code))
-            if len(out) == stop:
-                break
-    return n, out
+    """``[(catalog id, code)]`` of the unit's codes valid for the corner pattern
+    ``flags`` (condition (2), read during the construction); with ``stop``, the
+    listing ends after that many."""
+    if unit.codes is not None:
+        return list(unit.codes[:stop])
+    out = []
+    pattern = None if flags is None else CornerPattern(tuple(flags))
+    for rank, code in iter_ranked_codes(b, unit.p, pattern, prefix=unit.prefix, start=unit.start):
+        out.append((rank + 1, code))
+        if len(out) == stop:
+            break
+    return out
 
 
 def compact(solution):
@@ -129,8 +138,33 @@ def kept(rows, tie_rtol):
 
 
 def count_units(b, units, flags, worker=True):
-    """Pass 1 of a sharded search, one task: ``[(number of all codes, number of valid codes)]`` of ``units``."""
-    return [(n, len(valid)) for n, valid in (valid_codes(b, unit, flags) for unit in units)]
+    """Pass 1 of a sharded search, one task: the number of valid codes of each of ``units``."""
+    return [len(valid_codes(b, unit, flags)) for unit in units]
+
+
+def pack(pag):
+    """A compact, exact record of ``pag``: its code (uint16 bytes) when the code rebuilds it in
+    the same labelling (generator G's PAGs), else the PAG itself."""
+    code = pag.code
+    if max(code, default=0) < 65536:
+        again = PAG.from_code(pag.b, code)
+        if again.nbr == pag.nbr and again.mate == pag.mate:
+            return np.asarray(code, dtype=np.uint16).tobytes()
+    return pag
+
+
+def unpack(b, item):
+    """The PAG of a :func:`pack` record."""
+    return PAG.from_code(b, np.frombuffer(item, dtype=np.uint16).tolist()) if isinstance(item, bytes) else item
+
+
+def packed_units(b, units, flags, worker=True):
+    """The pruned search's pass 1, one task: per unit, ``(catalog ids, packed PAGs)`` of its valid PAGs."""
+    out = []
+    for unit in units:
+        valid = valid_codes(b, unit, flags)
+        out.append(([i for i, _ in valid], [pack(PAG.from_code(b, code)) for _, code in valid]))
+    return out
 
 
 def solve_slice(b, pieces, problem, flags, group, tie_rtol, worker=True):
@@ -142,8 +176,8 @@ def solve_slice(b, pieces, problem, flags, group, tie_rtol, worker=True):
         pin_blas_once()
     positions, pags = [], []
     for unit, skip, take in pieces:
-        valid = valid_codes(b, unit, flags, stop=skip + take)[1][skip:]
-        positions.append([pos for pos, _ in valid])
+        valid = valid_codes(b, unit, flags, stop=skip + take)[skip:]
+        positions.append([i for i, _ in valid])
         pags += [PAG.from_code(b, code) for _, code in valid]
     solutions = []
     for k in range(0, len(pags), group):
@@ -153,15 +187,15 @@ def solve_slice(b, pieces, problem, flags, group, tie_rtol, worker=True):
 
 
 def map_unit(b, unit, problem, flags, f, worker=True):
-    """A task of :func:`map_valid`: ``(n_all, positions, f(problem, pags) as an array)`` of one unit."""
+    """A task of :func:`map_valid`: ``(catalog ids, f(problem, pags) as an array)`` of one unit."""
     if worker:
         pin_blas_once()
-    n, valid = valid_codes(b, unit, flags)
+    valid = valid_codes(b, unit, flags)
     pags = [PAG.from_code(b, code) for _, code in valid]
     values = np.asarray(f(problem, pags)) if pags else np.zeros(0)
     if len(values) != len(pags):
         raise ValueError(f"the map function returned {len(values)} values for {len(pags)} PAGs")
-    return n, [pos for pos, _ in valid], values
+    return [i for i, _ in valid], values
 
 
 def run_tasks(task, calls, executor, window, bar, size):
@@ -197,19 +231,9 @@ def run_tasks(task, calls, executor, window, bar, size):
     return results
 
 
-def cell_offsets(units, counts):
-    """The number of codes of each unit's cell before the unit (ids are offset + position)."""
-    out, offset, cell = [], 0, None
-    for unit, n in zip(units, counts):
-        if unit.p != cell:
-            offset, cell = 0, unit.p
-        out.append(offset)
-        offset += n
-    return out
-
-
-def all_units(b, p_max, unit_codes):
-    return [u for p in range(1, p_max + 1) for u in plan_units(b, p, unit_codes)]
+def all_units(b, p_max, flags, unit_codes=UNIT_CODES):
+    """The units of every cell p <= ``p_max``, in (p, id) order."""
+    return [u for p in range(1, p_max + 1) for u in plan_units(b, p, flags, unit_codes)]
 
 
 def slices(n_valid, size):
@@ -241,20 +265,19 @@ def run_sharded(problem, pattern, p_max, how, run, unit_codes=UNIT_CODES, task_g
     their PAG) that can be the best or the best uncertified, by index."""
     b, group, tie_rtol = problem.b, how.group, how.options.tie_rtol
     flags = tuple(pattern.flags)
-    units = all_units(b, p_max, unit_codes)
+    units = all_units(b, p_max, flags, unit_codes)
     name, executor, window = problem.boundary.name or "search", run.executor, run.window
     with progress_bar(run.progress, f"{name}: counting", len(units), " unit") as bar:
         batches = [units[k:k + COUNT_UNITS] for k in range(0, len(units), COUNT_UNITS)]
         counts = [c for r in run_tasks(count_units, [(b, u, flags) for u in batches], executor, window, bar, len)
                   for c in r]
-    tasks = slices([v for _, v in counts], task_groups * group)
+    tasks = slices(counts, task_groups * group)
     calls = [(b, [(units[i], skip, take) for i, skip, take in t], problem, flags, group, tie_rtol) for t in tasks]
-    with progress_bar(run.progress, f"{name} (shards)", sum(v for _, v in counts)) as bar:
+    with progress_bar(run.progress, f"{name} (shards)", sum(counts)) as bar:
         results = run_tasks(solve_slice, calls, executor, window, bar, lambda r: len(r[1]))
-    offsets = cell_offsets(units, [n for n, _ in counts])
     cands, full = [], {}
     for task, (positions, rows, sols) in zip(tasks, results):
-        ids = [offsets[i] + pos for (i, _, _), pos_list in zip(task, positions) for pos in pos_list]
+        ids = [i for pos_list in positions for i in pos_list]
         ps = [units[i].p for (i, _, _), pos_list in zip(task, positions) for _ in pos_list]
         for k, (p, i, row) in enumerate(zip(ps, ids, rows)):
             cands.append(Candidate(len(cands), b, p, i, None, solution=dataclasses.replace(
@@ -283,13 +306,13 @@ def map_valid(problem, pattern, p_max, f, *, execution=None, progress=False, uni
     default in this process); ``f`` must be picklable (a module-level function)
     when it runs in workers."""
     b = problem.boundary.b
-    units = all_units(b, p_max, unit_codes)
-    calls = [(b, u, problem, tuple(pattern.flags), f) for u in units]
+    flags = tuple(pattern.flags)
+    units = all_units(b, p_max, flags, unit_codes)
+    calls = [(b, u, problem, flags, f) for u in units]
     with executor_for(execution or Execution(workers=1)) as (ex, window), \
             progress_bar(progress, f"{problem.boundary.name or 'map'} (shards)", len(units), " unit") as bar:
         results = run_tasks(map_unit, calls, ex, window, bar, lambda r: 1)
-    offsets = cell_offsets(units, [r[0] for r in results])
-    p = np.concatenate([np.full(len(r[1]), u.p, dtype=np.int64) for u, r in zip(units, results)] or [np.zeros(0, int)])
-    i = np.concatenate([o + np.asarray(r[1], dtype=np.int64) for o, r in zip(offsets, results)] or [np.zeros(0, int)])
-    values = [r[2] for r in results if len(r[2])]
+    p = np.concatenate([np.full(len(r[0]), u.p, dtype=np.int64) for u, r in zip(units, results)] or [np.zeros(0, int)])
+    i = np.concatenate([np.asarray(r[0], dtype=np.int64) for r in results] or [np.zeros(0, int)])
+    values = [r[1] for r in results if len(r[1])]
     return MapResult(p, i, np.concatenate(values) if values else np.zeros(0))

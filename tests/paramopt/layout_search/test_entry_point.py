@@ -67,7 +67,7 @@ BAD = [
     ({"method": "screen"}, "needs K"),
     ({"method": "screen", "budget": Budget(solves=3, seconds=1.0)}, "time budget"),
     ({"method": "local"}, "needs a budget"),
-    ({"method": "prune", "execution": Execution(shards=True)}, "does not take"),
+    ({"method": "prune", "execution": Execution(shards=True), "options": SearchOptions(catalog="x.jsonl")}, "catalog"),
     ({"method": "screen", "budget": Budget(solves=3), "execution": Execution(shards=True)}, "does not combine"),
     ({"method": "local", "budget": Budget(solves=3), "execution": Execution(scheduler="tcp://127.0.0.1:1")},
      "split the full search"),
@@ -100,7 +100,7 @@ def test_each_value_checks_its_fields(value):
 
 
 @pytest.mark.parametrize("args", [
-    ["--prune", "--shards"], ["--screen", "3", "--scheduler", "tcp://127.0.0.1:1"],
+    ["--screen", "3", "--shards"], ["--screen", "3", "--scheduler", "tcp://127.0.0.1:1"],
     ["--local-search", "4", "--shards"], ["--anytime", "5", "--prune"]])
 def test_the_command_line_says_it_in_one_line_and_exits_2(tmp_path, args):
     code, _out, err = run_main(main, ["-q", "solve", HEX, "--p-max", str(P), *args, "-o", str(tmp_path / "o")])
@@ -135,3 +135,21 @@ def test_the_old_local_search_warns_and_gives_the_same_result():
         assert old.solves == new.solved == 5
     with pytest.warns(DeprecationWarning), pytest.raises(SearchError, match="max_seconds = -1"):
         local.local_search(HEX, p_max=P, max_seconds=-1)
+
+
+def test_generation_limits_of_p_max():
+    """In one process G lists up to p = 12; the pruned search split over workers, which keeps only compact
+    codes, up to G's listing limit 14; one line each beyond."""
+    from paramopt.layout_search.plan import plan
+    from paramopt.layout_search.search import corner_pattern, problem_of
+
+    problem = problem_of("ship", None)
+    pattern = corner_pattern(problem.boundary, "geometry")
+    with pytest.raises(SearchError, match=r"at most 12 \(14 for the pruned search split") as e:
+        plan("prune").check(problem, 13, pattern)
+    assert "\n" not in str(e.value)
+    plan("prune", Execution(shards=True)).check(problem, 14, pattern)
+    with pytest.raises(SearchError, match="at most 14;"):
+        plan("prune", Execution(shards=True)).check(problem, 15, pattern)
+    with pytest.raises(SearchError, match="at most 12"):
+        plan("exhaustive", Execution(shards=True)).check(problem, 13, pattern)

@@ -80,3 +80,4 @@ def test_pruned_result_does_not_depend_on_the_workers():
     one, two = (search("jet", method="prune", settings=UNDAMPED, execution=Execution(workers=w),
                        options=SearchOptions(corners="groups")) for w in (1, 2))
     assert json.dumps(result_json(one, times=False)) == json.dumps(result_json(two, times=False))
+

@@ -36,25 +36,40 @@ def rows(result):
              c.solution.regularity, c.solution.iterations) for c in result.candidates]
 
 
+def listed(b, p, units, flags=None):
+    return [item for u in units for item in valid_codes(b, u, flags)]
+
+
+def filtered(b, p, flags):
+    """The oracle: the full cell listed, condition (2) read on each PAG (not on its code), ids by position."""
+    return [(i, c) for i, c in enumerate(iter_codes(b, p), 1) if flags is None or PAG.from_code(b, c).is_valid_for(flags)]
+
+
 @pytest.mark.parametrize("b, p, unit_codes", [(6, 6, 50), (8, 7, 100), (12, 5, 10), (8, 5, 2000)])
 def test_units_are_the_catalog_in_order(b, p, unit_codes):
-    units = plan_units(b, p, unit_codes)
+    units = plan_units(b, p, None, unit_codes)
     serial = list(iter_codes(b, p))
     if unit_codes < len(serial):
         assert len(units) >= len(serial) / unit_codes  # as many units as asked for
     else:
         assert units == [Unit(p)]
-    codes = [c for u in units for c in (u.codes if u.codes is not None else iter_codes(b, p, prefix=u.prefix))]
-    assert codes == serial
+    assert listed(b, p, units) == list(enumerate(serial, 1))
+
+
+@pytest.mark.parametrize("b, p, flags", [(8, 7, "NCNCCNCC"), (10, 7, "NNCCNCCCNC"), (12, 7, "NNCCCNCCNCCC")])
+def test_units_under_a_pattern_are_the_valid_pags_with_their_catalog_ids(b, p, flags):
+    """G's valid-only units: the valid codes of the cell, in order, with their full-cell ids."""
+    flags = tuple(CornerPattern.parse(flags, b).flags)
+    units = plan_units(b, p, flags, 10)
+    assert len(units) > 1
+    assert listed(b, p, units, flags) == filtered(b, p, flags)
 
 
 def test_units_of_early_codes(b=12, p=5):
     """(12, 5) cut at depth 6: five codes are complete before it and form units of their own."""
-    units = plan_units(b, p, 4)
+    units = plan_units(b, p, None, 4)
     assert any(u.codes for u in units) and any(u.codes is None for u in units)
-    flags = (True, False) * 6
-    n_all = [valid_codes(b, u, flags)[0] for u in units]
-    assert sum(n_all) == len(list(iter_codes(b, p)))
+    assert listed(b, p, units) == filtered(b, p, None)
 
 
 def code_sum(problem, pags):
@@ -189,10 +204,8 @@ def test_unreachable_scheduler_is_one_line_exit_2(address, message, tmp_path, ca
 def test_pattern_of_the_task_is_the_searchs():
     """valid_codes reads condition (2) with the search's corner pattern (flags in the task, not objects)."""
     flags = (False, True, False, True, False, False)
-    n, valid = valid_codes(6, Unit(5), flags)
-    codes = list(iter_codes(6, 5))
-    assert n == len(codes) and [c for _, c in valid] == [c for c in codes if CornerPattern(flags).admits_code(c)]
-    assert [i for i, _ in valid] == [i for i, g in enumerate(codes, 1) if PAG.from_code(6, g).is_valid_for(flags)]
+    assert valid_codes(6, Unit(5), flags) == filtered(6, 5, flags)
+    assert valid_codes(6, Unit(5), flags, stop=2) == filtered(6, 5, flags)[:2]
 
 
 @pytest.fixture(scope="module")
@@ -237,7 +250,17 @@ def test_pruned_search_on_dask_equals_the_exhaustive_search(dask_cluster, hexago
     assert pruned.solved <= pruned.valid_pags == hexagon_full.valid_pags
 
 
-def test_prune_refuses_shards(tmp_path, capsys):
-    assert main(["-q", "solve", "hexagon", "--prune", "--shards", "-o", str(tmp_path / "x")]) == 2
-    err = capsys.readouterr().err.strip().splitlines()
-    assert len(err) == 1 and "--prune" in err[0] and "--shards" in err[0] and not (tmp_path / "x").exists()
+@pytest.mark.slow
+def test_sharded_pruned_search_is_the_in_process_one(dask_cluster, tmp_path):
+    """--prune --shards (G lists the valid PAGs on the workers, unit by unit): the same result.json, bounds,
+    solved set and pruning as the pruned search listing in the parent, for 1 and 2 workers and on dask."""
+    c, _ = dask_cluster
+    runs = {"parent": [], "one": ["--shards"], "two": ["--shards", "--workers", "2"],
+            "dask": ["--scheduler", c.scheduler_address]}
+    for name, extra in runs.items():
+        assert main(["-q", "solve", "hexagon", "--steps", "25", "--no-times", "--prune", *extra,
+                     "-o", str(tmp_path / name)]) == 0
+    data = {name: (tmp_path / name / "result.json").read_bytes() for name in runs}
+    assert data["parent"] == data["one"] == data["two"] == data["dask"]
+    res = json.loads(data["one"])
+    assert 0 < res["solved"] < res["valid_pags"] and res["best"]["pag"]["code"]
