@@ -51,7 +51,7 @@ def cmd_solve(geometry, *, p_max, weights, workers, prune, screen, anytime, loca
     with output_folder(output, force, files, command="paramopt solve") as tmp:
         write_outputs(tmp, result, geometry, sources, times=not no_times,
                       title=problem.boundary.name or geometry)
-    return reported(result, output)
+    return reported(result, output, times=not no_times)
 
 
 def prepared_problem(inputs, steps, given, quiet):
@@ -94,8 +94,9 @@ def write_outputs(folder, result, geometry, corner_sources, *, times, title):
         save_layout_png(folder / "layout.png", shown.solution, pag=shown.pag, title=f"{title}: {mark} {shown.label}")
 
 
-def reported(result, output):
-    """Print the outcome of the search (files in ``output``); the exit code."""
+def reported(result, output, times=True):
+    """Print the outcome of the search (files in ``output``; ``times``: the local search's seconds too); the
+    exit code."""
     best = result.best
     if best is None:
         shown = result.best_uncertified
@@ -106,7 +107,7 @@ def reported(result, output):
         print(f"{searched}, none certified regular; {what}; files in {output}", file=sys.stderr)
         return EXIT_NOT_CERTIFIED
     if result.method == "local":
-        print(f"{result}; files in {output}")
+        print(f"{result.summary(times)}; files in {output}")
         return 0
     pruned = (f" ({result.solved} solved, the other {result.pruning.unsolved} pruned by their proven lower bounds)"
               if result.pruning is not None else "")

@@ -164,13 +164,17 @@ class SearchResult:
         raise AttributeError(f"{type(self).__name__!r} object has no attribute {name!r}")
 
     def __str__(self):
+        return self.summary()
+
+    def summary(self, times=True) -> str:
+        """One line: what was searched, the best and (``times``) the seconds."""
         c = self.best
+        seconds = f", {self.time_s:.2f} s" if times else ""
         if self.method == "local":
             best = "none certified regular" if c is None else (
                 f"best {c.label}, (6) = {c.objective:.6g}, bound {self.lower_bound:.6g}, gap "
                 f"{100 * self.gap_relative:.1f} %")
-            return (f"local search ({self.status}): {self.solved} solves (p <= {self.p_max}), {best}, "
-                    f"{self.time_s:.2f} s")
+            return f"local search ({self.status}): {self.solved} solves (p <= {self.p_max}), {best}{seconds}"
         best = "none certified regular" if c is None else (
             f"best {c.label}" + (f" = authors' {c.authors_id}" if c.authors_id else "") + f", (6) = {c.objective:.6g}")
-        return f"{self.valid_pags} valid PAGs (p <= {self.p_max}), {best}, {self.time_s:.2f} s"
+        return f"{self.valid_pags} valid PAGs (p <= {self.p_max}), {best}{seconds}"

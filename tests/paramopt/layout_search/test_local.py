@@ -101,6 +101,10 @@ def test_cli_local_search_writes_the_result_files(tmp_path):
                                         str(out)])
     assert code == 0, err
     assert "local search (solve-budget): 6 solves" in stdout
+    assert " s; files in" not in stdout  # --no-times: no seconds on stdout either (byte-identical reruns)
+    code2, stdout2, _ = run_main(main, ["solve", "hexagon", "--local-search", "6", "--no-times", "-q", "-o",
+                                        str(tmp_path / "again")])
+    assert code2 == 0 and stdout2.replace(str(tmp_path / "again"), str(out)) == stdout
     res = json.loads((out / "result.json").read_text())
     errors = list(Draft7Validator(schema("paramopt", "result")).iter_errors(res))
     assert not errors, errors[0].message
