@@ -20,7 +20,10 @@ depend on the executor or the number of workers):
    solved: a first best ``f``;
 3. the bound of every other PAG, its ascent stopped once it is above ``f``;
 4. rounds of :data:`ROUND` groups in increasing (LB, p, id), each round taken
-   while the next LB is within the threshold of the best so far.
+   while the next LB is within the threshold of the best so far; with many
+   workers the next rounds' groups are solved ahead (:class:`Lookahead`), so
+   a cluster is not held to one round's groups at a time, and the result is
+   that of the rounds one after the other.
 """
 from __future__ import annotations
 
@@ -31,8 +34,8 @@ import numpy as np
 
 from ..solver.bounds import ITERATIONS, lower_bounds
 from .candidates import Candidate, source_of
-from .cluster import progress_bar
-from .dispatch import dispatch, pin_blas_once
+from .cluster import WINDOW_PER_WORKER, progress_bar
+from .dispatch import dispatch, pin_blas_once, run_group
 from .result import Found
 from .shards import COUNT_UNITS, all_units, pack, packed_units, run_tasks, unpack
 
@@ -87,6 +90,48 @@ def threshold(best, tie_rtol):
     return np.inf if best is None else best + tie_rtol * abs(best)
 
 
+class Lookahead:
+    """The solving rounds' groups (``group`` consecutive PAGs of ``packed``, the unsolved ones in increasing
+    (LB, p, id), :func:`pack` records), submitted ahead of need: at most ``ahead`` groups out beyond the current round, each only
+    while its first PAG can still be solved.  A round takes the solutions of its own PAGs, so what was solved
+    ahead and not needed is work lost, never a change: the result is the rounds', one after the other (a
+    PAG's Solution does not depend on its group), for any executor and number of workers."""
+
+    def __init__(self, executor, problem, packed, group, ahead):
+        self.executor, self.problem, self.packed, self.group, self.ahead = executor, problem, packed, group, ahead
+        self.out, self.next = {}, 0
+
+    def _submit(self):
+        g, size = self.next, self.group
+        b = self.problem.b
+        items = [(pos, unpack(b, x)) for pos, x in enumerate(self.packed[g * size:(g + 1) * size], g * size)]
+        if self.executor is None:
+            self.out[g] = run_group(self.problem, items, False, worker=False)
+        else:
+            self.out[g] = self.executor.submit(run_group, self.problem, items, False)
+        self.next += 1
+
+    def solutions(self, lo, hi, wanted):
+        """``[(position, Solution)]`` of the PAGs at positions ``lo .. hi - 1``; ``wanted(position)``: whether
+        a group starting there may be solved ahead."""
+        last = (hi - 1) // self.group
+        while self.next <= last:
+            self._submit()
+        while (self.executor is not None and self.next <= last + self.ahead
+               and self.next * self.group < len(self.packed) and wanted(self.next * self.group)):
+            self._submit()
+        out = []
+        for g in range(lo // self.group, last + 1):
+            res = self.out.pop(g)
+            out += [(pos, sol) for pos, sol in (res if isinstance(res, list) else res.result()) if lo <= pos < hi]
+        return out
+
+    def cancel(self):
+        for res in self.out.values():
+            if not isinstance(res, list):
+                res.cancel()
+
+
 class Pruned:
     """The outcome of :func:`pruned_candidates`: the solved candidates (in (p, id) order), the number
     of valid PAGs, how the search stopped, ``bounds`` (the LB of every valid PAG in (p, id)
@@ -129,14 +174,16 @@ def pruned_found(problem, stream, total, how, run) -> Found:
     """The passes of the module docstring on the ``(p, id, packed PAG)`` stream; the :class:`Found`."""
     name = problem.boundary.name or "search"
     with progress_bar(run.progress, name, total) as bar, progress_bar(run.progress, f"{name}: solves") as solve_bar:
-        pruning = pruned_candidates(problem, stream, run.executor, how.group, bar, how.options.tie_rtol, solve_bar)
+        pruning = pruned_candidates(problem, stream, run.executor, how.group, bar, how.options.tie_rtol, solve_bar,
+                                    run.window // WINDOW_PER_WORKER)
     least = float(np.min(pruning.bounds)) if len(pruning.bounds) else None
     lower = None if least is None else (least if np.isfinite(least) and least > 0 else 0.0)  # (6) >= 0
     return Found(pruning.solved, lower_bound=lower, bound_source=BOUND_SOURCE, pruning=pruning)
 
 
-def pruned_candidates(problem, stream, executor, group, bar, tie_rtol, solve_bar):
-    """Run the passes of the module docstring on the ``(p, id, packed PAG)`` stream (:func:`pack`)."""
+def pruned_candidates(problem, stream, executor, group, bar, tie_rtol, solve_bar, workers=1):
+    """Run the passes of the module docstring on the ``(p, id, packed PAG)`` stream (:func:`pack`);
+    ``workers``: how many groups the rounds may have out at once (:class:`Lookahead`)."""
     b = problem.b
     t0 = time.perf_counter()
     P, ids, packed = [], [], []
@@ -176,13 +223,22 @@ def pruned_candidates(problem, stream, executor, group, bar, tie_rtol, solve_bar
     bound_time = time.perf_counter() - t0 - solve_time
     order = [int(j) for j in np.lexsort((ids, P, lb)) if int(j) not in solutions]
     k, rounds = 0, 0                                       # 4. rounds in increasing LB
-    while k < len(order) and lb[order[k]] <= threshold(best, tie_rtol):
-        thr, take = threshold(best, tie_rtol), []
-        while k < len(order) and len(take) < ROUND * group and lb[order[k]] <= thr:
-            take.append(order[k])
-            k += 1
-        solve(take)
-        rounds += 1
+    ahead = Lookahead(executor, problem, [packed[j] for j in order], group, max(ROUND, workers))
+    try:
+        while k < len(order) and lb[order[k]] <= threshold(best, tie_rtol):
+            thr, t = threshold(best, tie_rtol), time.perf_counter()
+            take = [j for j in order[k:k + ROUND * group] if lb[j] <= thr]   # a prefix: ``order`` is by LB
+            for pos, sol in ahead.solutions(k, k + len(take), lambda q, thr=thr: lb[order[q]] <= thr):
+                solutions[order[pos]] = sol
+            for j in take:
+                if solutions[j].regular and (best is None or solutions[j].objective < best):
+                    best = solutions[j].objective
+            solve_bar.update(len(take))
+            solve_time += time.perf_counter() - t
+            k += len(take)
+            rounds += 1
+    finally:
+        ahead.cancel()
     cands = []
     for j in sorted(solutions):
         c = Candidate(j, b, int(P[j]), int(ids[j]), unpack(b, packed[j]))

@@ -2,6 +2,7 @@
 the exhaustive search on paper examples; the stop rule (no unsolved PAG has a lower bound within the tie
 tolerance of the best, and each one's solved (6) is above it); the command line and its result.json."""
 import json
+from concurrent.futures import Executor, Future
 
 import numpy as np
 import pytest
@@ -81,3 +82,37 @@ def test_pruned_result_does_not_depend_on_the_workers():
                        options=SearchOptions(corners="groups")) for w in (1, 2))
     assert json.dumps(result_json(one, times=False)) == json.dumps(result_json(two, times=False))
 
+
+
+class Immediate(Executor):
+    """Runs each task at once."""
+
+    def submit(self, fn, *args):
+        f = Future()
+        f.set_result(fn(*args))
+        return f
+
+
+def test_rounds_solved_ahead_give_the_rounds_result(monkeypatch):
+    """With 16 workers the rounds' groups (here of 2 PAGs: rounds of 8) go out 16 ahead (Lookahead); the
+    solved set, the bounds, the best and its bits are those of the rounds one after the other (in-process),
+    and groups went out before their round."""
+    from paramopt.layout_search import pruned
+
+    how = {"settings": UNDAMPED, "options": SearchOptions(corners="groups", authors=False, group=2)}
+    one = search("hexagon", method="prune", execution=Execution(workers=1), **how)
+    early, solutions = [], pruned.Lookahead.solutions
+
+    def recording(self, lo, hi, wanted):
+        out = solutions(self, lo, hi, wanted)
+        early.append(self.next - 1 - (hi - 1) // self.group)  # groups out beyond this round
+        return out
+
+    monkeypatch.setattr(pruned.Lookahead, "solutions", recording)
+    many = search("hexagon", method="prune", execution=Execution(executor=Immediate(), workers=16), **how)
+    assert [(c.p, c.id, c.objective) for c in many.candidates] == [(c.p, c.id, c.objective) for c in one.candidates]
+    assert np.array_equal(many.pruning.bounds, one.pruning.bounds)
+    assert (many.pruning.unsolved, many.pruning.stop_bound, many.pruning.rounds) == \
+        (one.pruning.unsolved, one.pruning.stop_bound, one.pruning.rounds)
+    assert many.best.label == one.best.label and many.best.objective == one.best.objective
+    assert one.pruning.rounds > 1 and max(early) > 0
