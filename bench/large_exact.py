@@ -54,13 +54,12 @@ def split_cpu(ex, workers):
     return ex["list_s"], bounds, max(ex["cpu"] - ex["list_s"] - bounds, 0.0)
 
 
-def projected(ex, workers, cores=64, group=16):
-    """Wall seconds on ``cores`` workers (``--shards``: the listing on the workers too), from this run's CPU:
-    everything spread over the cores, except that a solving round runs its 4 groups at once, so each round
-    takes at least one group's time (rounds are sequential: the next round needs the best so far)."""
-    listing, bounds, solves = split_cpu(ex, workers)
-    group_s = solves / max(1.0, ex["solved"] / group)
-    return (listing + bounds) / cores + max(solves / cores, ex["rounds"] * group_s)
+def projected(ex, workers, cores=64):
+    """Wall seconds on ``cores`` workers (``--prune --shards``: the listing on the workers too), from this run's
+    CPU spread over the cores: the bound passes are independent tasks, and the solving rounds keep the cores
+    busy by solving the next rounds' groups ahead (``pruned.Lookahead``; what is solved ahead and dropped at
+    the stop is not counted, at most one group per core)."""
+    return sum(split_cpu(ex, workers)) / cores
 
 
 def child(name, mode, p_max, seconds, workers):
@@ -103,8 +102,8 @@ def main():
               f"| {g(None if lo['gap'] is None else 100 * lo['gap'], '.1f')} % |", flush=True)
     print(f"\nload average at the end: {os.getloadavg()[0]:.1f}")
     print("CPU: the listing in the parent, the bound passes (their wall x the workers), the solves (the rest of the CPU "
-          "of all processes). Projected: (listing + bounds) / 64 + max(solves / 64, rounds x one group's solve time); "
-          "the rounds are sequential, 4 groups of 16 each.")
+          "of all processes). Projected: all of it over 64 cores (projected(); the groups solved ahead and dropped at "
+          "the stop, at most one per core, not counted).")
 
 
 if __name__ == "__main__":
