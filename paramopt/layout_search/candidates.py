@@ -19,7 +19,7 @@ from pagenum.shared import authors_catalog_path
 from ..errors import SearchError
 
 MAX_P_GENERATE = 12  # the cell (12, 12) alone has 1.1 million PAGs; beyond, pass a catalog
-MAX_P_SPLIT = 14  # the pruned search split over workers keeps ~100 bytes a valid PAG: G's listing limit
+MAX_P_PRUNED = 14  # the pruned search keeps ~100 bytes a valid PAG: up to G's listing limit
 
 
 @dataclass
@@ -43,13 +43,12 @@ class Candidate:
     regular = property(lambda self: self.solution is not None and self.solution.regular)
 
 
-def check_generate(p_max, split_prune=False):
-    """A SearchError if generator G cannot list the PAGs with p <= ``p_max`` for a search in one process
-    (``split_prune``: the pruned search listing on the workers, which keeps only compact codes)."""
-    limit = MAX_P_SPLIT if split_prune else MAX_P_GENERATE
+def check_generate(p_max, pruned=False):
+    """A SearchError if generator G cannot list the PAGs with p <= ``p_max`` for the search (``pruned``: the
+    pruned search, which keeps only compact codes of the valid PAGs)."""
+    limit = MAX_P_PRUNED if pruned else MAX_P_GENERATE
     if p_max > limit:
-        more = "" if split_prune else (f" ({MAX_P_SPLIT} for the pruned search split over workers: --prune with "
-                                       "--shards or --scheduler)")
+        more = "" if pruned else f" ({MAX_P_PRUNED} for --prune, which keeps only compact codes)"
         raise SearchError(f"p_max = {p_max} is too large to generate the PAGs on the fly (at most {limit}{more}; "
                           f"the cell (12, 12) alone has 1.1 million); pass catalog= with a JSONL catalog written by "
                           "'pagenum catalog'")

@@ -71,11 +71,9 @@ class Plan:
 
     @property
     def runner(self) -> str:
-        """What runs: the method, or ``"sharded"`` / ``"pruned_sharded"`` for the exhaustive / pruned
-        search split by generator prefixes."""
-        if self.execution.split and self.method in ("exhaustive", "prune"):
-            return "sharded" if self.method == "exhaustive" else "pruned_sharded"
-        return self.method
+        """What runs: the method, or ``"sharded"`` for the exhaustive search split by generator prefixes (the
+        pruned search always lists by them, :func:`paramopt.layout_search.pruned.run_pruned`)."""
+        return "sharded" if self.method == "exhaustive" and self.execution.split else self.method
 
     @property
     def group(self) -> int:
@@ -103,7 +101,7 @@ class Plan:
         elif self.options.catalog is None:
             from .candidates import check_generate
 
-            check_generate(p_max, split_prune=self.runner == "pruned_sharded")
+            check_generate(p_max, pruned=self.method == "prune")
 
 
 def plan(method="exhaustive", execution=None, budget=None, options=None, *, words=None) -> Plan:

@@ -150,17 +150,15 @@ BOUND_SOURCE = "paramopt.solver.bounds.lower_bounds (the least over the valid PA
 
 
 def run_pruned(problem, pattern, p_max, how, run) -> Found:
-    """``method="prune"``: the passes below on the valid PAGs, listed in this process; the solved ones as
-    candidates, the least bound of a valid PAG as the proven lower bound of every layout with p <= p_max."""
-    source, total = source_of(problem.b, p_max, pattern, how.options.catalog, count=run.progress)
-    return pruned_found(problem, ((p, i, pack(pag)) for p, i, pag in source), total, how, run)
-
-
-def run_pruned_sharded(problem, pattern, p_max, how, run) -> Found:
-    """:func:`run_pruned` with pass 1 on the workers: generator G lists the valid PAGs unit by unit
-    (:mod:`paramopt.layout_search.shards`), the parent keeps their compact codes in unit order, which is
-    (p, id) order; the stream, and so every later pass and the result, is the in-process one."""
+    """``method="prune"``: the passes below on the valid PAGs; the solved ones as candidates, the least bound
+    of a valid PAG as the proven lower bound of every layout with p <= p_max.  Pass 1 reads the catalog if one
+    is given; else generator G lists the valid PAGs unit by unit (:mod:`paramopt.layout_search.shards`) as
+    tasks of the search's executor (in this process, a pool or dask), and the parent keeps their compact
+    codes in unit order, which is (p, id) order: the same stream wherever the tasks ran."""
     b, flags, name = problem.b, tuple(pattern.flags), problem.boundary.name or "search"
+    if how.options.catalog is not None:
+        source, total = source_of(b, p_max, pattern, how.options.catalog)
+        return pruned_found(problem, ((p, i, pack(pag)) for p, i, pag in source), total, how, run)
     units = all_units(b, p_max, flags)
     batches = [units[k:k + COUNT_UNITS] for k in range(0, len(units), COUNT_UNITS)]
     with progress_bar(run.progress, f"{name}: listing", len(units), " unit") as bar:

@@ -35,7 +35,7 @@ from .legacy import old_keywords
 from .local_walk import run_local
 from .options import Budget, Execution, SearchOptions
 from .plan import plan
-from .pruned import run_pruned, run_pruned_sharded
+from .pruned import run_pruned
 from .result import Found, SearchResult, SearchStatus
 from .shards import run_sharded
 
@@ -127,7 +127,7 @@ def run_full(problem, pattern, p_max, how, run) -> Found:
 
 
 RUNNERS = {"exhaustive": run_full, "screen": run_full, "prune": run_pruned, "sharded": run_sharded,
-           "pruned_sharded": run_pruned_sharded, "local": run_local}
+           "local": run_local}
 """What runs for :attr:`Plan.runner <paramopt.layout_search.plan.Plan.runner>`."""
 
 

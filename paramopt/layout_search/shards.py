@@ -17,7 +17,7 @@ function on their PAGs:
   history: p, id, (6), terms, certificate, status) and the full Solutions
   that can be the search's best (see :func:`kept`);
 * :func:`packed_units`: the units' valid PAGs as compact codes (:func:`pack`),
-  for the pruned search (:func:`paramopt.layout_search.pruned.run_pruned_sharded`);
+  for the pruned search (:func:`paramopt.layout_search.pruned.run_pruned`);
 * :func:`map_unit`: any ``f(problem, pags) -> array`` (a bound pass, ...).
 
 The depth depends on the cell and the pattern only (:func:`plan_units`),

@@ -138,18 +138,18 @@ def test_the_old_local_search_warns_and_gives_the_same_result():
 
 
 def test_generation_limits_of_p_max():
-    """In one process G lists up to p = 12; the pruned search split over workers, which keeps only compact
-    codes, up to G's listing limit 14; one line each beyond."""
+    """G lists up to p = 12 for a search that keeps a Solution per PAG; the pruned search, which keeps only
+    compact codes of the valid PAGs, up to G's listing limit 14; one line each beyond."""
     from paramopt.layout_search.plan import plan
     from paramopt.layout_search.search import corner_pattern, problem_of
 
     problem = problem_of("ship", None)
     pattern = corner_pattern(problem.boundary, "geometry")
-    with pytest.raises(SearchError, match=r"at most 12 \(14 for the pruned search split") as e:
-        plan("prune").check(problem, 13, pattern)
-    assert "\n" not in str(e.value)
+    for how in (plan("exhaustive"), plan("exhaustive", Execution(shards=True))):
+        with pytest.raises(SearchError, match=r"at most 12 \(14 for --prune") as e:
+            how.check(problem, 13, pattern)
+        assert "\n" not in str(e.value)
+    plan("prune").check(problem, 14, pattern)
     plan("prune", Execution(shards=True)).check(problem, 14, pattern)
     with pytest.raises(SearchError, match="at most 14;"):
-        plan("prune", Execution(shards=True)).check(problem, 15, pattern)
-    with pytest.raises(SearchError, match="at most 12"):
-        plan("exhaustive", Execution(shards=True)).check(problem, 13, pattern)
+        plan("prune").check(problem, 15, pattern)

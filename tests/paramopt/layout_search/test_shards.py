@@ -252,8 +252,8 @@ def test_pruned_search_on_dask_equals_the_exhaustive_search(dask_cluster, hexago
 
 @pytest.mark.slow
 def test_sharded_pruned_search_is_the_in_process_one(dask_cluster, tmp_path):
-    """--prune --shards (G lists the valid PAGs on the workers, unit by unit): the same result.json, bounds,
-    solved set and pruning as the pruned search listing in the parent, for 1 and 2 workers and on dask."""
+    """--prune (G lists the valid PAGs unit by unit as tasks of the workers): the same result.json, bounds,
+    solved set and pruning in this process, with --shards, on 2 workers and on dask."""
     c, _ = dask_cluster
     runs = {"parent": [], "one": ["--shards"], "two": ["--shards", "--workers", "2"],
             "dask": ["--scheduler", c.scheduler_address]}
