@@ -2,9 +2,11 @@
 
 A candidate is a valid PAG with its catalog id ``(b|p|id)`` (our id: its
 1-based position in the catalog order of its cell) and, once solved, its
-:class:`~paramopt.solver.solution.Solution`.  The PAGs come from generator G
-on the fly (:func:`generated`) or from JSON Lines catalogs written by
-``pagenum catalog`` (:func:`from_catalogs`), in ``(p, id)`` order either way.
+:class:`~paramopt.solver.solution.Solution`.  A search lists them first
+(:mod:`paramopt.layout_search.valid_stream`: generator G's valid-only units, or
+the JSON Lines catalogs written by ``pagenum catalog``, :func:`from_catalogs`), in
+``(p, id)`` order either way; :func:`generated` is the same list from one
+unsplit run of G (for scripts).
 """
 from __future__ import annotations
 
@@ -63,13 +65,6 @@ def generated(b, p_max, pattern):
             yield p, rank + 1, PAG.from_code(b, code)
 
 
-def count_candidates(b, p_max, pattern) -> int:
-    """How many candidates :func:`generated` yields (a counting pass, for the progress bar's total)."""
-    from pagenum.cell import Cell
-
-    return sum(Cell(b, p).valid_for(pattern).cardinality() for p in range(max(1, b // 2 - 1), p_max + 1))
-
-
 def from_catalogs(paths, b, p_max, pattern):
     """Valid ``(p, id, pag)`` from JSONL catalogs (:mod:`pagenum.io.catalog`), which must cover p = 1..p_max."""
     paths = [paths] if isinstance(paths, (str, os.PathLike)) else list(paths)
@@ -111,16 +106,6 @@ def best_uncertified(cands):
     candidates' (p, id) order), what a user may look at when no layout is certified."""
     k = lowest_uncertified([c.solution for c in cands])
     return None if k is None else cands[k]
-
-
-def source_of(b, p_max, pattern, catalog, count=False):
-    """``(valid (p, id, pag) in (p, id) order, their number or None)``: from
-    generator G (:func:`generated`) or the catalogs; ``count``: the number too
-    (a counting pass, for a progress bar's total)."""
-    if catalog is None:
-        return generated(b, p_max, pattern), count_candidates(b, p_max, pattern) if count else None
-    source = from_catalogs(catalog, b, p_max, pattern)
-    return source, len(source)
 
 
 def no_valid_pag(b, p_max, pattern):

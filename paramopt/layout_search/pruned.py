@@ -33,11 +33,12 @@ from concurrent.futures import FIRST_COMPLETED, wait
 import numpy as np
 
 from ..solver.bounds import ITERATIONS, lower_bounds
-from .candidates import Candidate, source_of
+from .candidates import Candidate
 from .cluster import WINDOW_PER_WORKER, progress_bar
 from .dispatch import dispatch, pin_blas_once, run_group
 from .result import Found
-from .shards import COUNT_UNITS, all_units, pack, packed_units, run_tasks, unpack
+from .shards import unpack
+from .valid_stream import valid_stream
 
 CHUNK = 64
 """PAGs per bound task."""
@@ -150,22 +151,11 @@ BOUND_SOURCE = "paramopt.solver.bounds.lower_bounds (the least over the valid PA
 
 
 def run_pruned(problem, pattern, p_max, how, run) -> Found:
-    """``method="prune"``: the passes below on the valid PAGs; the solved ones as candidates, the least bound
-    of a valid PAG as the proven lower bound of every layout with p <= p_max.  Pass 1 reads the catalog if one
-    is given; else generator G lists the valid PAGs unit by unit (:mod:`paramopt.layout_search.shards`) as
-    tasks of the search's executor (in this process, a pool or dask), and the parent keeps their compact
-    codes in unit order, which is (p, id) order: the same stream wherever the tasks ran."""
-    b, flags, name = problem.b, tuple(pattern.flags), problem.boundary.name or "search"
-    if how.options.catalog is not None:
-        source, total = source_of(b, p_max, pattern, how.options.catalog)
-        return pruned_found(problem, ((p, i, pack(pag)) for p, i, pag in source), total, how, run)
-    units = all_units(b, p_max, flags)
-    batches = [units[k:k + COUNT_UNITS] for k in range(0, len(units), COUNT_UNITS)]
-    with progress_bar(run.progress, f"{name}: listing", len(units), " unit") as bar:
-        listed = [r for rs in run_tasks(packed_units, [(b, u, flags) for u in batches], run.executor, run.window,
-                                        bar, len) for r in rs]
-    stream = ((u.p, i, code) for u, (ids, codes) in zip(units, listed) for i, code in zip(ids, codes))
-    return pruned_found(problem, stream, sum(len(ids) for ids, _ in listed), how, run)
+    """``method="prune"``: the passes below on the valid PAGs (pass 1:
+    :func:`~paramopt.layout_search.valid_stream.valid_stream`); the solved ones as candidates, the least bound
+    of a valid PAG as the proven lower bound of every layout with p <= p_max."""
+    stream = valid_stream(problem, pattern, p_max, how.options.catalog, run)
+    return pruned_found(problem, stream, len(stream), how, run)
 
 
 def pruned_found(problem, stream, total, how, run) -> Found:

@@ -28,7 +28,7 @@ from pagenum.model.corner_pattern import CornerPattern
 from ..errors import SearchError
 from ..geometry.corners import corner_flags
 from ..solver.problem import Problem
-from .candidates import Candidate, attach_authors_ids, best_of, no_valid_pag, source_of
+from .candidates import Candidate, attach_authors_ids, best_of, no_valid_pag
 from .cluster import Run, executor_for, progress_bar
 from .dispatch import dispatch
 from .legacy import old_keywords
@@ -37,7 +37,8 @@ from .options import Budget, Execution, SearchOptions
 from .plan import plan
 from .pruned import run_pruned
 from .result import Found, SearchResult, SearchStatus
-from .shards import run_sharded
+from .shards import run_sharded, unpack
+from .valid_stream import valid_stream
 
 __all__ = [  # the entry point and the values it takes and gives
     "Budget", "Execution", "SearchOptions", "SearchResult", "SearchStatus", "corner_pattern", "search"]
@@ -100,18 +101,20 @@ def search(boundary, p_max=None, *, method="exhaustive", settings=None, executio
 
 
 def run_full(problem, pattern, p_max, how, run) -> Found:
-    """``"exhaustive"`` and ``"screen"``: every valid PAG solved (or its linear
-    start, and Gauss–Newton on the K lowest), in groups as they come."""
+    """``"exhaustive"`` and ``"screen"``: every valid PAG (listed first,
+    :func:`~paramopt.layout_search.valid_stream.valid_stream`) solved (or its linear start, and
+    Gauss–Newton on the K lowest), in groups in (p, id) order."""
     b, name, executor = problem.b, problem.boundary.name or "search", run.executor
-    source, total = source_of(b, p_max, pattern, how.options.catalog, count=run.progress)
+    source = valid_stream(problem, pattern, p_max, how.options.catalog, run)
     cands = []
 
     def numbered(items):  # candidates numbered in (p, id) order as they come
-        for p, i, pag in items:
+        for p, i, item in items:
+            pag = unpack(b, item)
             cands.append(Candidate(len(cands), b, p, i, pag))
             yield len(cands) - 1, pag
 
-    with progress_bar(run.progress, name, total) as bar:
+    with progress_bar(run.progress, name, len(source)) as bar:
         if how.method == "exhaustive":
             results = dispatch(executor, how.group, numbered(source), problem, False, bar)
         else:

@@ -148,12 +148,16 @@ def test_p_max_too_large_to_generate(hexagon):
 
 def test_ctrl_c_cancels_and_reraises(hexagon):
     class Interrupting(Executor):
-        """Runs the first task, then 'Ctrl-C' at the next submit."""
+        """Runs the listing, then the first solving task, then 'Ctrl-C' at the next submit."""
 
         def __init__(self):
             self.futures = []
 
         def submit(self, fn, *args):
+            if fn.__name__ == "packed_units":  # pass 1, the listing
+                f = Future()
+                f.set_result(fn(*args))
+                return f
             if self.futures:
                 raise KeyboardInterrupt
             f = Future()

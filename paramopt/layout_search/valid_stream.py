@@ -1,0 +1,30 @@
+"""Pass 1 of every search but the local one: the valid PAGs, listed before any solve.
+
+Every PAG with p <= p_max valid for the corner pattern (condition (2), §3), in (p, id) order, as compact
+records (:func:`~paramopt.layout_search.shards.pack`): from the JSONL catalogs if given
+(:func:`~paramopt.layout_search.candidates.from_catalogs`), else listed by generator G unit by unit
+(:mod:`paramopt.layout_search.shards`: G's valid-only search cut at a fixed depth, each valid code with its
+full-cell id) as tasks of the search's executor, in this process, on a pool or on a dask cluster: the same
+list wherever the tasks ran.  Listing first gives the later passes their exact totals at once; counting the
+valid PAGs without listing (``ValidCell.cardinality``) is slower than this listing for b = 20.
+"""
+from __future__ import annotations
+
+from .candidates import from_catalogs
+from .cluster import progress_bar
+from .shards import COUNT_UNITS, all_units, pack, packed_units, run_tasks
+
+
+def valid_stream(problem, pattern, p_max, catalog, run) -> list:
+    """``[(p, id, packed PAG)]`` of the valid PAGs with p <= ``p_max`` (module docstring); ``run``: the
+    search's :class:`~paramopt.layout_search.cluster.Run` (executor, window, bars)."""
+    b = problem.b
+    if catalog is not None:
+        return [(p, i, pack(pag)) for p, i, pag in from_catalogs(catalog, b, p_max, pattern)]
+    flags, name = tuple(pattern.flags), problem.boundary.name or "search"
+    units = all_units(b, p_max, flags)
+    batches = [units[k:k + COUNT_UNITS] for k in range(0, len(units), COUNT_UNITS)]
+    with progress_bar(run.progress, f"{name}: listing", len(units), " unit") as bar:
+        listed = [r for rs in run_tasks(packed_units, [(b, u, flags) for u in batches], run.executor, run.window,
+                                        bar, len) for r in rs]
+    return [(u.p, i, code) for u, (ids, codes) in zip(units, listed) for i, code in zip(ids, codes)]
