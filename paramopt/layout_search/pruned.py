@@ -93,9 +93,9 @@ def threshold(best, tie_rtol):
 
 class Lookahead:
     """The solving rounds' groups (``group`` consecutive PAGs of ``packed``, the unsolved ones in increasing
-    (LB, p, id), :func:`pack` records), submitted ahead of need: at most ``ahead`` groups out beyond the current round, each only
-    while its first PAG can still be solved.  A round takes the solutions of its own PAGs, so what was solved
-    ahead and not needed is work lost, never a change: the result is the rounds', one after the other (a
+    (LB, p, id), :func:`~paramopt.layout_search.shards.pack` records), submitted ahead of need: at most
+    ``ahead`` groups out beyond the current round, each only while its first PAG can still be solved.  A
+    round takes the solutions of its own PAGs, so what was solved ahead and not needed is work lost, never a change: the result is the rounds', one after the other (a
     PAG's Solution does not depend on its group), for any executor and number of workers."""
 
     def __init__(self, executor, problem, packed, group, ahead):
@@ -151,17 +151,13 @@ BOUND_SOURCE = "paramopt.solver.bounds.lower_bounds (the least over the valid PA
 
 
 def run_pruned(problem, pattern, p_max, how, run) -> Found:
-    """``method="prune"``: the passes below on the valid PAGs (pass 1:
+    """``method="prune"``: the passes of the module docstring on the valid PAGs (pass 1:
     :func:`~paramopt.layout_search.valid_stream.valid_stream`); the solved ones as candidates, the least bound
     of a valid PAG as the proven lower bound of every layout with p <= p_max."""
     stream = valid_stream(problem, pattern, p_max, how.options.catalog, run)
-    return pruned_found(problem, stream, len(stream), how, run)
-
-
-def pruned_found(problem, stream, total, how, run) -> Found:
-    """The passes of the module docstring on the ``(p, id, packed PAG)`` stream; the :class:`Found`."""
     name = problem.boundary.name or "search"
-    with progress_bar(run.progress, name, total) as bar, progress_bar(run.progress, f"{name}: solves") as solve_bar:
+    with progress_bar(run.progress, name, len(stream)) as bar, \
+            progress_bar(run.progress, f"{name}: solves") as solve_bar:
         pruning = pruned_candidates(problem, stream, run.executor, how.group, bar, how.options.tie_rtol, solve_bar,
                                     run.window // WINDOW_PER_WORKER)
     least = float(np.min(pruning.bounds)) if len(pruning.bounds) else None
@@ -170,7 +166,7 @@ def pruned_found(problem, stream, total, how, run) -> Found:
 
 
 def pruned_candidates(problem, stream, executor, group, bar, tie_rtol, solve_bar, workers=1):
-    """Run the passes of the module docstring on the ``(p, id, packed PAG)`` stream (:func:`pack`);
+    """Run the passes of the module docstring on the ``(p, id, packed PAG)`` stream;
     ``workers``: how many groups the rounds may have out at once (:class:`Lookahead`)."""
     b = problem.b
     t0 = time.perf_counter()
