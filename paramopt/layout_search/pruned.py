@@ -95,8 +95,9 @@ class Lookahead:
     """The solving rounds' groups (``group`` consecutive PAGs of ``packed``, the unsolved ones in increasing
     (LB, p, id), :func:`~paramopt.layout_search.shards.pack` records), submitted ahead of need: at most
     ``ahead`` groups out beyond the current round, each only while its first PAG can still be solved.  A
-    round takes the solutions of its own PAGs, so what was solved ahead and not needed is work lost, never a change: the result is the rounds', one after the other (a
-    PAG's Solution does not depend on its group), for any executor and number of workers."""
+    round takes the solutions of its own PAGs, so what was solved ahead and not needed is work lost, never a
+    change: the result is the rounds', one after the other (a PAG's Solution does not depend on its group),
+    for any executor and number of workers."""
 
     def __init__(self, executor, problem, packed, group, ahead):
         self.executor, self.problem, self.packed, self.group, self.ahead = executor, problem, packed, group, ahead
