@@ -5,12 +5,15 @@ records (:func:`~paramopt.layout_search.shards.pack`): from the JSONL catalogs i
 (:func:`~paramopt.layout_search.candidates.from_catalogs`), else listed by generator G unit by unit
 (:mod:`paramopt.layout_search.shards`: G's valid-only search cut at a fixed depth, each valid code with its
 full-cell id) as tasks of the search's executor, in this process, on a pool or on a dask cluster: the same
-list wherever the tasks ran.  Listing first gives the later passes their exact totals at once; counting the
-valid PAGs without listing (``ValidCell.cardinality``) is slower than this listing for b = 20.
+list wherever the tasks ran.  In this process (no executor) the same list comes from one unsplit run of G
+(:func:`~paramopt.layout_search.candidates.generated`): planning the units ranks every prefix by a full-cell
+count, which for the b = 20 ship's (20, 12) costs 67-117 s against 24 s for the whole listing.  Listing first
+gives the later passes their exact totals at once; counting the valid PAGs without listing
+(``ValidCell.cardinality``) is slower than this listing for b = 20.
 """
 from __future__ import annotations
 
-from .candidates import from_catalogs
+from .candidates import from_catalogs, generated
 from .cluster import progress_bar
 from .shards import COUNT_UNITS, all_units, pack, packed_units, run_tasks
 
@@ -21,6 +24,8 @@ def valid_stream(problem, pattern, p_max, catalog, run) -> list:
     b = problem.b
     if catalog is not None:
         return [(p, i, pack(pag)) for p, i, pag in from_catalogs(catalog, b, p_max, pattern)]
+    if run.executor is None:
+        return [(p, i, pack(pag)) for p, i, pag in generated(b, p_max, pattern)]
     flags, name = tuple(pattern.flags), problem.boundary.name or "search"
     units = all_units(b, p_max, flags)
     batches = [units[k:k + COUNT_UNITS] for k in range(0, len(units), COUNT_UNITS)]
