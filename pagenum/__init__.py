@@ -27,11 +27,19 @@ from .theory.counting import count_cell
 from .theory.sampling import random_pag
 
 
-def count(b: int, p: int) -> int:
+def count(b: int, p: int, pattern=None) -> int:
     """Number of PAGs of ``(b, p)``, exact, without listing (the substitution
-    (S) of :mod:`pagenum.theory.counting`, ``proofs/counting.md``).  Generator
-    G's own count is :func:`pagenum.generators.canonical_growth.count_filling`."""
-    return count_cell(b, p)
+    (S) of :mod:`pagenum.theory.counting`, ``proofs/counting.md``); with a corner
+    ``pattern`` (``"NCNC..."``, flags or a :class:`CornerPattern`) only those valid
+    for it (the ear recursion, ``proofs/valid_counting.md``).  Generator G's own
+    count is :func:`pagenum.generators.canonical_growth.count_filling`.
+
+    >>> count(20, 14, pattern="NNNCCNNCCNNCCNCNCCNC")  # the ship's corners
+    1010809
+    """
+    if pattern is None:
+        return count_cell(b, p)
+    return Cell(b, p).valid_for(pattern).cardinality()
 
 
 def from_code(b: int, code) -> PAG:

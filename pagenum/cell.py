@@ -29,7 +29,7 @@ from dataclasses import dataclass
 
 from .errors import CellError, InvalidPAGError
 from .generators.canonical_growth import iter_codes, iter_ranked_codes
-from .generators.pattern_rules import count_valid
+from .theory.valid_counting import count_valid_cell
 from .generators.ranking import random_code, rank_code, unrank_code
 from .model.cells import check_cell, interior_vertices
 from .model.corner_pattern import CornerPattern
@@ -175,9 +175,9 @@ class ValidCell(PAGSet):
         return iter_ranked_codes(self.cell.b, self.cell.p, self.pattern)
 
     def cardinality(self) -> int:
-        """The number of valid PAGs, exact and without listing: the pattern filling
-        polynomial of G's initial region (``proofs/valid_generation.md``, Lemma 3)."""
-        return count_valid(self.cell.b, self.cell.p, self.pattern)
+        """The number of valid PAGs, exact and without listing: the ear recursion
+        (:mod:`pagenum.theory.valid_counting`, ``proofs/valid_counting.md``)."""
+        return count_valid_cell(self.cell.b, self.cell.p, self.pattern)
 
     def __contains__(self, pag) -> bool:
         return pag in self.cell and self.pattern.admits_code(pag.code)

@@ -52,7 +52,7 @@ def cmd_count(b, p, *, method, workers, yes, as_json, pattern, quiet, stats=Fals
         raise UsageError(f"--stats reports generator G's search: add --method G (not {method})")
     if pattern is not None:
         return print_valid_count(b, p, parse_pattern(pattern, b), method=method, workers=workers, as_json=as_json,
-                                 quiet=quiet, stats=stats)
+                                 quiet=quiet, yes=yes, stats=stats)
     if method == "formula":
         n = formula_count(b, p, yes, quiet)
     else:

@@ -1,6 +1,6 @@
 """The ``--pattern`` option of ``pagenum count`` and ``pagenum catalog``: only the
 PAGs valid for a corner pattern (condition (2) of §3): counted without listing by
-the pattern filling polynomial (``--method formula``, the default), or listed by
+the ear recursion (``--method formula``, the default, :mod:`pagenum.theory.valid_counting`), or listed by
 generator G under the pattern (:mod:`pagenum.generators.pattern_rules`), so no
 invalid PAG is built.
 
@@ -13,7 +13,7 @@ from __future__ import annotations
 import json
 
 from ..errors import UsageError
-from .listing import P_LIMIT, check_listable, progress, search_counter
+from .listing import check_listable, progress, search_counter
 
 
 def add_pattern(c, what):
@@ -32,10 +32,11 @@ def parse_pattern(text, b):
     return CornerPattern.parse(text, b)
 
 
-def print_valid_count(b, p, pattern, *, method, workers, as_json, quiet, stats=False):
+def print_valid_count(b, p, pattern, *, method, workers, as_json, quiet, yes=False, stats=False):
     """``pagenum count B P --pattern NC...``: the count is the last line (or one JSON object).
-    ``method`` formula: the pattern filling polynomial of G's initial region, nothing listed
-    (:func:`pagenum.generators.pattern_rules.count_valid`); G: every valid PAG listed by
+    ``method`` formula: the ear recursion, nothing listed
+    (:func:`pagenum.theory.valid_counting.count_valid_cell`; a run estimated above
+    :data:`pagenum.cli.count.FORMULA_LIMIT` seconds needs ``yes``); G: every valid PAG listed by
     generator G under the pattern, ``stats``: its search reported on stderr
     (:func:`pagenum.cli.listing.search_counter`)."""
     if method == "T":
@@ -43,13 +44,19 @@ def print_valid_count(b, p, pattern, *, method, workers, as_json, quiet, stats=F
     if stats and method != "G":
         raise UsageError(f"--stats reports generator G's search: add --method G (not {method})")
     if method == "formula":
-        from ..generators.pattern_rules import count_valid
+        from ..model.cells import check_cell
+        from ..theory.valid_counting import count_valid_cell, estimated_seconds
+        from .count import FORMULA_LIMIT
+        from .listing import duration
 
-        if p > P_LIMIT:  # its time grows about 2.9x per patch (bench/valid_count.py): minutes at (20, 14)
-            raise UsageError(f"p = {p}: counting under a pattern takes time exponential in p (minutes at "
-                             f"p = 14 for b = 20); at most p = {P_LIMIT}")
-        n = count_valid(b, p, pattern)
-        how = "the pattern filling polynomial, no listing"
+        check_cell(b, p)
+        eta = estimated_seconds(b, p)
+        if eta > FORMULA_LIMIT and not yes:
+            raise UsageError(f"'pagenum count {b} {p} --pattern ...' takes up to about {duration(eta)} with the ear "
+                             f"recursion on one core (estimated from b and p: bench/valid_count.py); add --yes "
+                             f"to go ahead")
+        n = count_valid_cell(b, p, pattern)
+        how = "the ear recursion, no listing"
     else:
         from ..generators.parallel_listing import iter_codes_sharded
 

@@ -1,22 +1,27 @@
-"""Valid PAGs counted without listing: ``Cell(b, p).valid_for(pattern).cardinality()`` and
-``pagenum count B P --pattern PAT --method formula`` (the pattern filling polynomial of G's
-initial region, ``proofs/valid_generation.md``, *Counting the valid PAGs*).
+"""Valid PAGs counted without listing: ``Cell(b, p).valid_for(pattern).cardinality()``,
+``pagenum.count(b, p, pattern=...)`` and ``pagenum count B P --pattern PAT --method formula`` (the ear
+recursion, :mod:`pagenum.theory.valid_counting`, ``proofs/valid_counting.md``).
 
-Oracles, independent of the filling recursion: generator G's full listing of the cell filtered by
-condition (2) read off each finished code (:meth:`CornerPattern.admits_code`), and the valid-only
-listing (``valid.codes()``).  Cells: every cell b <= 10, p <= 7 with seeded random patterns, all-N,
-all-C and the examples' patterns; the b = 12 examples up to p = 7."""
+Oracles, independent of the ear recursion: generator G's full listing of the cell filtered by
+condition (2) read off each finished code (:meth:`CornerPattern.admits_code`), the valid-only
+listing (``valid.codes()``), and G's pattern filling polynomial (its own recursion over G's regions,
+:func:`pagenum.generators.pattern_rules.count_valid`) where listing is too slow.  Cells: every cell
+b <= 10, p <= 7 with seeded random patterns, all-N, all-C and the examples' patterns; every pattern of
+b <= 8; the b = 12 examples up to p = 7; the ship's (20, 10) (slow)."""
 import json
 import random
 
 import pytest
 
+import pagenum
 from pagenum.cell import Cell
 from pagenum.cli import main
 from pagenum.errors import CellError
 from pagenum.generators.canonical_growth import iter_codes
 from pagenum.model.cells import check_cell
 from pagenum.model.corner_pattern import CornerPattern
+from pagenum.theory import valid_counting
+from pagenum.theory.valid_counting import EarRecursion, valid_row
 
 # inputs, not results: paramopt's corner_flags of the packaged examples (groups and geometry)
 EXAMPLES = {6: ["NCCCNC", "NNNNNC", "NNNNNN", "CCCCCC"], 8: ["NNCCCNNC"],
@@ -84,11 +89,75 @@ def test_cli_stats_needs_generator_g_under_a_pattern(capsys):
     assert captured.out == "" and "--method G" in captured.err and len(captured.err.strip().splitlines()) == 1
 
 
-def test_count_under_a_pattern_beyond_its_reach_is_one_line_exit_2(capsys):
-    """The count's time is exponential in p: p beyond the listing limit is refused before any work."""
-    from pagenum.cli import main
-    from pagenum.cli.listing import P_LIMIT
-
-    assert main(["count", "40", str(P_LIMIT + 1), "--pattern", "NC" * 20]) == 2
+def test_count_under_a_pattern_beyond_a_minute_needs_yes(capsys):
+    """A count estimated above a minute is refused before any work, with its estimate."""
+    assert main(["count", "120", "80", "--pattern", "NC" * 60]) == 2
     out, err = capsys.readouterr()
-    assert out == "" and len(err.strip().splitlines()) == 1 and f"at most p = {P_LIMIT}" in err
+    assert out == "" and len(err.strip().splitlines()) == 1 and "--yes" in err and "min" in err
+
+
+@pytest.mark.parametrize("b,p_max", [(2, 9), (4, 8), (6, 7), (8, 7)])
+def test_every_pattern_of_small_b(b, p_max):
+    """All 2^b patterns, every p <= p_max, against the filtered listing of the full cell."""
+    import itertools
+
+    listed = {p: list(iter_codes(b, p)) for p in range(1, p_max + 1)}
+    for flags in itertools.product((False, True), repeat=b):
+        pattern = CornerPattern(flags)
+        row = valid_row(flags, p_max)
+        assert row == (0,) + tuple(sum(1 for c in listed[p] if pattern.admits_code(c)) for p in range(1, p_max + 1))
+
+
+def test_the_counts_do_not_depend_on_where_the_recursion_starts():
+    """The recursion starts at the first non-convex corner; a rotated or mirrored pattern gives another path of
+    words to the same count (the layouts of a rotated or mirrored polygon correspond one to one)."""
+    rng = random.Random(7)
+    for b, p in [(16, 12), (24, 16), (30, 18)]:
+        flags = tuple(rng.random() < 0.5 for _ in range(b))
+        want = valid_row(flags, p)
+        for k in (1, 5, b - 1):
+            assert valid_row(flags[k:] + flags[:k], p) == want
+        assert valid_row(flags[::-1], p) == want and want[p] > 0
+
+
+def test_the_words_stay_polynomially_many():
+    """§3 of the proof: at most 2 b^3 marked words (plus one unmarked word per length)."""
+    rng = random.Random(11)
+    for b in (12, 20, 30, 40):
+        for flags in [(True,) * b, tuple(rng.random() < 0.5 for _ in range(b))]:
+            ears = EarRecursion(b // 2 + 4)
+            ears.series(flags)
+            assert 0 < sum(True in w for w in ears.memo) <= 2 * b ** 3
+
+
+def test_without_the_cut_term_the_counts_are_wrong(monkeypatch):
+    """The oracle can tell: dropping the case 'apex on the boundary' of (E) changes the counts."""
+    codes = list(iter_codes(8, 6))
+    pattern = CornerPattern.parse("NCCNCCNC")
+    want = sum(1 for c in codes if pattern.admits_code(c))
+    valid_row.cache_clear()
+    monkeypatch.setattr(EarRecursion, "_apex_on_boundary", lambda self, w: [0] * self.p_max)
+    assert valid_counting.valid_row(pattern.flags, 6)[6] != want
+    valid_row.cache_clear()
+
+
+def test_the_ship_counts_in_milliseconds():
+    """pagenum.count with a pattern: the b = 20 ship's (20, 14) without listing (the target of issue 19)."""
+    import time
+
+    ship = "NNNCCNNCCNNCCNCNCCNC"
+    valid_row.cache_clear()
+    start = time.perf_counter()
+    n = pagenum.count(20, 14, pattern=ship)
+    assert time.perf_counter() - start < 2.0 and n > 0
+    assert pagenum.count(20, 14) > n and pagenum.count(20, 14, pattern="C" * 20) == pagenum.count(20, 14)
+
+
+@pytest.mark.slow
+def test_the_ship_against_the_pattern_filling_polynomial():
+    """(20, 9..10) under the ship's corners by G's own pattern filling polynomial (an independent recursion)."""
+    from pagenum.generators.pattern_rules import count_valid
+
+    ship = CornerPattern.parse("NNNCCNNCCNNCCNCNCCNC")
+    for p in (9, 10):
+        assert Cell(20, p).valid_for(ship).cardinality() == count_valid(20, p, ship) > 0
