@@ -20,7 +20,7 @@ SHOWN_FIELDS = ("format", "schema_version", "upgraded_from", "tool", "input", "g
 
 def cmd_check(geometry, *, as_json, **input_options):
     """``paramopt check``: the boundary, its corners and its space, as text or JSON."""
-    from ..io.check_json import check_json, summary_line
+    from ..io.check_json import check_json, summary_line, valid_line
     from ..io.result_json import input_description, space_json
     from ..geometry.corners import describe
 
@@ -37,6 +37,9 @@ def cmd_check(geometry, *, as_json, **input_options):
     print(describe(B, chosen=chosen))
     print(f"p_max: {B.p_max if B.p_max is not None else '(none: give --p-max to solve)'}; weights of (6): "
           f"{s.weights}; linear start (5): {s.start_weights}")
+    line = valid_line(B.b, B.p_max, chosen[0])
+    if line:
+        print(line)
 
 
 def example_rows():

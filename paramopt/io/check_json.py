@@ -67,9 +67,40 @@ def check_json(problem, flags, sources, given, space):
     """The object ``paramopt check --json`` prints (schema ``check``): ``given`` the
     input's description and ``space`` the spline space's (as in ``result.json``)."""
     s = problem.settings
-    return {"format": CHECK_FORMAT, "schema_version": CHECK_VERSION, "input": given,
-            "boundary": boundary_json(problem, flags, sources), "spline_space": space,
-            "p_max": problem.boundary.p_max, "weights": s.weights.as_dict(), "start_weights": s.start_weights.as_dict()}
+    out = {"format": CHECK_FORMAT, "schema_version": CHECK_VERSION, "input": given,
+           "boundary": boundary_json(problem, flags, sources), "spline_space": space,
+           "p_max": problem.boundary.p_max, "weights": s.weights.as_dict(), "start_weights": s.start_weights.as_dict()}
+    per_p = valid_per_p(problem.boundary.b, problem.boundary.p_max, flags)
+    if per_p is not None:
+        out["valid_pags"] = {"per_p": {str(p): n for p, n in per_p.items()}, "total": sum(per_p.values())}
+    return out
+
+
+COUNT_SECONDS = 5.0
+"""``paramopt check`` counts the valid PAGs only where that is estimated to take at most this long."""
+
+
+def valid_per_p(b, p_max, flags):
+    """``{p: valid PAGs}`` for the non-empty cells p <= ``p_max`` under the corner flags (the ear
+    recursion, :mod:`pagenum.theory.valid_counting`, no listing); None without ``p_max``, for odd b, or
+    where the count is estimated above :data:`COUNT_SECONDS`."""
+    from pagenum.theory.valid_counting import estimated_seconds, valid_row
+
+    if p_max is None or b % 2 or estimated_seconds(b, p_max) > COUNT_SECONDS:
+        return None
+
+    row = valid_row(tuple(bool(f) for f in flags), p_max)
+    return {p: row[p] for p in range(1, p_max + 1) if row[p]}
+
+
+def valid_line(b, p_max, flags):
+    """The line of ``paramopt check`` on the valid PAGs (None without ``p_max``)."""
+    per_p = valid_per_p(b, p_max, flags)
+    if per_p is None:
+        return None
+    cells = ", ".join(f"p = {p}: {n:,}" for p, n in per_p.items()) or "none"
+    return (f"valid PAGs for these corners (condition (2), counted without listing): {cells}; "
+            f"{sum(per_p.values()):,} with p <= {p_max}")
 
 
 def summary_line(problem):

@@ -126,6 +126,15 @@ class SearchResult:
         """The valid PAGs with p <= p_max (prune: also those left unsolved; local: the solved ones)."""
         return len(self.candidates) if self.pruning is None else self.pruning.valid
 
+    @cached_property
+    def valid_total(self) -> int:
+        """The valid PAGs with p <= p_max, counted without listing (the ear recursion,
+        ``proofs/valid_counting.md``): what every method but the local search lists, and what the
+        local search walks in."""
+        from .valid_stream import valid_total
+
+        return valid_total(self.problem.b, self.p_max, self.pattern)
+
     @property
     def solved(self) -> int:
         """How many candidates ran Gauss–Newton (all of them unless screened)."""
@@ -174,7 +183,8 @@ class SearchResult:
             best = "none certified regular" if c is None else (
                 f"best {c.label}, (6) = {c.objective:.6g}, bound {self.lower_bound:.6g}, gap "
                 f"{100 * self.gap_relative:.1f} %")
-            return f"local search ({self.status}): {self.solved} solves (p <= {self.p_max}), {best}{seconds}"
+            return (f"local search ({self.status}): {self.solved} solves of the {self.valid_total:,} valid PAGs "
+                    f"(p <= {self.p_max}), {best}{seconds}")
         best = "none certified regular" if c is None else (
             f"best {c.label}" + (f" = authors' {c.authors_id}" if c.authors_id else "") + f", (6) = {c.objective:.6g}")
         return f"{self.valid_pags} valid PAGs (p <= {self.p_max}), {best}{seconds}"

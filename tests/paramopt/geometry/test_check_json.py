@@ -104,3 +104,20 @@ def test_the_spline_space_is_described_alike_in_check_and_result():
 
     walk(result)
     assert spaces and all(s == check for s in spaces)
+
+
+def test_check_counts_the_valid_pags_of_the_domain():
+    """``check`` (text and JSON) reports the valid PAGs per p without listing; the oracle is generator G's
+    listing of every cell filtered by condition (2) for the domain's corners as ``check`` reads them."""
+    from pagenum.generators.canonical_growth import iter_codes
+    from pagenum.model.corner_pattern import CornerPattern
+
+    obj = checked(["puzzle_piece_1"])
+    b, p_max = obj["boundary"]["b"], obj["p_max"]
+    flags = [k + 1 in obj["boundary"]["nonconvex_corners"] for k in range(b)]
+    pattern = CornerPattern(tuple(flags))
+    listed = {p: sum(1 for c in iter_codes(b, p) if pattern.admits_code(c)) for p in range(1, p_max + 1)}
+    want = {str(p): n for p, n in listed.items() if n}
+    assert obj["valid_pags"] == {"per_p": want, "total": sum(listed.values())} and want
+    code, out, err = run_main(main, ["check", "puzzle_piece_1"])
+    assert code == 0 and f"{sum(listed.values()):,} with p <= {p_max}" in out.splitlines()[-1]

@@ -100,7 +100,7 @@ def test_cli_local_search_writes_the_result_files(tmp_path):
     code, stdout, err = run_main(main, ["solve", "hexagon", "--local-search", "6", "--no-times", "-q", "-o",
                                         str(out)])
     assert code == 0, err
-    assert "local search (solve-budget): 6 solves" in stdout
+    assert "local search (solve-budget): 6 solves of the 34 valid PAGs (p <= 6)" in stdout  # 34: the paper's
     assert " s; files in" not in stdout  # --no-times: no seconds on stdout either (byte-identical reruns)
     code2, stdout2, _ = run_main(main, ["solve", "hexagon", "--local-search", "6", "--no-times", "-q", "-o",
                                         str(tmp_path / "again")])

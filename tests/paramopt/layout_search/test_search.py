@@ -98,6 +98,27 @@ def test_jet_with_corner_groups(shared_dir):
     geometry = search(jet, method="screen", budget=Budget(solves=1), execution=ONE, progress=False,
                       options=SearchOptions(authors=False))
     assert geometry.valid_pags == len(valid_pags(corner_flags(jet, "geometry"), 7)) == 42
+    # the count without listing (the ear recursion) against what the search listed
+    assert result.valid_total == 100 and geometry.valid_total == 42
+
+
+def test_the_listing_bar_has_its_total_at_once(hexagon, monkeypatch):
+    """In this process the valid PAGs are listed under a bar whose total, the count without listing (the ear
+    recursion), is there before the first PAG and equals what was listed."""
+    from paramopt.layout_search import valid_stream
+
+    bars = []
+    real = valid_stream.progress_bar
+
+    def recording(progress, desc, total=None, unit=" PAG"):
+        bar = real(True, desc, total, unit)
+        bars.append((desc, bar))
+        return bar
+
+    monkeypatch.setattr(valid_stream, "progress_bar", recording)
+    result = search(hexagon, method="screen", budget=Budget(solves=1), execution=ONE, progress=False)
+    (bar,) = [b for d, b in bars if "listing" in d]
+    assert bar.total == bar.n == result.valid_pags == len(result.candidates) == 34
 
 
 @pytest.mark.slow
