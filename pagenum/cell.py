@@ -38,6 +38,11 @@ from .theory.counting import count_cell
 from .theory.sampling import random_pag
 
 SAMPLERS = ("counting", "unrank")
+VALID_SAMPLERS = ("rejection", "unrank")
+DRAW_CODES = 150
+"""A uniform draw from a cell (:func:`pagenum.theory.sampling.random_pag`, about 13 ms for b = 20) costs
+about as much as listing this many codes with G (about 90 us each): ``ValidCell.random_element``'s choice
+(the b = 20 ship's (20, 14): 624 draws, about 8 s, against half a million codes up to a uniform rank)."""
 
 
 class PAGSet(ABC):
@@ -204,15 +209,30 @@ class ValidCell(PAGSet):
                 return PAG.from_code(self.cell.b, code)
         raise CellError(f"rank {k} is outside the {self.cardinality()} valid PAGs of {self!r}")
 
-    def random_element(self, rng=None) -> PAG:
-        """A uniformly random valid PAG (``rng``: a :class:`random.Random`, a seed or None)."""
+    def random_element(self, rng=None, method: str | None = None) -> PAG:
+        """A uniformly random valid PAG (``rng``: a :class:`random.Random`, a seed or None).
+        ``method="rejection"``: uniform PAGs of the full cell (:meth:`Cell.random_element`, polynomial)
+        until one is valid, about ``full / valid`` draws; ``"unrank"``: the valid PAG of a uniform rank
+        (lists the valid codes up to it).  Both are exactly uniform; None chooses rejection when its
+        ``full / valid`` draws are expected to cost less than listing ``valid / 2`` codes (a draw costs
+        about :data:`DRAW_CODES` listed codes; both counts come without listing), so the choice, and the
+        PAG for a seed, depend on the cell and the pattern only."""
         import random
 
         rng = rng if isinstance(rng, random.Random) else random.Random(rng)
         n = self.cardinality()
         if not n:
             raise CellError(f"{self!r} holds no PAG")
-        return self.unrank(rng.randrange(n))
+        if method is None:
+            method = "rejection" if 2 * DRAW_CODES * self.cell.cardinality() <= n * n else "unrank"
+        if method == "unrank":
+            return self.unrank(rng.randrange(n))
+        if method != "rejection":
+            raise CellError(f"unknown sampler {method!r}: use one of {', '.join(VALID_SAMPLERS)}")
+        while True:
+            pag = random_pag(self.cell.b, self.cell.p, rng)
+            if self.pattern.admits_code(pag.code):
+                return pag
 
     def __repr__(self):
         return f"Cell(b={self.cell.b}, p={self.cell.p}).valid_for({str(self.pattern)!r})"

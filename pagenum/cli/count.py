@@ -13,11 +13,10 @@ import json
 
 from ..errors import UsageError
 from ..model.cells import check_cell
-from .listing import LISTING_LIMIT, add_stats, add_yes, announce, check_listable, duration, progress, search_counter
+from .listing import FORMULA_LIMIT, LISTING_LIMIT, add_stats, add_yes, announce, check_listable, duration, progress, search_counter
 from .options import NON_NEGATIVE, POSITIVE, add_cell, add_workers, set_command
 from .pattern import add_pattern, parse_pattern, print_valid_count
 
-FORMULA_LIMIT = 60.0  # seconds: a counting-formula run estimated longer needs --yes (a listing at the limit: ~67 s)
 FORMULA_BAR = 2.0  # seconds: a formula run estimated longer shows a progress bar
 METHOD_NAMES = {"formula": "the counting formula, no listing", "G": "generator G, every PAG listed",
                 "T": "generator T, the paper's method, every PAG listed"}

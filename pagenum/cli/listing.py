@@ -16,6 +16,7 @@ from ..model.cells import check_cell
 
 P_LIMIT = 14  # cells beyond this many patches are out of reach of a listing
 LISTING_LIMIT = 1_000_000  # larger listings need --yes
+FORMULA_LIMIT = 60.0  # seconds: a counting-formula run estimated longer needs --yes (a listing at the limit: ~67 s)
 RATE = {"G": 15_000, "T": 300}  # PAGs listed a second on one core, measured (bench/enumerate.py)
 
 

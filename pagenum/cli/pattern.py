@@ -36,7 +36,7 @@ def print_valid_count(b, p, pattern, *, method, workers, as_json, quiet, yes=Fal
     """``pagenum count B P --pattern NC...``: the count is the last line (or one JSON object).
     ``method`` formula: the ear recursion, nothing listed
     (:func:`pagenum.theory.valid_counting.count_valid_cell`; a run estimated above
-    :data:`pagenum.cli.count.FORMULA_LIMIT` seconds needs ``yes``); G: every valid PAG listed by
+    :data:`pagenum.cli.listing.FORMULA_LIMIT` seconds needs ``yes``); G: every valid PAG listed by
     generator G under the pattern, ``stats``: its search reported on stderr
     (:func:`pagenum.cli.listing.search_counter`)."""
     if method == "T":
@@ -46,8 +46,7 @@ def print_valid_count(b, p, pattern, *, method, workers, as_json, quiet, yes=Fal
     if method == "formula":
         from ..model.cells import check_cell
         from ..theory.valid_counting import count_valid_cell, estimated_seconds
-        from .count import FORMULA_LIMIT
-        from .listing import duration
+        from .listing import FORMULA_LIMIT, duration
 
         check_cell(b, p)
         eta = estimated_seconds(b, p)

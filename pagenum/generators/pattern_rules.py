@@ -43,7 +43,9 @@ def count_valid(b, p, pattern) -> int:
     """The number of PAGs of ``(b, p)`` valid for ``pattern`` (a
     :class:`~pagenum.model.corner_pattern.CornerPattern`), without listing them:
     ``[z^(p-1)]`` of the pattern filling polynomial of G's initial region
-    (``proofs/valid_generation.md``, Lemma 3 and *Counting the valid PAGs*)."""
+    (``proofs/valid_generation.md``, Lemma 3 and *Counting the valid PAGs*).  The production count is
+    the ear recursion (:func:`pagenum.theory.valid_counting.count_valid_cell`, polynomial); this one,
+    exponential in p, is its independent check (the tests and ``bench/valid_count.py``)."""
     labels, gaps, cons = pattern_shape(*initial_pattern_region(b, pattern.flags), b, pattern.flags)
     return pattern_filling(labels, gaps, cons if any(cons) else None, p - 1)[p - 1]
 

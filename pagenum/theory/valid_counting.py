@@ -127,7 +127,17 @@ def count_valid_cell(b: int, p: int, pattern) -> int:
     return valid_row(tuple(pattern.flags), p)[p]
 
 
+def count_valid_up_to(pattern, p_max: int) -> int:
+    """The PAGs with ``p <= p_max`` valid for ``pattern`` (a corner pattern of b corners), all cells
+    together (0 for odd b)."""
+    flags = tuple(pattern.flags)
+    return 0 if len(flags) % 2 or p_max < 1 else sum(valid_row(flags, p_max))
+
+
 def estimated_seconds(b: int, p: int) -> float:
-    """An upper estimate of :func:`count_valid_cell`'s time in seconds (``COST``)."""
+    """An upper estimate of :func:`count_valid_cell`'s time in seconds (``COST``; words longer than
+    ``2p + 2`` corners are cut at once, so a cell with ``p < b/2 - 1`` costs nothing)."""
+    if p < b // 2 - 1:
+        return 0.0
     a, alpha, beta = COST
-    return a * b ** alpha * max(p, 1) ** beta
+    return a * min(b, 2 * p + 2) ** alpha * max(p, 1) ** beta

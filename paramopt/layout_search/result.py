@@ -127,13 +127,15 @@ class SearchResult:
         return len(self.candidates) if self.pruning is None else self.pruning.valid
 
     @cached_property
-    def valid_total(self) -> int:
+    def valid_total(self) -> int | None:
         """The valid PAGs with p <= p_max, counted without listing (the ear recursion,
         ``proofs/valid_counting.md``): what every method but the local search lists, and what the
-        local search walks in."""
-        from .valid_stream import valid_total
+        local search walks in; None where that count is estimated above 10 s (huge b and p_max)."""
+        from pagenum.theory.valid_counting import count_valid_up_to, estimated_seconds
 
-        return valid_total(self.problem.b, self.p_max, self.pattern)
+        if estimated_seconds(self.problem.b, self.p_max) > 10.0:
+            return None
+        return count_valid_up_to(self.pattern, self.p_max)
 
     @property
     def solved(self) -> int:
@@ -183,8 +185,8 @@ class SearchResult:
             best = "none certified regular" if c is None else (
                 f"best {c.label}, (6) = {c.objective:.6g}, bound {self.lower_bound:.6g}, gap "
                 f"{100 * self.gap_relative:.1f} %")
-            return (f"local search ({self.status}): {self.solved} solves of the {self.valid_total:,} valid PAGs "
-                    f"(p <= {self.p_max}), {best}{seconds}")
+            among = "" if self.valid_total is None else f" of the {self.valid_total:,} valid PAGs"
+            return f"local search ({self.status}): {self.solved} solves{among} (p <= {self.p_max}), {best}{seconds}"
         best = "none certified regular" if c is None else (
             f"best {c.label}" + (f" = authors' {c.authors_id}" if c.authors_id else "") + f", (6) = {c.objective:.6g}")
         return f"{self.valid_pags} valid PAGs (p <= {self.p_max}), {best}{seconds}"

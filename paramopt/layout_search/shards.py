@@ -33,10 +33,11 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from pagenum.generators.canonical_growth import iter_ranked_codes
+from pagenum.generators.canonical_growth import iter_codes, iter_ranked_codes
 from pagenum.model.corner_pattern import CornerPattern
 from pagenum.model.pag import PAG
 from pagenum.theory.counting import count_cell
+from pagenum.theory.valid_counting import count_valid_cell
 
 from ..solver.solve import solve_group
 from .candidates import Candidate, lowest_uncertified
@@ -45,7 +46,7 @@ from .dispatch import pin_blas_once
 from .options import Execution
 from .result import Found
 
-UNIT_CODES = 200  # about this many codes of the full cell per unit (fewer when the pattern rules many out)
+UNIT_CODES = 200  # about this many valid codes per unit
 MAX_UNITS = 1024  # units per cell at most: enough to keep 64 workers busy
 COUNT_UNITS = 16  # units per task of the counting pass
 MAX_DEPTH = 12
@@ -68,21 +69,23 @@ class Unit:
 def plan_units(b, p, flags=None, unit_codes=UNIT_CODES) -> list:
     """The units of the cell ``(b, p)`` under the corner pattern ``flags`` (None:
     every PAG) in catalog order: the least split depth of G's valid-only
-    search giving at least ``count / unit_codes`` prefixes (``count`` the
-    full cell's; at most :data:`MAX_UNITS`), one unit if the cell is small.
-    Depends on the cell and the pattern only."""
-    n = count_cell(b, p)
+    search giving at least ``count / unit_codes`` prefixes (``count`` the valid
+    PAGs, counted without listing: the ear recursion; at most :data:`MAX_UNITS`),
+    one unit if the cell is small.  The depth is chosen by G's unranked split
+    (the ranks of the prefixes cost the full counts of every branch left out:
+    only the chosen depth pays them).  Depends on the cell and the pattern only."""
+    pattern = None if flags is None else CornerPattern(tuple(flags))
+    n = count_cell(b, p) if pattern is None else count_valid_cell(b, p, pattern)
     if n == 0:
         return []
-    pattern = None if flags is None else CornerPattern(tuple(flags))
     target = min(MAX_UNITS, math.ceil(n / unit_codes))
     if target <= 1:
         return [Unit(p)]
     for depth in range(1, MAX_DEPTH + 1):
-        plan = list(iter_ranked_codes(b, p, pattern, split_depth=depth))
-        prefixes = sum(item[0] == "prefix" for item in plan)
+        prefixes = sum(item[0] == "prefix" for item in iter_codes(b, p, split_depth=depth, pattern=pattern))
         if prefixes >= target or prefixes == 0 or depth == MAX_DEPTH:
             break
+    plan = list(iter_ranked_codes(b, p, pattern, split_depth=depth))
     units, run = [], []
     for item in plan:
         if item[0] == "code":

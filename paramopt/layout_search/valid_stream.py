@@ -7,13 +7,14 @@ records (:func:`~paramopt.layout_search.shards.pack`): from the JSONL catalogs i
 full-cell id) as tasks of the search's executor, in this process, on a pool or on a dask cluster: the same
 list wherever the tasks ran.  In this process (no executor) the same list comes from one unsplit run of G
 (:func:`~paramopt.layout_search.candidates.generated`): planning the units ranks every prefix by a full-cell
-count, which for the b = 20 ship's (20, 12) costs 67-117 s against 24 s for the whole listing.  The bar of that
-listing has its exact total at once: the valid PAGs counted without listing (:func:`valid_total`, the ear recursion
-of ``proofs/valid_counting.md``, milliseconds for the ship); listing first gives the later passes their totals.
+count (47-68 s for the b = 20 ship's (20, 12), the cost of the full-cell ranks).  The bar of that listing has its
+exact total at once: the valid PAGs counted without listing
+(:func:`pagenum.theory.valid_counting.count_valid_up_to`, the ear recursion of ``proofs/valid_counting.md``,
+milliseconds for the ship); listing first gives the later passes their totals.
 """
 from __future__ import annotations
 
-from pagenum.theory.valid_counting import valid_row
+from pagenum.theory.valid_counting import count_valid_up_to
 
 from .candidates import from_catalogs, generated
 from .cluster import progress_bar
@@ -28,7 +29,7 @@ def valid_stream(problem, pattern, p_max, catalog, run) -> list:
         return [(p, i, pack(pag)) for p, i, pag in from_catalogs(catalog, b, p_max, pattern)]
     flags, name = tuple(pattern.flags), problem.boundary.name or "search"
     if run.executor is None:
-        with progress_bar(run.progress, f"{name}: listing", valid_total(b, p_max, pattern)) as bar:
+        with progress_bar(run.progress, f"{name}: listing", count_valid_up_to(pattern, p_max)) as bar:
             listed = []
             for p, i, pag in generated(b, p_max, pattern):
                 listed.append((p, i, pack(pag)))
@@ -40,9 +41,3 @@ def valid_stream(problem, pattern, p_max, catalog, run) -> list:
         listed = [r for rs in run_tasks(packed_units, [(b, u, flags) for u in batches], run.executor, run.window,
                                         bar, len) for r in rs]
     return [(u.p, i, code) for u, (ids, codes) in zip(units, listed) for i, code in zip(ids, codes)]
-
-
-def valid_total(b, p_max, pattern) -> int:
-    """The number of PAGs with p <= ``p_max`` valid for ``pattern``, counted without listing
-    (:func:`pagenum.theory.valid_counting.valid_row`)."""
-    return sum(valid_row(tuple(pattern.flags), p_max)) if b % 2 == 0 else 0

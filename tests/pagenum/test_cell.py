@@ -6,7 +6,7 @@ from collections import Counter
 import pytest
 from scipy.stats import chisquare
 
-from pagenum import Cell, CellError, InvalidPAGError, PagError
+from pagenum import Cell, CellError, CornerPattern, InvalidPAGError, PagError
 from pagenum.generators.tree_gluing import iter_codes_tree
 from tests.helpers import slow_params
 
@@ -64,6 +64,43 @@ def test_random_element_is_uniform(b, p, method, draws):
     assert set(got) == set(range(n))
     assert chisquare([got[k] for k in range(n)]).pvalue > 1e-3
     assert cell.random_element(5, method=method).code == cell.random_element(5, method=method).code
+
+
+@pytest.mark.parametrize("method", slow_params(["rejection", "unrank", None], ["rejection"]))
+def test_valid_random_element_is_uniform(method):
+    """Every valid PAG of (8, 6) under a pattern, about equally often (chi-square), and only valid ones; the
+    oracle is the filtered listing of the full cell."""
+    pattern = "NCCNCCNC"
+    valid = Cell(8, 6).valid_for(pattern)
+    members = [c for c in Cell(8, 6).codes() if CornerPattern.parse(pattern).admits_code(c)]
+    rank = {code: k for k, code in enumerate(members)}
+    rng = random.Random(3)
+    draws = 12 * len(members)
+    got = Counter(rank[valid.random_element(rng, method=method).code] for _ in range(draws))
+    assert set(got) == set(range(len(members)))
+    assert chisquare([got[k] for k in range(len(members))]).pvalue > 1e-3
+    assert valid.random_element(5, method=method).code == valid.random_element(5, method=method).code
+    with pytest.raises(CellError, match="unknown sampler"):
+        valid.random_element(5, method="listing")
+
+
+def test_valid_random_element_by_rejection_is_valid_and_repeatable():
+    valid = Cell(8, 6).valid_for("NCCNCCNC")
+    rng = random.Random(4)
+    pags = [valid.random_element(rng, method="rejection") for _ in range(20)]
+    assert all(g in valid for g in pags) and len({g.code for g in pags}) > 5
+    assert valid.random_element(9, method="rejection").code == valid.random_element(9, method="rejection").code
+
+
+@pytest.mark.slow
+def test_valid_random_element_of_the_ship_without_listing():
+    """(20, 14) under the ship's corners: rejection from the full cell, valid, in seconds."""
+    import time
+
+    ship = "NNNCCNNCCNNCCNCNCCNC"
+    start = time.perf_counter()
+    pag = Cell(20, 14).valid_for(ship).random_element(1)
+    assert pag.is_valid_for(CornerPattern.parse(ship).flags) and time.perf_counter() - start < 60
 
 
 @pytest.mark.parametrize("pattern", ["NCNCNC", "NNNCCC", "CCCCCC", [True, False] * 3])

@@ -142,7 +142,7 @@ def test_without_the_cut_term_the_counts_are_wrong(monkeypatch):
 
 
 def test_the_ship_counts_in_milliseconds():
-    """pagenum.count with a pattern: the b = 20 ship's (20, 14) without listing (the target of issue 19)."""
+    """pagenum.count with a pattern: the b = 20 ship's (20, 14) without listing."""
     import time
 
     ship = "NNNCCNNCCNNCCNCNCCNC"
