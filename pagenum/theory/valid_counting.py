@@ -36,9 +36,10 @@ from ..errors import PagError
 from .counting import core_row
 
 COST = (3.0e-8, 3.0, 2.0)
-"""``(a, alpha, beta)``: the time is about ``a b^alpha p^beta`` seconds on one core or less
-(:func:`estimated_seconds`; fitted to cold runs up to (100, 50) with all-N, alternating and random
-patterns, 9.5 / 4.9 / 42 s there against 45 s; ``python bench/valid_count.py --limits`` measures it again)."""
+"""``(a, alpha, beta)``: the time is about ``a min(b, 2p + 2)^alpha p^beta`` seconds on one core or less
+(:func:`estimated_seconds`; fitted to cold runs up to (100, 60) with all-N, alternating and random patterns:
+17.7 / 10.6 / 46.5 s there against the estimate's 108 s; ``python bench/valid_count.py --limits`` measures
+it again, ``docs/benchmarks.md``)."""
 
 
 def _rotated(w: tuple) -> tuple:
