@@ -22,6 +22,7 @@ from pagenum.model.cells import check_cell
 from pagenum.model.corner_pattern import CornerPattern
 from pagenum.theory import valid_counting
 from pagenum.theory.valid_counting import EarRecursion, valid_row
+from tests.helpers import slow_params
 
 # inputs, not results: paramopt's corner_flags of the packaged examples (groups and geometry)
 EXAMPLES = {6: ["NCCCNC", "NNNNNC", "NNNNNN", "CCCCCC"], 8: ["NNCCCNNC"],
@@ -161,3 +162,38 @@ def test_the_ship_against_the_pattern_filling_polynomial():
     ship = CornerPattern.parse("NNNCCNNCCNNCCNCNCCNC")
     for p in (9, 10):
         assert Cell(20, p).valid_for(ship).cardinality() == count_valid(20, p, ship) > 0
+
+
+def ear_fewest(flags):
+    """The least p with a valid PAG, read off the ear recursion's counts (up to Lemma 1's b + b/2)."""
+    from pagenum.theory.fewest import lemma1_patches
+
+    row = valid_row(tuple(flags), lemma1_patches(len(flags)))
+    return next(p for p in range(1, len(row)) if row[p])
+
+
+@pytest.mark.parametrize("b", slow_params([4, 6, 8, 10], [8, 10]))
+def test_fewest_patches_two_ways(b):
+    """`pagenum fewest` (a dissection program, the curvature bound and G's listing, proofs/fewest_patches.md)
+    and the ear recursion's counts give the same least p for every pattern up to rotation."""
+    from pagenum.theory.fewest import fewest_patches, patterns_up_to_rotation
+
+    cache = {}
+    for text in patterns_up_to_rotation(b):
+        flags = tuple(ch == "n" for ch in text)
+        assert fewest_patches(flags, cache)[0] == ear_fewest(flags), text
+
+
+def test_fewest_bounds_hold_for_large_patterns():
+    """Corollary 6's bounds (no listing) bracket the ear recursion's least p on random patterns up to b = 24, and
+    equal it where the dissection program decides (at most one star)."""
+    from pagenum.theory.fewest import fewest_bounds
+
+    rng = random.Random(19)
+    for b in (12, 16, 20, 24):
+        for _ in range(6):
+            flags = tuple(rng.random() < 0.5 for _ in range(b))
+            bounds, p = fewest_bounds(flags), ear_fewest(flags)
+            assert bounds.lower <= p <= bounds.upper, (b, flags)
+            if bounds.exact:
+                assert p == bounds.lower
