@@ -145,7 +145,8 @@ def add_catalog(sub):
     add_workers(c)
     add_force(c, "catalog file")
     add_yes(c)
-    add_pattern(c, "write only the PAGs valid for it, with their ids in the full cell; the header records it")
+    add_pattern(c, "write only the PAGs valid for it (generator G under the pattern), with their ids in the full "
+                   "cell; the header records it")
     add_stats(c)
     set_command(c, cmd_catalog)
 

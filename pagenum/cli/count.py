@@ -99,13 +99,14 @@ def add_count(sub):
     c = sub.add_parser("count", help="number of PAGs of a cell (b, p); the count is the last line")
     add_cell(c)
     c.add_argument("--method", choices=["formula", "G", "T"], default="formula",
-                   help="formula (default: the exact count without listing, proofs/counting.md), or list every PAG "
-                        "with generator G or with the paper's method T")
+                   help="formula (default: the exact count without listing, proofs/counting.md; with --pattern "
+                        "the ear recursion, proofs/valid_counting.md), or list every PAG with generator G or with "
+                        "the paper's method T")
     add_workers(c)
     add_yes(c, f"go ahead with a listing of more than {LISTING_LIMIT:,} PAGs, or a formula run estimated above "
                f"{FORMULA_LIMIT:.0f} s (refused otherwise, with the estimate)")
     c.add_argument("--json", dest="as_json", action="store_true", help="print one JSON object instead")
-    add_pattern(c, "count only the PAGs valid for it")
+    add_pattern(c, "count only the PAGs valid for it, without listing (the ear recursion; --method G lists them)")
     add_stats(c)
     set_command(c, cmd_count)
 

@@ -20,7 +20,7 @@ def add_pattern(c, what):
     """Add ``--pattern`` to the sub-parser ``c``."""
     c.add_argument("--pattern", metavar="NC...", default=None,
                    help=f"a corner pattern, one letter per corner (N non-convex, C convex; letter k is the corner "
-                        f"between segments k and k+1): {what} (condition (2), generator G under the pattern)")
+                        f"between segments k and k+1): {what} (condition (2))")
 
 
 def parse_pattern(text, b):
