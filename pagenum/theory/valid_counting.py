@@ -135,6 +135,28 @@ def count_valid_up_to(pattern, p_max: int) -> int:
     return 0 if len(flags) % 2 or p_max < 1 else sum(valid_row(flags, p_max))
 
 
+def least_valid_p(pattern, p_max: int | None = None) -> int | None:
+    """The least p for which a PAG of ``(b, p)`` is valid for ``pattern`` (b even), read off the counts:
+    at most Lemma 1's ``b + b/2`` (6 and 5 for b = 2, 4; ``proofs/lemma1.md``); with ``p_max``, None if
+    it is above ``p_max`` (then only the cells up to ``p_max`` are counted, nothing for ``p_max < b/2 - 1``).
+    The same number as :func:`pagenum.theory.fewest.fewest_patches` (an independent algorithm that also
+    gives a witness; both are tested against each other), in polynomial time."""
+    flags = tuple(pattern.flags)
+    b = len(flags)
+    if b % 2 or b < 2:
+        raise PagError(f"b = {b}: a PAG needs an even b >= 2 (proofs/parity.md)")
+    lemma1 = {2: 6, 4: 5}.get(b, b + b // 2)
+    caps = sorted({min(b // 2 + 3, lemma1), lemma1} if p_max is None else {min(p_max, lemma1)})
+    for cap in caps:
+        row = valid_row(flags, cap) if cap >= b // 2 - 1 else (0,) * (cap + 1)
+        found = [p for p in range(1, cap + 1) if row[p]]
+        if found:
+            return found[0]
+    if p_max is None:
+        raise AssertionError(f"Lemma 1 promises a valid PAG with {lemma1} patches for b = {b}")
+    return None
+
+
 def estimated_seconds(b: int, p: int) -> float:
     """An upper estimate of :func:`count_valid_cell`'s time in seconds (``COST``; words longer than
     ``2p + 2`` corners are cut at once, so a cell with ``p < b/2 - 1`` costs nothing)."""

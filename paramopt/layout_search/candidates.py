@@ -109,13 +109,19 @@ def best_uncertified(cands):
 
 
 def no_valid_pag(b, p_max, pattern):
-    """The error for a search without candidates, with the least p that has one."""
-    from pagenum.theory.fewest import fewest_patches
+    """The error for a search without candidates, with the least p that has one (counted without listing
+    where that takes seconds; else the Euler bound b/2 - 1)."""
+    from pagenum.theory.valid_counting import estimated_seconds, least_valid_p
 
-    need = fewest_patches(pattern.flags)[0]
+    lemma1 = {2: 6, 4: 5}.get(b, b + b // 2)
+    if estimated_seconds(b, lemma1) <= 10.0:
+        need = least_valid_p(pattern)
+        what = f"a valid PAG needs at least {need} patches: use p_max >= {need}"
+    else:
+        need = max(b // 2 - 1, p_max + 1)
+        what = f"a PAG of b = {b} segments needs at least {b // 2 - 1} patches (proofs/euler.md): use p_max >= {need}"
     return SearchError(f"no PAG with p <= {p_max} is valid for the corner pattern {pattern} "
-                       f"(corners 1..{b}, N non-convex, C convex; condition (2)); a valid PAG needs at least "
-                       f"{need} patches: use p_max >= {need}")
+                       f"(corners 1..{b}, N non-convex, C convex; condition (2)); {what}")
 
 
 def attach_authors_ids(cands, b, authors=True):

@@ -9,7 +9,7 @@ Run it with ``search(boundary, method="local", budget=Budget(...))``; the
 walk's settings are fields of :class:`~paramopt.layout_search.options.SearchOptions`.
 
 1. **start**: every valid PAG of the smallest p that has one
-   (:func:`pagenum.theory.fewest.fewest_patches`), and of the next cells while
+   (:func:`pagenum.theory.valid_counting.least_valid_p`), and of the next cells while
    they are small (``start_cells``, ``start_limit``), all solved (§3.1–§3.3 and
    the certificate);
 2. **walk**: the valid neighbours (condition (2), p <= p_max) of every solved
@@ -41,7 +41,7 @@ from pagenum.generators.canonical_growth import iter_codes
 from pagenum.model.moves import neighbours
 from pagenum.model.pag import PAG
 from pagenum.theory.counting import count_cell
-from pagenum.theory.fewest import fewest_patches
+from pagenum.theory.valid_counting import least_valid_p
 
 from .candidates import Candidate
 from .cluster import progress_bar
@@ -99,7 +99,7 @@ def run_local(problem, pattern, p_max, how, run) -> Found:
     o, t0 = how.options, run.started
     max_solves, max_seconds, tie_rtol = how.budget.solves, how.budget.seconds, o.tie_rtol
     b = problem.b
-    p_min = fewest_patches(pattern.flags)[0]
+    p_min = least_valid_p(pattern)
     free, per_pag, source = bounds_for(problem, o)
     lower = min(free(problem, p) for p in range(p_min, p_max + 1))
 

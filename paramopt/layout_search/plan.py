@@ -82,19 +82,21 @@ class Plan:
 
     def check(self, problem, p_max, pattern):
         """The checks that need the problem: a proven bound exists (prune: B-spline patches; the local
-        search's ``order="bound"``), p_max can be generated, a valid PAG exists (local search)."""
+        search's ``order="bound"``), p_max can be generated, a valid PAG with p <= p_max exists (counted
+        without listing, :func:`pagenum.theory.valid_counting.least_valid_p`: refused before any work)."""
+        from pagenum.theory.valid_counting import least_valid_p
+
+        from .candidates import no_valid_pag
+
         if self.method == "prune":
             from ..solver.bounds import check_polynomial
 
             check_polynomial(problem)
+        if least_valid_p(pattern, p_max) is None:
+            raise no_valid_pag(problem.b, p_max, pattern)
         if self.method == "local":
-            from pagenum.theory.fewest import fewest_patches
-
-            from .candidates import no_valid_pag
             from .local_walk import bounds_for
 
-            if fewest_patches(pattern.flags)[0] > p_max:
-                raise no_valid_pag(problem.b, p_max, pattern)
             if self.options.order == "bound" and bounds_for(problem, self.options)[1] is None:
                 raise SearchError("SearchOptions(order='bound') needs a lower bound per layout (pag_bound, "
                                   "paramopt.solver.bounds), and there is none for this boundary")

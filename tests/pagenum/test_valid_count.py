@@ -165,11 +165,10 @@ def test_the_ship_against_the_pattern_filling_polynomial():
 
 
 def ear_fewest(flags):
-    """The least p with a valid PAG, read off the ear recursion's counts (up to Lemma 1's b + b/2)."""
-    from pagenum.theory.fewest import lemma1_patches
+    """The least p with a valid PAG from the ear recursion's counts (:func:`least_valid_p`)."""
+    from pagenum.theory.valid_counting import least_valid_p
 
-    row = valid_row(tuple(flags), lemma1_patches(len(flags)))
-    return next(p for p in range(1, len(row)) if row[p])
+    return least_valid_p(CornerPattern(tuple(flags)))
 
 
 @pytest.mark.parametrize("b", slow_params([4, 6, 8, 10], [8, 10]))
@@ -197,3 +196,20 @@ def test_fewest_bounds_hold_for_large_patterns():
             assert bounds.lower <= p <= bounds.upper, (b, flags)
             if bounds.exact:
                 assert p == bounds.lower
+
+
+def test_least_valid_p_of_a_large_all_nonconvex_pattern_is_quick():
+    """b = 20, every corner non-convex: `fewest_patches` lists cell after cell for minutes; the counts decide at
+    once, between Corollary 6's bounds, and the count at that p is positive and below it zero."""
+    import time
+
+    from pagenum.theory.fewest import fewest_bounds
+
+    flags = (True,) * 20
+    start = time.perf_counter()
+    p = ear_fewest(flags)
+    assert time.perf_counter() - start < 5.0
+    bounds = fewest_bounds(flags)
+    assert bounds.lower <= p <= bounds.upper
+    row = valid_row(flags, p)
+    assert row[p] > 0 and not any(row[:p])

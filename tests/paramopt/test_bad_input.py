@@ -175,3 +175,25 @@ def test_the_search_bar_has_a_total(tmp_path):
     geo = write_json(tmp_path, SQUARE)
     code, out, err = run_main(main, ["solve", str(geo), "-o", str(tmp_path / "out")])
     assert code == 0 and "/1 " in err
+
+
+def test_no_valid_pag_below_p_max_is_refused_before_any_listing(tmp_path):
+    """Every corner of the ship made non-convex: no PAG with p <= 12 is valid (the least p is counted
+    without listing); refused at once with that number, one line, exit 2, no folder (listing the empty
+    cells took 85 s).  The number lies within Corollary 6's bounds (proofs/fewest_patches.md)."""
+    import re
+    import time
+
+    from pagenum.theory.fewest import fewest_bounds
+
+    from paramopt.cli import main
+    from tests.helpers import run_main
+
+    out = tmp_path / "all_n"
+    start = time.perf_counter()
+    code, stdout, err = run_main(main, ["solve", "ship", "--p-max", "12", "--corners", "N" * 20, "-q", "-o", str(out)])
+    assert code == 2 and time.perf_counter() - start < 15
+    assert len(err.strip().splitlines()) == 1 and not out.exists()
+    need = int(re.search(r"needs at least (\d+) patches", err).group(1))
+    bounds = fewest_bounds((True,) * 20)
+    assert 12 < need and bounds.lower <= need <= bounds.upper
