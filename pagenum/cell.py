@@ -29,13 +29,13 @@ from dataclasses import dataclass
 
 from .errors import CellError, InvalidPAGError
 from .generators.canonical_growth import iter_codes, iter_ranked_codes
-from .theory.valid_counting import count_valid_cell
 from .generators.ranking import random_code, rank_code, unrank_code
 from .model.cells import check_cell, interior_vertices
 from .model.corner_pattern import CornerPattern
 from .model.pag import PAG
 from .theory.counting import count_cell
 from .theory.sampling import random_pag
+from .theory.valid_counting import count_valid_cell
 
 SAMPLERS = ("counting", "unrank")
 VALID_SAMPLERS = ("rejection", "unrank")

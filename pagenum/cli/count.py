@@ -13,7 +13,8 @@ import json
 
 from ..errors import UsageError
 from ..model.cells import check_cell
-from .listing import FORMULA_LIMIT, LISTING_LIMIT, add_stats, add_yes, announce, check_listable, duration, progress, search_counter
+from .listing import (FORMULA_LIMIT, LISTING_LIMIT, add_stats, add_yes, announce, check_listable, duration, progress,
+                      search_counter)
 from .options import NON_NEGATIVE, POSITIVE, add_cell, add_workers, set_command
 from .pattern import add_pattern, parse_pattern, print_valid_count
 

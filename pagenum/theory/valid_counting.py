@@ -34,6 +34,7 @@ from functools import lru_cache
 
 from ..errors import PagError
 from .counting import core_row
+from .fewest import lemma1_patches
 
 COST = (3.0e-8, 3.0, 2.0)
 """``(a, alpha, beta)``: the time is about ``a min(b, 2p + 2)^alpha p^beta`` seconds on one core or less
@@ -145,7 +146,7 @@ def least_valid_p(pattern, p_max: int | None = None) -> int | None:
     b = len(flags)
     if b % 2 or b < 2:
         raise PagError(f"b = {b}: a PAG needs an even b >= 2 (proofs/parity.md)")
-    lemma1 = {2: 6, 4: 5}.get(b, b + b // 2)
+    lemma1 = lemma1_patches(b)
     caps = sorted({min(b // 2 + 3, lemma1), lemma1} if p_max is None else {min(p_max, lemma1)})
     for cap in caps:
         row = valid_row(flags, cap) if cap >= b // 2 - 1 else (0,) * (cap + 1)
@@ -155,6 +156,15 @@ def least_valid_p(pattern, p_max: int | None = None) -> int | None:
     if p_max is None:
         raise AssertionError(f"Lemma 1 promises a valid PAG with {lemma1} patches for b = {b}")
     return None
+
+
+QUICK_SECONDS = 10.0
+"""What reports and messages may spend on a count they add (``paramopt check``, a search's summary and refusal)."""
+
+
+def quick(b: int, p: int) -> bool:
+    """Whether counting the cells up to ``(b, p)`` is estimated to take at most :data:`QUICK_SECONDS`."""
+    return estimated_seconds(b, p) <= QUICK_SECONDS
 
 
 def estimated_seconds(b: int, p: int) -> float:

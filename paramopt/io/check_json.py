@@ -76,17 +76,13 @@ def check_json(problem, flags, sources, given, space):
     return out
 
 
-COUNT_SECONDS = 5.0
-"""``paramopt check`` counts the valid PAGs only where that is estimated to take at most this long."""
-
-
 def valid_per_p(b, p_max, flags):
     """``{p: valid PAGs}`` for the non-empty cells p <= ``p_max`` under the corner flags (the ear
     recursion, :mod:`pagenum.theory.valid_counting`, no listing); None without ``p_max``, for odd b, or
-    where the count is estimated above :data:`COUNT_SECONDS`."""
-    from pagenum.theory.valid_counting import estimated_seconds, valid_row
+    where the count would not be quick (:func:`~pagenum.theory.valid_counting.quick`)."""
+    from pagenum.theory.valid_counting import quick, valid_row
 
-    if p_max is None or b % 2 or estimated_seconds(b, p_max) > COUNT_SECONDS:
+    if p_max is None or b % 2 or not quick(b, p_max):
         return None
 
     row = valid_row(tuple(bool(f) for f in flags), p_max)

@@ -111,10 +111,10 @@ def best_uncertified(cands):
 def no_valid_pag(b, p_max, pattern):
     """The error for a search without candidates, with the least p that has one (counted without listing
     where that takes seconds; else the Euler bound b/2 - 1)."""
-    from pagenum.theory.valid_counting import estimated_seconds, least_valid_p
+    from pagenum.theory.fewest import lemma1_patches
+    from pagenum.theory.valid_counting import least_valid_p, quick
 
-    lemma1 = {2: 6, 4: 5}.get(b, b + b // 2)
-    if estimated_seconds(b, lemma1) <= 10.0:
+    if quick(b, lemma1_patches(b)):
         need = least_valid_p(pattern)
         what = f"a valid PAG needs at least {need} patches: use p_max >= {need}"
     else:

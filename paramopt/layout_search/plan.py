@@ -83,8 +83,9 @@ class Plan:
     def check(self, problem, p_max, pattern):
         """The checks that need the problem: a proven bound exists (prune: B-spline patches; the local
         search's ``order="bound"``), p_max can be generated, a valid PAG with p <= p_max exists (counted
-        without listing, :func:`pagenum.theory.valid_counting.least_valid_p`: refused before any work)."""
-        from pagenum.theory.valid_counting import least_valid_p
+        without listing where that is quick, :func:`pagenum.theory.valid_counting.least_valid_p`: refused before
+        any work)."""
+        from pagenum.theory.valid_counting import least_valid_p, quick
 
         from .candidates import no_valid_pag
 
@@ -92,7 +93,7 @@ class Plan:
             from ..solver.bounds import check_polynomial
 
             check_polynomial(problem)
-        if least_valid_p(pattern, p_max) is None:
+        if quick(problem.b, p_max) and least_valid_p(pattern, p_max) is None:
             raise no_valid_pag(problem.b, p_max, pattern)
         if self.method == "local":
             from .local_walk import bounds_for

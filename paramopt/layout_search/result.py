@@ -130,12 +130,10 @@ class SearchResult:
     def valid_total(self) -> int | None:
         """The valid PAGs with p <= p_max, counted without listing (the ear recursion,
         ``proofs/valid_counting.md``): what every method but the local search lists, and what the
-        local search walks in; None where that count is estimated above 10 s (huge b and p_max)."""
-        from pagenum.theory.valid_counting import count_valid_up_to, estimated_seconds
+        local search walks in; None where that count would not be quick (huge b and p_max)."""
+        from pagenum.theory.valid_counting import count_valid_up_to, quick
 
-        if estimated_seconds(self.problem.b, self.p_max) > 10.0:
-            return None
-        return count_valid_up_to(self.pattern, self.p_max)
+        return count_valid_up_to(self.pattern, self.p_max) if quick(self.problem.b, self.p_max) else None
 
     @property
     def solved(self) -> int:

@@ -29,7 +29,8 @@ def valid_stream(problem, pattern, p_max, catalog, run) -> list:
         return [(p, i, pack(pag)) for p, i, pag in from_catalogs(catalog, b, p_max, pattern)]
     flags, name = tuple(pattern.flags), problem.boundary.name or "search"
     if run.executor is None:
-        with progress_bar(run.progress, f"{name}: listing", count_valid_up_to(pattern, p_max)) as bar:
+        total = count_valid_up_to(pattern, p_max) if run.progress else None
+        with progress_bar(run.progress, f"{name}: listing", total) as bar:
             listed = []
             for p, i, pag in generated(b, p_max, pattern):
                 listed.append((p, i, pack(pag)))

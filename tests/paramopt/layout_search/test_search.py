@@ -116,7 +116,7 @@ def test_the_listing_bar_has_its_total_at_once(hexagon, monkeypatch):
         return bar
 
     monkeypatch.setattr(valid_stream, "progress_bar", recording)
-    result = search(hexagon, method="screen", budget=Budget(solves=1), execution=ONE, progress=False)
+    result = search(hexagon, method="screen", budget=Budget(solves=1), execution=ONE, progress=True)
     (bar,) = [b for d, b in bars if "listing" in d]
     assert bar.total == bar.n == result.valid_pags == len(result.candidates) == 34
 
