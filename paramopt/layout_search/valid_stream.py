@@ -7,7 +7,7 @@ records (:func:`~paramopt.layout_search.shards.pack`): from the JSONL catalogs i
 full-cell id) as tasks of the search's executor, in this process, on a pool or on a dask cluster: the same
 list wherever the tasks ran.  In this process (no executor) the same list comes from one unsplit run of G
 (:func:`~paramopt.layout_search.candidates.generated`): planning the units ranks every prefix by a full-cell
-count (47-68 s for the b = 20 ship's (20, 12), the cost of the full-cell ranks).  The bar of that listing has its
+count (65 s for the b = 20 ship's (20, 12), the cost of the full-cell ranks).  The bar of that listing has its
 exact total at once: the valid PAGs counted without listing
 (:func:`pagenum.theory.valid_counting.count_valid_up_to`, the ear recursion of ``proofs/valid_counting.md``,
 milliseconds for the ship); listing first gives the later passes their totals.
