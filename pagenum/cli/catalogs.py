@@ -19,7 +19,7 @@ def cmd_catalog(b, p, *, p_min, output, workers, force, yes, pattern, quiet, sta
     """``pagenum catalog B P -o FILE``: the cells ``(b, p_min..p)``, or only the PAGs valid for ``pattern``."""
     from .. import count
     from ..generators.parallel_listing import iter_codes_sharded
-    from ..io.catalog import write_catalog
+    from ..io.catalog import record_text, write_catalog
     from ..io.outputs import check_file
 
     check_listable(b, p)
@@ -38,12 +38,12 @@ def cmd_catalog(b, p, *, p_min, output, workers, force, yes, pattern, quiet, sta
     def cells(counted):
         for q in range(p_min, p + 1):
             bar.set_description(f"catalog b={b} p={q}")
-            yield q, (iter_codes_sharded(b, q, workers, progress=bar.update, stats=counted) if pattern is None
-                      else valid_ids(b, q, pattern, workers, bar.update, counted))
+            yield q, (iter_codes_sharded(b, q, workers, progress=bar.update, stats=counted, encode=record_text)
+                      if pattern is None else valid_ids(b, q, pattern, workers, bar.update, counted, record_text))
 
     with search_counter(stats, f"generator G on ({b}, {p_min}..{p})" + (f" under {pattern}" if pattern else "")) \
             as counted, bar:
-        header = write_catalog(output, b, cells(counted), pattern=pattern)
+        header = write_catalog(output, b, cells(counted), pattern=pattern, encoded=True)
     valid = f" valid for {pattern} (ids: positions in the full cells)" if pattern is not None else ""
     print(f"wrote {header['count']} PAGs{valid} ({', '.join(f'p={q}: {n}' for q, n in header['cells'].items())}) "
           f"to {output}")

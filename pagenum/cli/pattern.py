@@ -73,15 +73,16 @@ def print_valid_count(b, p, pattern, *, method, workers, as_json, quiet, yes=Fal
     print(n)
 
 
-def valid_ids(b, p, pattern, workers, update, stats=None):
+def valid_ids(b, p, pattern, workers, update, stats=None, encode=None):
     """``(full-cell id, code)`` of the PAGs of ``(b, p)`` valid for ``pattern``, in
     catalog order; ``update`` advances a bar by the full-cell positions passed;
-    ``stats``: a :class:`~pagenum.generators.search_stats.SearchStats` for G's search."""
+    ``stats``: a :class:`~pagenum.generators.search_stats.SearchStats` for G's search;
+    ``encode``: as :func:`~pagenum.generators.parallel_listing.iter_codes_sharded`'s (the code encoded)."""
     from ..generators.parallel_listing import iter_codes_sharded
     from ..theory.counting import count_cell
 
     done = 0
-    for rank, code in iter_codes_sharded(b, p, workers, pattern=pattern, ranked=True, stats=stats):
+    for rank, code in iter_codes_sharded(b, p, workers, pattern=pattern, ranked=True, stats=stats, encode=encode):
         update(rank + 1 - done)
         done = rank + 1
         yield rank + 1, code

@@ -77,7 +77,25 @@ def _dumps(obj) -> str:
     return json.dumps(obj, separators=(",", ":"), ensure_ascii=True)
 
 
-def write_catalog(path, b: int, cells, pattern=None) -> dict:
+def record_text(b: int, code) -> str:
+    """The catalog line of the PAG with canonical ``code`` after its id: ``"I":...}``
+    (the line is ``{"b":B,"p":P,"id":N,`` and this text).  The record of :func:`record`;
+    a function of the code alone, so worker processes can write it
+    (:func:`pagenum.generators.parallel_listing.iter_codes_sharded`'s ``encode``)."""
+    code = tuple(code)
+    p = len(code) // 4
+    line = _dumps(record(PAG.from_code(b, code), 0, code))
+    head = _line_head(b, p, 0)
+    if not line.startswith(head):  # the record's first keys are b, p, id (the format)
+        raise AssertionError(f"a catalog record starts with {line[:len(head)]!r}, not {head!r}")
+    return line[len(head):]
+
+
+def _line_head(b, p, ident) -> str:
+    return f'{{"b":{b},"p":{p},"id":{ident},'
+
+
+def write_catalog(path, b: int, cells, pattern=None, encoded=False) -> dict:
     """Write a catalog of boundary size ``b``.
 
     ``cells``: iterable of ``(p, codes)`` with the codes of each cell in
@@ -85,30 +103,39 @@ def write_catalog(path, b: int, cells, pattern=None) -> dict:
     ``pattern``: a corner pattern; then ``codes`` are ``(id, code)`` pairs of
     the valid PAGs only, ``id`` the position in the full cell
     (:func:`pagenum.generators.canonical_growth.iter_ranked_codes` plus one), and the header
-    records the pattern.  Returns the header.
+    records the pattern.  ``encoded``: the codes come as their :func:`record_text`
+    already (written by worker processes).  Returns the header.
     """
-    if pattern is not None:
-        return write_records(path, b, ((p, (record(PAG.from_code(b, c), n, c) for n, c in items))
-                                       for p, items in cells), pattern=str(pattern))
-    return write_records(path, b, ((p, (record(PAG.from_code(b, c), n, c) for n, c in enumerate(codes, 1)))
-                                   for p, codes in cells))
+    text = (lambda c: c) if encoded else (lambda c: record_text(b, c))
+
+    def lines(p, items):
+        for n, item in (items if pattern is not None else enumerate(items, 1)):
+            yield _line_head(b, p, n) + text(item)
+
+    fields = {} if pattern is None else {"pattern": str(pattern)}
+    return _write_lines(path, b, ((p, lines(p, items)) for p, items in cells), fields)
 
 
 def write_records(path, b: int, cells, **header_fields) -> dict:
     """Write records (dicts from :func:`record`, possibly with more fields),
-    ``cells`` an iterable of ``(p, records)``.  The body goes to a temporary
-    file first (streaming, memory flat), then the header and the body to a
-    temporary file that is renamed to ``path``.  ``header_fields`` are added
+    ``cells`` an iterable of ``(p, records)``.  ``header_fields`` are added
     to the header (e.g. where the rows came from)."""
+    return _write_lines(path, b, ((p, map(_dumps, records)) for p, records in cells), header_fields)
+
+
+def _write_lines(path, b: int, cells, header_fields) -> dict:
+    """Write ``cells``, an iterable of ``(p, lines)`` (JSON texts, no newline).  The
+    body goes to a temporary file first (streaming, memory flat), then the header and
+    the body to a temporary file that is renamed to ``path``."""
     counts = {}
     digest = hashlib.sha256()
     directory = os.path.dirname(os.path.abspath(os.fspath(path)))
     with naming(user_name(path)), tempfile.TemporaryFile("w+b", dir=directory) as body:
-        for p, records in cells:
+        for p, lines in cells:
             n = 0
-            for rec in records:
+            for text in lines:
                 n += 1
-                line = (_dumps(rec) + "\n").encode("ascii")
+                line = (text + "\n").encode("ascii")
                 digest.update(line)
                 body.write(line)
             counts[str(p)] = n

@@ -23,28 +23,29 @@ class DartMap:
     def __init__(self, pag):
         b, p = pag.b, pag.p
         self.b, self.p = b, p
-        n = 3 * b + 4 * p
-        self.n_darts = n
-        vert = [0] * n
+        base = 3 * b
+        n = self.n_darts = base + 4 * p
+        vert = [k for k in range(1, b + 1) for _ in range(3)] + [v for v in range(b + 1, b + p + 1) for _ in range(4)]
+        ccw, cw = [], []
+        for d in range(0, base, 3):
+            ccw += (d + 1, d + 2, d)
+            cw += (d + 2, d, d + 1)
+        for d in range(base, n, 4):
+            ccw += (d + 1, d + 2, d + 3, d)
+            cw += (d + 3, d, d + 1, d + 2)
         twin = [0] * n
-        ccw = [0] * n
-        for k in range(b):
-            for i in range(3):
-                vert[3 * k + i] = k + 1
-                ccw[3 * k + i] = 3 * k + (i + 1) % 3
-            twin[3 * k] = 3 * ((k + 1) % b) + 2
-            twin[3 * ((k + 1) % b) + 2] = 3 * k
-        for j in range(p):
-            for s in range(4):
-                d = 3 * b + 4 * j + s
-                vert[d] = b + 1 + j
-                ccw[d] = 3 * b + 4 * j + (s + 1) % 4
-                v, m = pag.nbr[j][s], pag.mate[j][s]
-                partner = 3 * (v - 1) + 1 if v <= b else 3 * b + 4 * (v - b - 1) + m
-                twin[d], twin[partner] = partner, d
-        cw = [0] * n
-        for d in range(n):
-            cw[ccw[d]] = d
+        for d in range(0, base, 3):
+            twin[d] = d + 5 if d + 3 < base else 2
+        twin[2] = base - 3
+        for d in range(5, base, 3):
+            twin[d] = d - 5
+        d = base
+        for row, mrow in zip(pag.nbr, pag.mate):
+            for v, m in zip(row, mrow):
+                partner = 3 * v - 2 if v <= b else base + 4 * (v - b - 1) + m
+                twin[d] = partner
+                twin[partner] = d
+                d += 1
         self.vert, self.twin, self.ccw, self.cw = vert, twin, ccw, cw
 
     def head(self, d):
@@ -58,7 +59,8 @@ class DartMap:
     def faces(self):
         """All faces as lists of darts (face on the left), in order of their
         smallest dart."""
-        return permutation_cycles([self.cw[t] for t in self.twin])
+        cw = self.cw
+        return permutation_cycles([cw[t] for t in self.twin])
 
     @cached_property
     def face_of(self):
@@ -115,35 +117,33 @@ class DartMap:
 
     def quad_layout(self) -> "QuadLayout":
         """The dual quad layout (layout vertices = inner faces)."""
-        b = self.b
-        outer = self.outer_face
-        corner = [self.corner_face(k) for k in range(1, b + 1)]
+        b, faces, face_of = self.b, self.faces, self.face_of
+        outer = face_of[2]
+        corner = face_of[0:3 * b:3]  # the face at the corner between segments k and k+1
         corners = set(corner)
-        interior = [f for f in range(len(self.faces)) if f != outer and f not in corners]
-        index = {f: i for i, f in enumerate(corner + interior)}
-        quads = tuple(
-            tuple(index[self.face_of[3 * b + 4 * j + s]] for s in range(4)) for j in range(self.p)
-        )
-        valence = [0] * len(index)
-        for f, i in index.items():
-            degree = len(self.faces[f])
-            # a corner face has the boundary edge k -> k+1, which is not a layout edge
-            # around the vertex; its two spokes stand for the two segments there.
-            valence[i] = degree - 1 if i < b else degree
-        return QuadLayout(b, len(index), quads, tuple(valence))
+        interior = [f for f in range(len(faces)) if f != outer and f not in corners]
+        order = corner + interior
+        index = {f: i for i, f in enumerate(order)}
+        quads = tuple(tuple([index[f] for f in face_of[d:d + 4]]) for d in range(3 * b, self.n_darts, 4))
+        # a corner face has the boundary edge k -> k+1, which is not a layout edge
+        # around the vertex; its two spokes stand for the two segments there.
+        valence = tuple([len(faces[f]) - 1 for f in corner] + [len(faces[f]) for f in interior])
+        return QuadLayout(b, len(index), quads, valence)
 
 
 def permutation_cycles(perm):
     """The cycles of a permutation given as a list (``perm[i]`` is the image
     of ``i``), each a list starting at its smallest element, in that order."""
-    seen = [False] * len(perm)
+    seen = bytearray(len(perm))
     cycles = []
     for start in range(len(perm)):
         if seen[start]:
             continue
-        cycle, x = [], start
-        while not seen[x]:
-            seen[x] = True
+        cycle = [start]
+        seen[start] = 1
+        x = perm[start]
+        while x != start:
+            seen[x] = 1
             cycle.append(x)
             x = perm[x]
         cycles.append(cycle)

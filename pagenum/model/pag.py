@@ -58,9 +58,9 @@ class PAG:
     mate: tuple
 
     def __post_init__(self):
-        object.__setattr__(self, "I", tuple(int(v) for v in self.I))
-        object.__setattr__(self, "nbr", tuple(tuple(int(v) for v in row) for row in self.nbr))
-        object.__setattr__(self, "mate", tuple(tuple(int(v) for v in row) for row in self.mate))
+        object.__setattr__(self, "I", tuple(map(int, self.I)))
+        object.__setattr__(self, "nbr", tuple(tuple(map(int, row)) for row in self.nbr))
+        object.__setattr__(self, "mate", tuple(tuple(map(int, row)) for row in self.mate))
         self._check_consistency()
 
     # ------------------------------------------------------------------ build
@@ -90,30 +90,24 @@ class PAG:
     def from_code(cls, b: int, code) -> "PAG":
         """The PAG of a canonical code, in canonical labelling: patch ``b+1+t``
         is the ``t``-th patch of the breadth-first order and its entry side is S."""
-        code = tuple(int(c) for c in code)
+        code = tuple(map(int, code))
         if len(code) % 4:
             raise InvalidPAGError(f"a code has 4p entries, got {len(code)}")
         p = len(code) // 4
+        if code and (min(code) < 0 or max(code) >= b + 4 * p):
+            pos, c = next((pos, c) for pos, c in enumerate(code) if not 0 <= c < b + 4 * p)
+            raise InvalidPAGError(f"code entry {c} at position {pos} is out of range")
         I = [0] * b
-        nbr, mate = [], []
-        for t in range(p):
-            rn, rm = [], []
-            for r in range(4):
-                c = code[4 * t + r]
-                if c < 0 or c >= b + 4 * p:
-                    raise InvalidPAGError(f"code entry {c} at position {4 * t + r} is out of range")
-                if c < b:
-                    rn.append(c + 1)
-                    rm.append(BOUNDARY)
-                    I[c] = b + 1 + t
-                else:
-                    rn.append(b + 1 + (c - b) // 4)
-                    rm.append((c - b) % 4)
-            nbr.append(tuple(rn))
-            mate.append(tuple(rm))
+        for pos, c in enumerate(code):
+            if c < b:
+                I[c] = b + 1 + (pos >> 2)
+        vertex = [c + 1 if c < b else b + 1 + ((c - b) >> 2) for c in code]  # dart b + 4 t + r: patch t, side r
+        side = [BOUNDARY if c < b else (c - b) & 3 for c in code]
+        nbr = tuple(tuple(vertex[i:i + 4]) for i in range(0, 4 * p, 4))
+        mate = tuple(tuple(side[i:i + 4]) for i in range(0, 4 * p, 4))
         if 0 in I:
             raise InvalidPAGError(f"code leaves boundary segments {[k + 1 for k, v in enumerate(I) if v == 0]} unmatched")
-        return cls(b, p, tuple(I), tuple(nbr), tuple(mate))
+        return cls(b, p, tuple(I), nbr, mate)
 
     # ------------------------------------------------------- the five functions
     S = property(lambda self: _column(self.nbr, 0), doc="S(P): the vertex across side S of each patch.")
@@ -147,8 +141,11 @@ class PAG:
         the orbit size: so ``o`` is b divided by every prime q with which the
         rotation by ``o/q`` still fixes it."""
         b, o = self.b, self.b
+        I = self.I
+        shared = [I[k] == I[k - 1] for k in range(b)]  # segments k and k+1 on one patch: a rotation keeps this
         for q in _prime_factors(b):
-            while o % q == 0 and canonical_code(_Rotated(self, o // q)) == self.code:
+            while o % q == 0 and shared == shared[o // q:] + shared[:o // q] and \
+                    canonical_code(_Rotated(self, o // q)) == self.code:
                 o //= q
         return o
 
@@ -240,36 +237,28 @@ class PAG:
         b, p = self.b, self.p
         if b < 1 or p < 1:
             raise InvalidPAGError(f"need b >= 1 and p >= 1, got b={b}, p={p}")
-        if len(self.I) != b or len(self.nbr) != p or len(self.mate) != p:
+        nbr, mate, I = self.nbr, self.mate, self.I
+        if len(I) != b or len(nbr) != p or len(mate) != p:
             raise InvalidPAGError(f"I must have b={b} entries and nbr, mate p={p} rows each")
         seen_boundary = {}
         for j in range(p):
             P = b + 1 + j
-            if len(self.nbr[j]) != 4 or len(self.mate[j]) != 4:
+            row, mrow = nbr[j], mate[j]
+            if len(row) != 4 or len(mrow) != 4:
                 raise InvalidPAGError(f"patch {P} needs four sides S, E, N, W")
             for s in range(4):
-                v, m = self.nbr[j][s], self.mate[j][s]
-                where = f"side {SIDES[s]} of patch {P}"
-                if not 1 <= v <= b + p:
-                    raise InvalidPAGError(f"{where} names vertex {v}, outside 1..{b + p}")
-                if v <= b:
-                    if m != BOUNDARY:
-                        raise InvalidPAGError(f"{where} meets boundary segment {v}: its mate must be B")
-                    if v in seen_boundary:
-                        raise InvalidPAGError(f"boundary segment {v} is met twice ({seen_boundary[v]} and {where})")
-                    seen_boundary[v] = where
-                    if self.I[v - 1] != P:
-                        raise InvalidPAGError(f"{where} meets segment {v} but I({v}) = {self.I[v - 1]}")
-                else:
-                    if not 0 <= m <= 3:
-                        raise InvalidPAGError(f"{where} meets patch {v}: its mate must be a side S/E/N/W")
-                    q = v - b - 1
-                    if (v, m) == (P, s):
-                        raise InvalidPAGError(f"{where} is glued to itself")
-                    if self.nbr[q][m] != P or self.mate[q][m] != s:
-                        raise InvalidPAGError(f"{where} meets side {SIDES[m]} of patch {v}, which does not meet it back")
-        missing = [k for k in range(1, b + 1) if k not in seen_boundary]
-        if missing:
+                v, m = row[s], mrow[s]
+                if 1 <= v <= b:
+                    if m == BOUNDARY and v not in seen_boundary and I[v - 1] == P:
+                        seen_boundary[v] = (j, s)
+                        continue
+                elif b < v <= b + p and 0 <= m <= 3 and (v, m) != (P, s):
+                    back = nbr[v - b - 1]
+                    if back[m] == P and mate[v - b - 1][m] == s:
+                        continue
+                _side_problem(self, j, s, seen_boundary)
+        if len(seen_boundary) != b:
+            missing = [k for k in range(1, b + 1) if k not in seen_boundary]
             raise InvalidPAGError(f"boundary segments {missing} are not met by any patch side")
 
     def _repr_png_(self):
@@ -277,6 +266,29 @@ class PAG:
         from ..io.draw import png_bytes
 
         return png_bytes(self)
+
+
+def _side_problem(pag, j, s, seen_boundary):
+    """Raise the one-line error for side ``s`` of patch ``b+1+j``, which breaks the PAG's consistency."""
+    b, p = pag.b, pag.p
+    P = b + 1 + j
+    v, m = pag.nbr[j][s], pag.mate[j][s]
+    where = f"side {SIDES[s]} of patch {P}"
+    if not 1 <= v <= b + p:
+        raise InvalidPAGError(f"{where} names vertex {v}, outside 1..{b + p}")
+    if v <= b:
+        if m != BOUNDARY:
+            raise InvalidPAGError(f"{where} meets boundary segment {v}: its mate must be B")
+        if v in seen_boundary:
+            jj, ss = seen_boundary[v]
+            raise InvalidPAGError(f"boundary segment {v} is met twice (side {SIDES[ss]} of patch {b + 1 + jj} "
+                                  f"and {where})")
+        raise InvalidPAGError(f"{where} meets segment {v} but I({v}) = {pag.I[v - 1]}")
+    if not 0 <= m <= 3:
+        raise InvalidPAGError(f"{where} meets patch {v}: its mate must be a side S/E/N/W")
+    if (v, m) == (P, s):
+        raise InvalidPAGError(f"{where} is glued to itself")
+    raise InvalidPAGError(f"{where} meets side {SIDES[m]} of patch {v}, which does not meet it back")
 
 
 def _prime_factors(n):

@@ -7,7 +7,9 @@ import pytest
 
 from pagenum import canonical_code, iter_codes, iter_pags
 from pagenum.errors import CatalogError
-from pagenum.io.catalog import pag_from_record, read_catalog, write_catalog
+from pagenum.generators.parallel_listing import iter_codes_sharded
+from pagenum.io.catalog import pag_from_record, read_catalog, record, record_text, write_catalog, write_records
+from pagenum.model.pag import PAG
 from pagenum.model.darts import quad_layout
 
 
@@ -132,3 +134,28 @@ def test_golden_ids_small_cell():
                              "N": [8, 10, 10, 5], "W": [9, 9, 6, 9], "S": [1, 7, 7, 8],
                              "mates": ["BBSS", "NBSE", "WWWB", "NBBN"]})
     assert canonical_code(first) == codes[0]
+
+
+@pytest.mark.parametrize("cell, workers", [((8, 5), 1), ((10, 6), 2)])
+def test_golden_digests_from_lines_written_by_workers(tmp_path, cell, workers):
+    """The catalog lines the workers write (:func:`record_text`, the id spliced in
+    after) are the bytes of the records written one by one: the golden digests."""
+    b, p = cell
+    lines = iter_codes_sharded(b, p, workers, depth=4, encode=record_text)
+    header = write_catalog(tmp_path / "w.jsonl", b, [(p, lines)], encoded=True)
+    assert header["sha256"] == GOLDEN[cell]
+
+
+def test_valid_only_lines_written_by_workers(tmp_path):
+    """Under a pattern: the lines from the workers (ids = full-cell ranks + 1) are the
+    records of the valid PAGs written one by one, header and all."""
+    b, p, pattern = 8, 7, "NCCNCCCC"
+    ranked = list(iter_codes_sharded(b, p, 1, pattern=pattern, ranked=True))
+    assert ranked
+    one_by_one = write_records(tmp_path / "a.jsonl", b,
+                               [(p, (record(PAG.from_code(b, c), r + 1, c) for r, c in ranked))], pattern=pattern)
+    lines = ((r + 1, text) for r, text in iter_codes_sharded(b, p, 2, depth=4, pattern=pattern, ranked=True,
+                                                            encode=record_text))
+    from_workers = write_catalog(tmp_path / "b.jsonl", b, [(p, lines)], pattern=pattern, encoded=True)
+    assert from_workers == one_by_one
+    assert (tmp_path / "a.jsonl").read_bytes() == (tmp_path / "b.jsonl").read_bytes()

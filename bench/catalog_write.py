@@ -1,0 +1,94 @@
+"""Benchmark: writing a catalog, ``pagenum catalog B P``, this tree beside a baseline commit.
+
+    python bench/catalog_write.py [--cells 12,9 14,11] [--workers 1 2] [--baseline REV] [--rounds 1]
+
+Every figure is one **fresh process** running the whole command
+``python -m pagenum -q catalog B P -o FILE --yes --workers W`` (interpreter start,
+imports, listing with generator G, the records, the file): its wall time, its CPU
+time (the command and its workers) and its peak resident memory.  With
+``--baseline REV`` the code of commit ``REV`` runs the same commands in the same
+run, interleaved, and the two catalogs are compared byte for byte (they must be
+equal).  A column ``listing`` times ``pagenum count B P --method G`` (the listing
+alone) with the same workers, so the records' share is visible.  Prints Markdown
+and the load average.
+"""
+from __future__ import annotations
+
+import argparse
+import filecmp
+import os
+import resource
+import subprocess
+import sys
+import tempfile
+import time
+
+from common import ROOT
+from count_cold import exported
+
+
+def run(tree, args, out_dir):
+    """``(wall s, CPU s, peak MB)`` of ``python -m pagenum -q ARGS`` with ``tree``'s code."""
+    env = dict(os.environ, PYTHONPATH=str(tree), OPENBLAS_NUM_THREADS="1")
+    before = resource.getrusage(resource.RUSAGE_CHILDREN)
+    t0 = time.perf_counter()
+    out = subprocess.run([sys.executable, "-m", "pagenum", "-q", *args], capture_output=True, text=True,
+                         env=env, cwd=out_dir)
+    wall = time.perf_counter() - t0
+    after = resource.getrusage(resource.RUSAGE_CHILDREN)
+    if out.returncode:
+        raise RuntimeError(f"pagenum {' '.join(args)} failed in {tree}:\n{out.stderr}")
+    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
+    return wall, cpu, after.ru_maxrss / 1024  # ru_maxrss: the largest child so far (KiB on Linux)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--cells", nargs="+", default=["12,9", "14,11"])
+    ap.add_argument("--workers", nargs="+", type=int, default=[1, 2])
+    ap.add_argument("--baseline", default=None, help="a commit to time beside this tree")
+    ap.add_argument("--rounds", type=int, default=1, help="fresh processes per figure (the fastest is kept)")
+    args = ap.parse_args(argv)
+    cells = [tuple(map(int, c.split(","))) for c in args.cells]
+    rows = []
+    with tempfile.TemporaryDirectory(prefix="pag-catalog-") as out_dir:
+        trees = [("this tree", ROOT)]
+        baseline = exported(args.baseline) if args.baseline else None
+        if baseline is not None:
+            trees.append((f"baseline {args.baseline}", baseline.__enter__()))
+        try:
+            for b, p in cells:
+                for w in args.workers:
+                    listing = min(run(ROOT, ["count", str(b), str(p), "--method", "G", "--yes", "--workers", str(w)],
+                                      out_dir)[0] for _ in range(args.rounds))
+                    files = []
+                    for name, tree in trees:
+                        best = None
+                        for r in range(args.rounds):
+                            path = os.path.join(out_dir, f"{b}-{p}-{w}-{len(files)}.jsonl")
+                            if os.path.exists(path):
+                                os.remove(path)
+                            fig = run(tree, ["catalog", str(b), str(p), "-o", path, "--yes", "--workers", str(w)],
+                                      out_dir)
+                            best = fig if best is None or fig[0] < best[0] else best
+                        files.append(path)
+                        rows.append((b, p, w, name, listing, *best))
+                    if len(files) == 2 and not filecmp.cmp(*files, shallow=False):
+                        raise RuntimeError(f"the catalogs of ({b}, {p}) differ between the trees")
+                    for path in files:
+                        os.remove(path)
+        finally:
+            if baseline is not None:
+                baseline.__exit__(None, None, None)
+    print("| cell | workers | code | listing alone (this tree) | catalog wall | catalog CPU | peak memory |")
+    print("|---|---|---|---|---|---|---|")
+    for b, p, w, name, listing, wall, cpu, mem in rows:
+        print(f"| ({b}, {p}) | {w} | {name} | {listing:.1f} s | {wall:.1f} s | {cpu:.1f} s | {mem:.0f} MB |")
+    print(f"\nload average after the run: {os.getloadavg()[0]:.2f}")
+    if args.baseline:
+        print("the catalogs of both trees are byte-identical")
+
+
+if __name__ == "__main__":
+    sys.path.insert(0, str(ROOT / "bench"))
+    main()
