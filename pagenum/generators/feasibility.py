@@ -25,7 +25,7 @@ from .filling import filling_polynomial, pattern_filling
 from .pattern_regions import pattern_shape
 from .regions import lower_bound, shape
 
-EXACT = 2  # the oracle is exact for regions that get at most this many patches
+EXACT = 1  # the oracle is exact for regions that get at most this many patches (bench/oracle_choice.py)
 SMALL = 4  # ... and for regions with at most this many open darts, up to the cell's patches (bench/enumerate.py)
 PATTERN_EXACT = 1  # ... and knows the corner pattern up to this many (bench/valid_generation.py)
 MASK_BITS = 15  # feasibility masks cover 0..MASK_BITS new patches

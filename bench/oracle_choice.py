@@ -1,0 +1,100 @@
+"""Benchmark: how exact generator G's filling oracle should be, cold and warm, per cell.
+
+    python bench/oracle_choice.py [--rounds 3] [--cells 12,9 12,10 14,10] [--pattern CNNCCCCNNCCC]
+                                  [--configs 2,4 1,4 0,4] [--pattern-configs 1,2,4 1,1,4 0,0,4]
+
+For every cell and oracle configuration G lists the cell in a **fresh process**
+(cold: no region known), then once more in it (warm); CPU seconds, the fastest
+of ``--rounds`` interleaved rounds.  A full-cell configuration ``E,S`` is the
+oracle exact up to ``E`` new patches per region and up to the cell's patches for
+regions of at most ``S`` open darts (``EXACT``, ``SMALL`` of
+:mod:`pagenum.generators.feasibility`); a pattern configuration ``P,E,S`` adds
+``PATTERN_EXACT`` = ``P`` (the corner pattern known up to ``P`` new patches) for the
+valid-only search under ``--pattern`` on the cells of its b.  The branches entered
+and dead come from one more search (not timed).  The listing is the same for
+every configuration (the oracle only cuts branches with no PAG); the script
+checks the counts.  Prints a Markdown table and the load average.
+"""
+from __future__ import annotations
+
+import argparse
+import json
+import os
+import subprocess
+import sys
+
+SCRIPT = r"""
+import json, sys, time
+from pagenum.generators.canonical_growth import CanonicalGrowth, search_stats
+from pagenum.generators.feasibility import BoundedOracle, PatternOracle, mask_bits
+from pagenum.generators.growth_rules import FullRules
+from pagenum.generators.pattern_rules import PatternRules
+from pagenum.model.corner_pattern import CornerPattern
+
+b, p, pe, ex, sm = map(int, sys.argv[1:6])
+pattern = None if sys.argv[6] == "-" else sys.argv[6]
+
+
+def rules():
+    if pattern is None:
+        return FullRules(b, BoundedOracle(b, mask_bits(p), ex, sm, p - 1))
+    flags = CornerPattern.parse(pattern, b)
+    return PatternRules(b, flags, PatternOracle(b, mask_bits(p), flags.flags, pe, ex, sm, p - 1))
+
+
+t = time.process_time()
+n = len(CanonicalGrowth(b, p, rules()).run())
+cold = time.process_time() - t
+t = time.process_time()
+CanonicalGrowth(b, p, rules()).run()
+warm = time.process_time() - t
+stats = search_stats(b, p, rules=rules()) if sys.argv[7] == "stats" else None
+print(json.dumps([n, cold, warm, stats]))
+"""
+
+
+def fresh(b, p, config, pattern, stats):
+    """``[PAGs, cold CPU s, warm CPU s, search stats or None]`` of one fresh process."""
+    pe, ex, sm = config if pattern else (0, *config)
+    args = [str(b), str(p), str(pe), str(ex), str(sm), pattern or "-", "stats" if stats else "-"]
+    out = subprocess.run([sys.executable, "-c", SCRIPT, *args], capture_output=True, text=True,
+                         env=dict(os.environ, OPENBLAS_NUM_THREADS="1"))
+    if out.returncode:
+        raise RuntimeError(out.stderr)
+    return json.loads(out.stdout)
+
+
+def main(argv=None):
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("--rounds", type=int, default=3)
+    ap.add_argument("--cells", nargs="+", default=["12,9", "12,10", "14,10"])
+    ap.add_argument("--pattern", default="CNNCCCCNNCCC", help="a corner pattern (default: the Flow Passage's)")
+    ap.add_argument("--configs", nargs="+", default=["2,4", "1,4", "0,4"])
+    ap.add_argument("--pattern-configs", nargs="+", default=["1,2,4", "1,1,4", "0,0,4"])
+    args = ap.parse_args(argv)
+    cells = [tuple(map(int, c.split(","))) for c in args.cells]
+    jobs = []
+    for b, p in cells:
+        jobs += [(b, p, tuple(map(int, c.split(","))), None) for c in args.configs]
+        if len(args.pattern) == b:
+            jobs += [(b, p, tuple(map(int, c.split(","))), args.pattern) for c in args.pattern_configs]
+    results = {job: [] for job in jobs}
+    for r in range(args.rounds):
+        for job in jobs:
+            results[job].append(fresh(*job, stats=r == 0))
+    print("| cell | pattern | PATTERN_EXACT, EXACT, SMALL | PAGs | cold CPU s | warm CPU s | branches (dead) |")
+    print("|---|---|---|---|---|---|---|")
+    counts = {}
+    for (b, p, config, pattern), runs in results.items():
+        n = runs[0][0]
+        if counts.setdefault((b, p, pattern), n) != n:
+            raise RuntimeError(f"({b}, {p}) {pattern}: the configurations list different numbers of PAGs")
+        st = runs[0][3]
+        name = ", ".join(map(str, config if pattern else ("-", *config)))
+        print(f"| ({b}, {p}) | {pattern or 'full cell'} | {name} | {n} | {min(x[1] for x in runs):.2f} | "
+              f"{min(x[2] for x in runs):.3f} | {st['entered']} ({st['dead']}) |")
+    print(f"\nload average after the run: {os.getloadavg()[0]:.2f}")
+
+
+if __name__ == "__main__":
+    main()
