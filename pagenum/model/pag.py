@@ -107,7 +107,16 @@ class PAG:
         mate = tuple(tuple(side[i:i + 4]) for i in range(0, 4 * p, 4))
         if 0 in I:
             raise InvalidPAGError(f"code leaves boundary segments {[k + 1 for k, v in enumerate(I) if v == 0]} unmatched")
-        return cls(b, p, tuple(I), nbr, mate)
+        return cls._of_int_tuples(int(b), p, tuple(I), nbr, mate)
+
+    @classmethod
+    def _of_int_tuples(cls, b, p, I, nbr, mate) -> "PAG":
+        """The PAG of fields that are tuples of ints already (no copy), checked."""
+        pag = object.__new__(cls)
+        for name, value in (("b", b), ("p", p), ("I", I), ("nbr", nbr), ("mate", mate)):
+            object.__setattr__(pag, name, value)
+        pag._check_consistency()
+        return pag
 
     # ------------------------------------------------------- the five functions
     S = property(lambda self: _column(self.nbr, 0), doc="S(P): the vertex across side S of each patch.")
