@@ -2,7 +2,7 @@
 
     python bench/catalog_write.py [--cells 12,9 14,11] [--workers 1 2] [--baseline REV] [--rounds 1]
 
-Every figure is one **fresh process** running the whole command
+Every figure is one **fresh process** (measured by a wrapper process of its own) running the whole command
 ``python -m pagenum -q catalog B P -o FILE --yes --workers W`` (interpreter start,
 imports, listing with generator G, the records, the file): its wall time, its CPU
 time (the command and its workers) and its peak resident memory.  With
@@ -16,30 +16,35 @@ from __future__ import annotations
 
 import argparse
 import filecmp
+import json
 import os
-import resource
 import subprocess
 import sys
 import tempfile
-import time
 
 from common import ROOT
 from count_cold import exported
 
 
+WRAP = r"""
+import json, resource, subprocess, sys, time
+t0 = time.perf_counter()
+code = subprocess.run(sys.argv[1:]).returncode
+use = resource.getrusage(resource.RUSAGE_CHILDREN)
+print(json.dumps([code, time.perf_counter() - t0, use.ru_utime + use.ru_stime, use.ru_maxrss / 1024]))
+"""
+
+
 def run(tree, args, out_dir):
-    """``(wall s, CPU s, peak MB)`` of ``python -m pagenum -q ARGS`` with ``tree``'s code."""
+    """``(wall s, CPU s, peak MB)`` of ``python -m pagenum -q ARGS`` with ``tree``'s code, measured by a
+    wrapper process of its own (so the CPU and the peak are of this command and its workers alone)."""
     env = dict(os.environ, PYTHONPATH=str(tree), OPENBLAS_NUM_THREADS="1")
-    before = resource.getrusage(resource.RUSAGE_CHILDREN)
-    t0 = time.perf_counter()
-    out = subprocess.run([sys.executable, "-m", "pagenum", "-q", *args], capture_output=True, text=True,
-                         env=env, cwd=out_dir)
-    wall = time.perf_counter() - t0
-    after = resource.getrusage(resource.RUSAGE_CHILDREN)
-    if out.returncode:
+    out = subprocess.run([sys.executable, "-c", WRAP, sys.executable, "-m", "pagenum", "-q", *args],
+                         capture_output=True, text=True, env=env, cwd=out_dir)
+    code, wall, cpu, peak = json.loads(out.stdout.strip().splitlines()[-1])
+    if code:
         raise RuntimeError(f"pagenum {' '.join(args)} failed in {tree}:\n{out.stderr}")
-    cpu = (after.ru_utime - before.ru_utime) + (after.ru_stime - before.ru_stime)
-    return wall, cpu, after.ru_maxrss / 1024  # ru_maxrss: the largest child so far (KiB on Linux)
+    return wall, cpu, peak  # peak: the largest process of the run (ru_maxrss, KiB on Linux)
 
 
 def main(argv=None):
