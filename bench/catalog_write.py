@@ -15,6 +15,7 @@ and the load average.
 from __future__ import annotations
 
 import argparse
+import contextlib
 import filecmp
 import json
 import os
@@ -56,35 +57,29 @@ def main(argv=None):
     args = ap.parse_args(argv)
     cells = [tuple(map(int, c.split(","))) for c in args.cells]
     rows = []
-    with tempfile.TemporaryDirectory(prefix="pag-catalog-") as out_dir:
+    with tempfile.TemporaryDirectory(prefix="pag-catalog-") as out_dir, contextlib.ExitStack() as stack:
         trees = [("this tree", ROOT)]
-        baseline = exported(args.baseline) if args.baseline else None
-        if baseline is not None:
-            trees.append((f"baseline {args.baseline}", baseline.__enter__()))
-        try:
-            for b, p in cells:
-                for w in args.workers:
-                    listing = min(run(ROOT, ["count", str(b), str(p), "--method", "G", "--yes", "--workers", str(w)],
-                                      out_dir)[0] for _ in range(args.rounds))
-                    files = []
-                    for name, tree in trees:
-                        best = None
-                        for r in range(args.rounds):
-                            path = os.path.join(out_dir, f"{b}-{p}-{w}-{len(files)}.jsonl")
-                            if os.path.exists(path):
-                                os.remove(path)
-                            fig = run(tree, ["catalog", str(b), str(p), "-o", path, "--yes", "--workers", str(w)],
-                                      out_dir)
-                            best = fig if best is None or fig[0] < best[0] else best
-                        files.append(path)
-                        rows.append((b, p, w, name, listing, *best))
-                    if len(files) == 2 and not filecmp.cmp(*files, shallow=False):
-                        raise RuntimeError(f"the catalogs of ({b}, {p}) differ between the trees")
-                    for path in files:
-                        os.remove(path)
-        finally:
-            if baseline is not None:
-                baseline.__exit__(None, None, None)
+        if args.baseline:
+            trees.append((f"baseline {args.baseline}", stack.enter_context(exported(args.baseline))))
+        for b, p in cells:
+            for w in args.workers:
+                listing = min(run(ROOT, ["count", str(b), str(p), "--method", "G", "--yes", "--workers", str(w)],
+                                  out_dir)[0] for _ in range(args.rounds))
+                files = []
+                for name, tree in trees:
+                    path = os.path.join(out_dir, f"{b}-{p}-{w}-{len(files)}.jsonl")
+                    best = None
+                    for _ in range(args.rounds):
+                        if os.path.exists(path):
+                            os.remove(path)
+                        fig = run(tree, ["catalog", str(b), str(p), "-o", path, "--yes", "--workers", str(w)], out_dir)
+                        best = fig if best is None or fig[0] < best[0] else best
+                    files.append(path)
+                    rows.append((b, p, w, name, listing, *best))
+                if len(files) == 2 and not filecmp.cmp(*files, shallow=False):
+                    raise RuntimeError(f"the catalogs of ({b}, {p}) differ between the trees")
+                for path in files:
+                    os.remove(path)
     print("| cell | workers | code | listing alone (this tree) | catalog wall | catalog CPU | peak memory |")
     print("|---|---|---|---|---|---|---|")
     for b, p, w, name, listing, wall, cpu, mem in rows:
@@ -95,5 +90,4 @@ def main(argv=None):
 
 
 if __name__ == "__main__":
-    sys.path.insert(0, str(ROOT / "bench"))
     main()
