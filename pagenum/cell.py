@@ -219,6 +219,8 @@ class ValidCell(PAGSet):
         PAG for a seed, depend on the cell and the pattern only."""
         import random
 
+        if method is not None and method not in VALID_SAMPLERS:
+            raise CellError(f"unknown sampler {method!r}: use one of {', '.join(VALID_SAMPLERS)}")
         rng = rng if isinstance(rng, random.Random) else random.Random(rng)
         n = self.cardinality()
         if not n:
@@ -227,8 +229,6 @@ class ValidCell(PAGSet):
             method = "rejection" if 2 * DRAW_CODES * self.cell.cardinality() <= n * n else "unrank"
         if method == "unrank":
             return self.unrank(rng.randrange(n))
-        if method != "rejection":
-            raise CellError(f"unknown sampler {method!r}: use one of {', '.join(VALID_SAMPLERS)}")
         while True:
             pag = random_pag(self.cell.b, self.cell.p, rng)
             if self.pattern.admits_code(pag.code):

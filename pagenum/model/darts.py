@@ -34,11 +34,9 @@ class DartMap:
             ccw += (d + 1, d + 2, d + 3, d)
             cw += (d + 3, d, d + 1, d + 2)
         twin = [0] * n
-        for d in range(0, base, 3):
-            twin[d] = d + 5 if d + 3 < base else 2
-        twin[2] = base - 3
-        for d in range(5, base, 3):
-            twin[d] = d - 5
+        for d in range(0, base, 3):  # boundary edge k -> k+1: dart 3(k-1) against dart 3k + 2 of vertex k+1
+            e = (d + 5) % base
+            twin[d], twin[e] = e, d
         d = base
         for row, mrow in zip(pag.nbr, pag.mate):
             for v, m in zip(row, mrow):

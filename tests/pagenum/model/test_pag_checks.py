@@ -2,7 +2,7 @@
 line, and the code's PAG the same map as the one it was read from."""
 import pytest
 
-from pagenum import iter_pags
+from pagenum import iter_codes, iter_pags
 from pagenum.errors import InvalidPAGError
 from pagenum.model.canonical import canonical_code
 from pagenum.model.pag import BOUNDARY, PAG
@@ -56,13 +56,18 @@ def test_side_not_met_back_and_missing_segment():
         PAG(**{**square, "nbr": ((1, 5, 3, 5),), "mate": ((BOUNDARY, 3, BOUNDARY, 1),)})
 
 
-@pytest.mark.parametrize("b, p", [(2, 4), (6, 5), (8, 6)])
+@pytest.mark.parametrize("b, p", [(2, 6), (6, 5), (8, 6)])
 def test_code_round_trip(b, p):
-    """``from_code`` reads the map its code was written from (every PAG of the cell)."""
-    for pag in iter_pags(b, p):
-        again = PAG.from_code(b, list(pag.code))
-        assert (again.I, again.nbr, again.mate) == (pag.I, pag.nbr, pag.mate)
-        assert canonical_code(again) == pag.code
+    """``from_code`` reads the map its code was written from: the code of the PAG it builds (computed by
+    the canonical breadth-first search, not by ``from_code``) is the code read, for every code of the cell,
+    and the map is a planar PAG layout (Euler characteristic, faces; ``DartMap.layout_problem``)."""
+    codes = list(iter_codes(b, p))
+    assert codes
+    for code in codes:
+        pag = PAG.from_code(b, list(code))
+        assert canonical_code(pag) == tuple(code)
+        assert pag.layout_problem() is None
+        assert sorted(pag.I) == sorted(b + 1 + (pos >> 2) for pos, c in enumerate(code) if c < b)
 
 
 @pytest.mark.parametrize("code, message", [
