@@ -22,8 +22,7 @@ from dataclasses import dataclass
 from typing import Protocol
 
 from .filling import filling_polynomial, pattern_filling
-from .pattern_regions import pattern_shape
-from .regions import lower_bound, shape
+from .regions import lower_bound
 
 EXACT = 1  # the oracle is exact for regions that get at most this many patches (bench/oracle_choice.py)
 SMALL = 4  # ... and for regions with at most this many open darts, up to the cell's patches (bench/enumerate.py)
@@ -60,20 +59,20 @@ def hopeless(labels, gaps) -> bool:
     return max(labels) == 0 or max(gaps) >> 8 > 1
 
 
-def feasible_mask(items, gaps, b, exact, qmax, small=0, depth=0):
-    """Bit ``q`` (``q <= qmax``) set where the region might be completed with
+def feasible_mask(labels, gaps, exact, qmax, small=0, depth=0):
+    """Bit ``q`` (``q <= qmax``) set where a region of shape ``(labels, gaps)``
+    (:func:`~pagenum.generators.regions.shape`) might be completed with
     exactly ``q`` new patches: decided exactly for ``q <= exact`` by the
     filling polynomial (for ``q <= depth`` where the region has at most ``small``
     open darts), and by the Euler bound above
     (:func:`~pagenum.generators.regions.lower_bound`; an over-estimate, so
     nothing that can be completed is ever cut)."""
-    if len(items) <= small:
+    if len(labels) <= small:
         exact = max(exact, depth)
-    labels, capped_gaps = shape(items, gaps, b)
-    if hopeless(labels, capped_gaps):
+    if hopeless(labels, gaps):
         return 0
-    lb = lower_bound(len(items), sum(gaps))
-    mask = _coefficient_bits(filling_polynomial(labels, capped_gaps, exact)) if lb <= exact else 0
+    lb = lower_bound(len(labels), sum(gaps))
+    mask = _coefficient_bits(filling_polynomial(labels, gaps, exact)) if lb <= exact else 0
     return mask | _bound_bits(lb, exact + 1, qmax) if qmax > exact else mask
 
 
@@ -92,7 +91,7 @@ def pattern_mask(key, exact, qmax, plain=None, small=0, depth=0):
     lb = lower_bound(len(labels), sum(gaps))
     mask = 0
     if lb <= exact:
-        mask = _coefficient_bits(pattern_filling(labels, gaps, cons if any(cons) else None, exact))
+        mask = _coefficient_bits(pattern_filling(labels, gaps, cons if cons and any(cons) else None, exact))
     if lb <= plain and plain > exact:
         mask |= _coefficient_bits(filling_polynomial(labels, gaps, plain), exact)
     return mask | _bound_bits(lb, plain + 1, qmax) if qmax > plain else mask
@@ -107,9 +106,10 @@ class FillingOracle(Protocol):
     def key(self) -> tuple:
         """What the masks depend on: regions are shared between searches with the same key."""
 
-    def mask(self, darts: tuple, gaps: tuple, forbidden: tuple | None) -> int:
-        """Bit ``q`` set where the region (its open darts, gaps and, under a
-        pattern, forbidden patches per dart) might be filled with ``q`` new patches."""
+    def shape_mask(self, key: tuple) -> int:
+        """Bit ``q`` set where a region of shape ``key`` (labels, capped gaps,
+        constraints under a pattern or None, :mod:`pagenum.generators.region_shapes`)
+        might be filled with ``q`` new patches."""
 
 
 @dataclass(frozen=True)
@@ -128,8 +128,8 @@ class BoundedOracle:
     def key(self) -> tuple:
         return ("bounded", self.b, self.exact, self.bits) + ((self.small, self.depth) if self.small else ())
 
-    def mask(self, darts, gaps, forbidden=None) -> int:
-        return feasible_mask(darts, gaps, self.b, self.exact, self.bits, self.small, self.depth)
+    def shape_mask(self, key) -> int:
+        return feasible_mask(key[0], key[1], self.exact, self.bits, self.small, self.depth)
 
 
 @dataclass(frozen=True)
@@ -151,6 +151,5 @@ class PatternOracle:
         key = ("pattern", self.b, self.exact, self.bits, mask, min(self.pattern_exact, self.exact))
         return key + ((self.small, self.depth) if self.small else ())
 
-    def mask(self, darts, gaps, forbidden) -> int:
-        shape = pattern_shape(darts, gaps, forbidden, self.b, self.flags)
-        return pattern_mask(shape, min(self.pattern_exact, self.exact), self.bits, self.exact, self.small, self.depth)
+    def shape_mask(self, key) -> int:
+        return pattern_mask(key, min(self.pattern_exact, self.exact), self.bits, self.exact, self.small, self.depth)

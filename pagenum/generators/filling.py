@@ -21,9 +21,10 @@ several regions at once (ranks, :mod:`pagenum.generators.ranking`).
 from __future__ import annotations
 
 from functools import lru_cache
+from itertools import accumulate
 
 from .pattern_regions import glue_constraints, grow_constraints, relabel_constraints
-from .regions import closes, grow, lower_bound, relabel, split
+from .regions import closes, grow, lower_bound, relabel, side_bounds, split
 
 _PLAIN = (None, None)  # the sides' constraints in the full cell
 
@@ -65,10 +66,15 @@ def _filling(labels, gaps, cons, qmax):
     res = [0] * (qmax + 1)
     if lower_bound(n, sum(gaps)) > qmax or max(labels) == 0 or max(gaps) >> 8 > 1:
         return tuple(res)
-    x = labels[0]
+    x, g0 = labels[0], gaps[0]
+    before = list(accumulate(gaps, initial=0))  # before[k]: the gaps of positions < k, summed
     for j in range(1, n, 2):  # an odd side never closes
         if labels[j] == x:
             continue  # a loop (same patch), or two spokes (both 0)
+        lb1, lb2 = side_bounds(n, gaps, before, g0, j)
+        spare = qmax - lb1 - lb2
+        if spare < 0:
+            continue  # the two sides need more patches than there are (known before building them)
         if cons is None:
             side_cons = _PLAIN
         else:
@@ -77,21 +83,18 @@ def _filling(labels, gaps, cons, qmax):
                 continue  # condition (2)
             side_cons = (new[1:j], new[j + 1:])
         sides = []
-        for (it, g), cs in zip(split(labels, gaps, j), side_cons):
+        for (it, g), cs, lb in zip(split(labels, gaps, j), side_cons, (lb1, lb2)):
             if it is None:
                 if not closes(g):
                     break
-            elif cs is None:
-                sides.append(relabel(it, g) + (None,))
             else:
-                sides.append(relabel_constraints(it, g, cs))
+                sides.append((it, g, cs, lb))
         else:
-            bounds = [lower_bound(len(side[0]), sum(side[1])) for side in sides]
-            spare = qmax - sum(bounds)
-            if spare < 0:
-                continue  # the two sides need more patches than are left
+            if len(sides) == 2 and len(sides[1][0]) < len(sides[0][0]):
+                sides.reverse()  # the cheaper side first
             polys = []
-            for side, lb in sorted(zip(sides, bounds), key=lambda s: len(s[0][0])):  # the cheaper side first
+            for it, g, cs, lb in sides:
+                side = relabel(it, g) + (None,) if cs is None else relabel_constraints(it, g, cs)
                 f = _filling(*side, spare + lb)  # a side's higher terms meet the other's zeros below its bound
                 if not any(f):
                     break

@@ -9,8 +9,10 @@ under a corner pattern).  Which numbers of new patches can still fill a region
 is the business of the rules' filling oracle (:mod:`pagenum.generators.feasibility`).
 
 There is one :class:`Region` object per distinct region per process (its
-table, :func:`region_table`), so what is learnt about a region (its masks, its
-entries, its closings) serves every search that meets it again.
+table, :func:`region_table`), so what is learnt about a region (its entries,
+its closings as darts) serves every search that meets it again; what depends
+only on its shape (masks, gluings, closings) is learnt once per shape
+(:mod:`pagenum.generators.region_shapes`).
 """
 from __future__ import annotations
 
@@ -18,29 +20,26 @@ from dataclasses import dataclass, field
 from typing import NamedTuple, Protocol
 
 from .feasibility import BoundedOracle
-from .regions import closes, closings, grow, initial_region, shape, split, sumset
+from .region_shapes import Shape, ShapeBook
+from .regions import initial_region, shape
 
 MAX_REGIONS = 2_000_000  # a region table is emptied when it grows past this
 
 
 @dataclass(slots=True, eq=False)
 class Region:
-    """A face of the partial map, one object per distinct one."""
+    """A face of the partial map, one object per distinct one: its open darts and their :class:`Shape`."""
 
     darts: tuple  # the open darts of its boundary walk, in walk order (code values)
-    gaps: tuple  # after each dart, the edges to the next: traversals + 256 * boundary edges
-    mask: int  # the oracle's feasibility mask: bit q where q new patches might fill it
-    forbidden: tuple | None = None  # per open dart, bit t where a spoke may not join patch t (a pattern)
+    shape: Shape  # what it allows, learnt once per shape (:mod:`pagenum.generators.region_shapes`)
+    mask: int  # the shape's feasibility mask: bit q where q new patches might fill it
     entries: dict = field(default_factory=dict)  # first dart -> its Entry
-    closings: list | None = None  # the closings that keep the rules, once asked
+    closings: list | None = None  # the closings that keep the rules, as dart pairs, once asked
     all_closings: list | None = None  # every closing, flagged, once asked (for ranks)
-    plain_shape: tuple | None = None  # its shape in the full cell, once asked
 
-    def full_shape(self, b) -> tuple:
-        """Its shape in the full cell (:func:`~pagenum.generators.regions.shape`; no pattern), kept."""
-        if self.plain_shape is None:
-            self.plain_shape = shape(self.darts, self.gaps, b)
-        return self.plain_shape
+    def full_shape(self, b=None) -> tuple:
+        """Its shape in the full cell (:func:`~pagenum.generators.regions.shape`; no pattern)."""
+        return self.shape.key[:2]
 
 
 class Move(NamedTuple):
@@ -57,10 +56,9 @@ class Entry:
     """A region entered at one of its open darts: what G needs there, worked out once."""
 
     walk: tuple  # the region's darts from the entry dart on
-    gaps: tuple  # the gaps after them
     moves: list  # the Moves, in increasing partner value
-    sides: list | None = None  # per move, the plain shapes of its open sides (None: those of its regions)
-    forbidden: tuple | None = None  # the forbidden patches per dart of the walk (a pattern)
+    sides: list  # per move, the plain shapes of its open sides (cut or not: for ranks)
+    shape: object  # the EntryShape it maps to darts
     grown: dict = field(default_factory=dict)  # patches placed -> the region after a new patch
 
 
@@ -91,75 +89,86 @@ _TABLES = {}
 
 
 def region_table(key) -> dict:
-    """The regions met so far in this process under the oracle key ``key``."""
-    table = _TABLES.setdefault(key, {})
-    if len(table) > MAX_REGIONS:
-        table.clear()
-    return table
+    """The regions met so far in this process under the oracle key ``key``, by ``(darts, Shape)``."""
+    tables = _TABLES.get(key)
+    return {} if tables is None else tables[0]
 
 
-class FullRules:
-    """G's rules in the full cell: every gluing into the same region, every closing."""
+def _tables(oracle, constrained) -> tuple:
+    """``(regions, ShapeBook)`` of ``oracle``'s key (the regions emptied past ``MAX_REGIONS``)."""
+    tables = _TABLES.get(oracle.key)
+    if tables is None or len(tables[0]) > MAX_REGIONS:
+        tables = _TABLES[oracle.key] = ({}, ShapeBook(oracle, constrained))
+    return tables
 
-    def __init__(self, b, oracle: BoundedOracle):
+
+class ShapeRules:
+    """What the rules of the full cell and of a corner pattern share: regions are darts
+    over shapes, and every decision is the shape's (:class:`ShapeBook`), mapped to darts."""
+
+    constrained = False
+
+    def __init__(self, b, oracle):
         self.b, self.oracle, self.bits = b, oracle, oracle.bits
-        self.known = region_table(oracle.key)
+        self.known, self.book = _tables(oracle, self.constrained)
 
-    def region_of(self, items, gaps) -> Region:
-        """The one region object of these darts and gaps."""
-        key = (items, gaps)
+    def region(self, darts, sh: Shape) -> Region:
+        """The one region object of these darts over this shape."""
+        key = (darts, sh)
         reg = self.known.get(key)
         if reg is None:
-            reg = self.known[key] = Region(items, gaps, self.oracle.mask(items, gaps, None))
+            reg = self.known[key] = Region(darts, sh, sh.mask)
         return reg
-
-    def initial(self):
-        return self.region_of(*initial_region(self.b))
 
     def entry(self, region, dart):
         entry = region.entries.get(dart)
         if entry is None:
-            items, gaps = region.darts, region.gaps
-            i = items.index(dart)
-            it, gp = items[i:] + items[:i], gaps[i:] + gaps[:i]
-            entry = region.entries[dart] = Entry(it, gp, self._moves(it, gp))
+            darts = region.darts
+            i = darts.index(dart)
+            walk = darts[i:] + darts[:i]
+            es = self.book.entry(region.shape, i)
+            known, moves = self.known, []
+            for move in es.moves:
+                new = []
+                for start, stop, sh in move.sides:
+                    side = walk[start:stop]
+                    reg = known.get((side, sh))
+                    new.append(reg if reg is not None else self.region(side, sh))
+                moves.append((walk[move.j], new, move.mask, move.plain))
+            moves.sort(key=_partner)
+            entry = region.entries[dart] = Entry(walk, [Move(y, new, mask) for y, new, mask, _ in moves],
+                                                 [plain for *_, plain in moves], es)
         return entry
 
-    def _moves(self, it, gp):
-        """The gluings of the walk's first dart that leave fillable regions, in
-        increasing partner value (no loop, no odd side, closed sides are faces)."""
-        b, bits = self.b, self.bits
-        t = (it[0] - b) >> 2
-        moves = []
-        for y, j in sorted((it[j], j) for j in range(1, len(it), 2)):
-            if y >= b and (y - b) >> 2 == t:
-                continue  # a loop
-            new = []
-            combined = 1
-            for side_items, side_gaps in split(it, gp, j):
-                if side_items is None:
-                    if not closes(side_gaps):
-                        break
-                else:
-                    region = self.region_of(side_items, side_gaps)
-                    if not region.mask:
-                        break
-                    combined = sumset(combined, region.mask, bits)
-                    new.append(region)
-            else:
-                moves.append(Move(y, new, combined))
-        return moves
-
     def grown(self, entry, dart0):
-        return self.region_of(*grow(entry.walk, entry.gaps, (dart0 + 3, dart0 + 2, dart0 + 1)))
+        return self.region((dart0 + 3, dart0 + 2, dart0 + 1) + entry.walk[1:], entry.shape.grown)
 
     def closings(self, region, every):
-        opts = region.closings
+        opts = region.all_closings if every else region.closings
         if opts is None:
-            items = region.darts
-            opts = region.closings = [(tuple((items[i], items[j]) for i, j in m), True)
-                                      for m in closings(*region.full_shape(self.b))]
+            darts = region.darts
+            opts = [(tuple((darts[i], darts[j]) for i, j in m), ok)
+                    for m, ok in self.book.closings(region.shape, every)]
+            if every:
+                region.all_closings = opts
+            else:
+                region.closings = opts
         return opts
 
     def side_shapes(self, entry, k):
-        return [r.full_shape(self.b) for r in entry.moves[k].regions]
+        return list(entry.sides[k])
+
+
+def _partner(move):
+    return move[0]
+
+
+class FullRules(ShapeRules):
+    """G's rules in the full cell: every gluing into the same region, every closing."""
+
+    def __init__(self, b, oracle: BoundedOracle):
+        super().__init__(b, oracle)
+
+    def initial(self):
+        items, gaps = initial_region(self.b)
+        return self.region(items, self.book.shape(shape(items, gaps, self.b) + (None,)))

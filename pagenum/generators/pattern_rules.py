@@ -3,9 +3,12 @@
 Generator G (:mod:`pagenum.generators.canonical_growth`) asks its rules
 (:class:`~pagenum.generators.growth_rules.GrowthRules`) for the regions of a
 partial map, the gluings of an open dart and the closings of a region.  These
-rules give the same walks as the full cell's, but a region also carries, per
-open spoke, the patches it may no longer be glued to (``forbidden``: bit ``t``
-where a neighbour spoke across a non-convex corner is already on patch ``t``).  So
+rules give the same walks as the full cell's, but a region's shape also carries,
+per open spoke, the patch classes it may no longer be glued to (a neighbour
+spoke across a non-convex corner is already on that patch) and whether its next
+open dart is that neighbour (the constraints of
+:mod:`pagenum.generators.pattern_regions`, worked out per shape by
+:class:`~pagenum.generators.region_shapes.ShapeBook`).  So
 
 * a gluing of patch ``t``'s dart to a spoke with ``t`` forbidden is cut at once
   (``I(k) = I(k+1)`` at a non-convex corner ``k``); gluing spoke ``s`` to
@@ -24,9 +27,9 @@ from __future__ import annotations
 
 from .feasibility import PatternOracle
 from .filling import pattern_filling
-from .growth_rules import Entry, Move, Region, region_table
-from .pattern_regions import admissible, pattern_closings, pattern_shape
-from .regions import closes, closings, grow, initial_region, shape, split, sumset
+from .growth_rules import ShapeRules
+from .pattern_regions import pattern_shape
+from .regions import initial_region
 
 
 def initial_pattern_region(b, flags):
@@ -50,95 +53,21 @@ def count_valid(b, p, pattern) -> int:
     return pattern_filling(labels, gaps, cons if any(cons) else None, p - 1)[p - 1]
 
 
-class PatternRules:
+class PatternRules(ShapeRules):
     """G's rules under the corner pattern ``pattern`` (a
     :class:`~pagenum.model.corner_pattern.CornerPattern`) for ``b`` segments;
-    ``oracle``: a :class:`~pagenum.generators.feasibility.PatternOracle` of that pattern."""
+    ``oracle``: a :class:`~pagenum.generators.feasibility.PatternOracle` of that pattern.
+    The moves are those of every gluing G would try in the full cell (mask 0 where
+    condition (2) or the oracle cuts it), with the plain shapes of their open sides."""
+
+    constrained = True
 
     def __init__(self, b, pattern, oracle: PatternOracle):
-        self.b, self.oracle, self.bits = b, oracle, oracle.bits
+        super().__init__(b, oracle)
         self.flags = pattern.flags
-        self.known = region_table(oracle.key)
-
-    def region_of(self, items, gaps, forbidden) -> Region:
-        """The one region object of these darts, gaps and forbidden patches
-        (the patches absent from the region dropped)."""
-        b = self.b
-        present = 0
-        for v in items:
-            if v >= b:
-                present |= 1 << ((v - b) >> 2)
-        forbidden = tuple(f & present for f in forbidden)
-        key = (items, gaps, forbidden)
-        reg = self.known.get(key)
-        if reg is None:
-            reg = self.known[key] = Region(items, gaps, self.oracle.mask(items, gaps, forbidden), forbidden)
-        return reg
 
     def initial(self):
         """Patch 0 on segment 1: spokes 2 and b may not join it across corners 1 and b."""
-        return self.region_of(*initial_pattern_region(self.b, self.flags))
-
-    def entry(self, region, dart):
-        """The moves of every gluing G would try in the full cell (mask 0 where
-        condition (2) or the oracle cuts it), in increasing partner value, with the
-        plain shapes of their open sides."""
-        entry = region.entries.get(dart)
-        if entry is not None:
-            return entry
-        b, flags = self.b, self.flags
-        items, gaps, forb = region.darts, region.gaps, region.forbidden
-        i = items.index(dart)
-        it, gp, fb = items[i:] + items[:i], gaps[i:] + gaps[:i], forb[i:] + forb[:i]
-        n = len(it)
-        t = (dart - b) >> 2
-        moves, sides = [], []
-        for y, j in sorted((it[j], j) for j in range(1, n, 2)):
-            if y >= b and (y - b) >> 2 == t:
-                continue  # a loop
-            cut = y < b and fb[j] >> t & 1
-            nf = list(fb)
-            if y < b and not cut:
-                if j + 1 < n and flags[y] and it[j + 1] == (y + 1) % b:
-                    nf[j + 1] |= 1 << t
-                if flags[(y - 1) % b] and it[j - 1] == (y - 1) % b:
-                    nf[j - 1] |= 1 << t
-            new, open_sides, combined = [], [], 0 if cut else 1
-            for (side_items, side_gaps), side_forb in zip(split(it, gp, j), (nf[1:j], nf[j + 1:])):
-                if side_items is None:
-                    if not closes(side_gaps):
-                        break
-                else:
-                    open_sides.append(shape(side_items, side_gaps, b))
-                    if combined:
-                        side = self.region_of(side_items, side_gaps, side_forb)
-                        combined = sumset(combined, side.mask, self.bits) if side.mask else 0
-                        new.append(side)
-            else:
-                moves.append(Move(y, new, combined))
-                sides.append(open_sides)
-        entry = region.entries[dart] = Entry(it, gp, moves, sides, fb)
-        return entry
-
-    def grown(self, entry, dart0):
-        """The region after hanging a new patch (dart 0 = ``dart0``) on the walk's first dart."""
-        return self.region_of(*grow(entry.walk, entry.gaps, (dart0 + 3, dart0 + 2, dart0 + 1)),
-                              (0, 0, 0) + entry.forbidden[1:])
-
-    def closings(self, region, every):
-        """The closings of a region as ``(dart pairs, keeps condition (2))``;
-        only the valid ones unless ``every``."""
-        opts = region.all_closings if every else region.closings
-        if opts is None:
-            items = region.darts
-            labels, capped, cons = pattern_shape(items, region.gaps, region.forbidden, self.b, self.flags)
-            ms = closings(labels, capped) if every else pattern_closings(labels, capped, cons)
-            opts = [(tuple((items[i], items[j]) for i, j in m), admissible(labels, cons, m)) for m in ms]
-            if every:
-                region.all_closings = opts
-            else:
-                region.closings = opts
-        return opts
-
-    def side_shapes(self, entry, k):
-        return entry.sides[k]
+        items, gaps, forbidden = initial_pattern_region(self.b, self.flags)
+        labels, capped, cons = pattern_shape(items, gaps, forbidden, self.b, self.flags)
+        return self.region(items, self.book.shape((labels, capped, cons if any(cons) else None)))

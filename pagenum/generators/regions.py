@@ -19,6 +19,7 @@ filled is :mod:`pagenum.generators.filling`.
 from __future__ import annotations
 
 from functools import lru_cache
+from itertools import accumulate
 
 BOUNDARY_EDGE = 1 << 8
 
@@ -75,6 +76,16 @@ def grow(it, gp, new_darts):
     return tuple(new_darts) + it[1:], (0, 0, gp[0] + 1) + gp[1:n - 1] + (gp[n - 1] + 1,)
 
 
+def side_bounds(n, gaps, before, g0, j):
+    """The Euler bounds of the two sides of gluing walk position 0 to ``j`` (0 for a side
+    that closes), from the summed gaps ``before`` (``before[k]``: of positions < k): what
+    :func:`split` and :func:`relabel` would give, without building the sides."""
+    first = lower_bound(j - 1, before[j - 1] - before[1] + _CAP[gaps[j - 1] + 1 + g0]) if j > 1 else 0
+    if j == n - 1:
+        return first, 0
+    return first, lower_bound(n - j - 1, before[n - 1] - before[j + 1] + _CAP[gaps[n - 1] + 1 + gaps[j]])
+
+
 def cap(g):
     """A gap with its traversals capped at 3 and boundary edges at 2: all a
     face test needs, and :func:`lower_bound` stays valid on capped gaps because
@@ -121,12 +132,13 @@ def closings(labels, gaps):
     ``(i, j)`` into the walk (non-crossing; every new face of degree >= 3 with
     at most one boundary edge; no dart glued to its own patch, no two spokes)."""
     n = len(labels)
-    if n & 1 or max(gaps) >> 8 > 1:
+    if n & 1 or max(gaps) >> 8 > 1 or lower_bound(n, sum(gaps)) > 0:
         return ()
-    x = labels[0]
+    x, g0 = labels[0], gaps[0]
+    before = list(accumulate(gaps, initial=0))
     out = []
     for j in range(1, n, 2):
-        if labels[j] == x:
+        if labels[j] == x or any(side_bounds(n, gaps, before, g0, j)):
             continue
         sides = []
         for offset, (it, g) in zip((1, j + 1), split(labels, gaps, j)):

@@ -13,7 +13,7 @@ import sympy as sp
 from pagenum.generators.canonical_growth import iter_codes, iter_ranked_codes, rules_for
 from pagenum.generators.filling import filling_polynomial, pattern_filling, product_coefficient
 from pagenum.generators.pattern_regions import pattern_shape
-from pagenum.generators.regions import shape
+from pagenum.generators.pattern_rules import initial_pattern_region
 from pagenum.model.corner_pattern import CornerPattern
 from pagenum.model.pag import PAG
 
@@ -69,8 +69,10 @@ def test_lemma1_the_cut_fires_exactly_on_invalid_pags(b, p):
 
 
 def initial_count(b, p, pattern):
-    reg = rules_for(b, p, pattern).initial()
-    return pattern_filling(*pattern_shape(reg.darts, reg.gaps, reg.forbidden, b, pattern.flags), p - 1)[p - 1]
+    items, gaps, forbidden = initial_pattern_region(b, pattern.flags)
+    labels, capped, cons = pattern_shape(items, gaps, forbidden, b, pattern.flags)
+    assert rules_for(b, p, pattern).initial().shape.key == (labels, capped, cons if any(cons) else None)
+    return pattern_filling(labels, capped, cons, p - 1)[p - 1]
 
 
 @pytest.mark.parametrize("b,p", [(b, p) for b in (2, 4, 6, 8) for p in range(1, 7)])
@@ -90,11 +92,11 @@ def test_theorem1_every_pattern_of_b6(p):
 def test_theorem2_truncated_products_are_the_products():
     b, p, pat = 10, 7, CornerPattern.parse("NCCNCNCCNC")
     list(iter_ranked_codes(b, p, pat))
-    regions = sorted(rules_for(b, p, pat).known)[:400]
+    shapes = sorted({reg.full_shape() for reg in rules_for(b, p, pat).known.values() if len(reg.darts) <= 12})
     rng = random.Random(3)
     z = sp.Symbol("z")
     for _ in range(150):
-        picked = [shape(it, gp, b) for it, gp, _ in rng.sample(regions, rng.randint(1, 3))]
+        picked = rng.sample(shapes, rng.randint(1, 3))
         q = rng.randint(0, 6)
         product = sp.Integer(1)
         for labels, gaps in picked:

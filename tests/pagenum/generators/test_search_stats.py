@@ -128,32 +128,36 @@ def test_cli_stats_needs_generator_g(capsys):
 
 @pytest.mark.parametrize("b,p,small", [(6, 6, 0), (8, 7, 0), (8, 7, 4)])
 def test_the_masks_are_sound_and_hopeless_regions_have_none(b, p, small):
-    """Every region G met: its mask holds every q with a completion (the filling
+    """Every region shape G met: its mask holds every q with a completion (the filling
     polynomial to q = p - 1, exact, computed here beyond the oracle's EXACT), and a
     region of spokes only, or with two boundary edges in a gap, has mask 0 and no completion;
     with ``small``, a region of at most that many open darts has exactly the bits q <= p - 1
-    of its completions."""
+    of its completions.  Every region met has the shape of its darts and gaps."""
     from pagenum.generators.feasibility import hopeless
     from pagenum.generators.filling import filling_polynomial
     from pagenum.generators.growth_rules import region_table
-    from pagenum.generators.regions import shape
+    from pagenum.generators.regions import patch_classes
 
     rules = FullRules(b, BoundedOracle(b, mask_bits(p), small=small, depth=p - 1))
     list(CanonicalGrowth(b, p, rules).run())
+    regions = list(region_table(rules.oracle.key).items())
+    assert len(regions) > 100
+    for (items, sh), reg in regions:
+        assert sh is reg.shape and reg.mask == sh.mask and patch_classes(items, b)[0] == sh.key[0]
     seen = hopeless_seen = 0
-    for (items, gaps), reg in list(region_table(rules.oracle.key).items()):
-        labels, capped = shape(items, gaps, b)
-        if len(items) > 8:
+    for sh in list(rules.book.shapes.values()):
+        labels, capped, _ = sh.key
+        if len(labels) > 8:
             continue
         exact = filling_polynomial(labels, capped, p - 1)
-        assert all(reg.mask >> q & 1 for q, c in enumerate(exact) if c)
-        if len(items) <= small:
-            assert all(bool(reg.mask >> q & 1) == bool(c) for q, c in enumerate(exact))
+        assert all(sh.mask >> q & 1 for q, c in enumerate(exact) if c)
+        if len(labels) <= small:
+            assert all(bool(sh.mask >> q & 1) == bool(c) for q, c in enumerate(exact))
         if hopeless(labels, capped):
             hopeless_seen += 1
-            assert reg.mask == 0 and not any(exact)
+            assert sh.mask == 0 and not any(exact)
         seen += 1
-    assert seen > 100 and hopeless_seen > 0
+    assert seen > 50 and hopeless_seen > 0
 
 
 @pytest.mark.parametrize("b,p", [(8, 7), (10, 7), pytest.param(10, 8, marks=pytest.mark.slow)])
