@@ -16,7 +16,7 @@ p <= p_max, in **fresh interpreters**, interleaved, one after the other in the s
 the three agree (same codes, same ids).  ``branches``: the branches G enters on the full
 cells, and the valid-only search (how many of them hold no valid code: dead).  ``--exact``
 adds, for the first example, the valid-only search with the oracle knowing the pattern for
-up to 0, 1, 2 new patches (``pagenum.generators.canonical_growth.PATTERN_EXACT``, default 1).
+up to 0, 1, 2 new patches (``pagenum.generators.canonical_growth.PATTERN_EXACT``, default 0).
 Prints Markdown and the load average (the machine has 2 cores and is shared).
 """
 from __future__ import annotations

@@ -62,16 +62,16 @@ def count_filling(b: int, p: int) -> int:
 def rules_for(b: int, p: int, pattern=None) -> GrowthRules:
     """G's rules for the cell ``(b, p)``: the full cell's, or those of a corner
     ``pattern`` (a :class:`~pagenum.model.corner_pattern.CornerPattern` or its
-    N/C string), with the default filling oracle (the pattern known up to
-    ``PATTERN_EXACT`` new patches; exact up to the cell's patches for regions with
-    at most ``SMALL`` open darts)."""
+    N/C string), with the default filling oracle (exact up to ``EXACT`` new patches,
+    under a pattern up to ``PATTERN_EXACT`` with the pattern known; exact up to the
+    cell's patches for regions with at most ``SMALL`` open darts; the Euler bound beyond)."""
     bits = mask_bits(p)
     if pattern is None:
         return FullRules(b, BoundedOracle(b, bits, EXACT, SMALL, p - 1))
     from ..model.corner_pattern import CornerPattern
 
     pattern = CornerPattern.parse(pattern, b)
-    return PatternRules(b, pattern, PatternOracle(b, bits, pattern.flags, PATTERN_EXACT, EXACT, SMALL, p - 1))
+    return PatternRules(b, pattern, PatternOracle(b, bits, pattern.flags, PATTERN_EXACT, PATTERN_EXACT, SMALL, p - 1))
 
 
 class CanonicalGrowth:
@@ -150,8 +150,9 @@ class CanonicalGrowth:
     def _close_all(self):
         """No patch left: every region closes by gluing alone."""
         b = self.b
-        combos = [((), True)]
-        for reg in self.regions:
+        regions = self.regions
+        combos = self.rules.closings(regions[0], self.ranked)
+        for reg in regions[1:]:
             opts = self.rules.closings(reg, self.ranked)
             combos = [(c + m, ok and w) for c, ok in combos for m, w in opts]
         found = []
@@ -163,7 +164,8 @@ class CanonicalGrowth:
                 if v >= b:
                     c[v - b] = u
             found.append((tuple(c), ok))
-        found.sort()
+        if len(found) > 1:
+            found.sort()
         for c, ok in found:
             if ok:
                 self._emit(c)

@@ -26,7 +26,7 @@ from .regions import lower_bound
 
 EXACT = 1  # the oracle is exact for regions that get at most this many patches (bench/oracle_choice.py)
 SMALL = 4  # ... and for regions with at most this many open darts, up to the cell's patches (bench/enumerate.py)
-PATTERN_EXACT = 1  # ... and knows the corner pattern up to this many (bench/valid_generation.py)
+PATTERN_EXACT = 0  # under a pattern: exact up to this many, the pattern known, nothing plain beyond (bench/oracle_choice.py)
 MASK_BITS = 15  # feasibility masks cover 0..MASK_BITS new patches
 
 

@@ -55,25 +55,27 @@ def split(it, gp, j):
     """Glue the first dart of the walk ``it`` (gaps ``gp``) to dart ``j``.
 
     Returns the two sides as ``(items, gaps)`` or, for a side that closes,
-    ``(None, face_gap)``.
+    ``(None, face_gap)``; the gaps the gluing makes are capped (:func:`cap`), so
+    the sides of capped gaps have capped gaps.
     """
     n = len(it)
     if j == 1:
-        first = (None, gp[0] + 1)
+        first = (None, _CAP[gp[0] + 1])
     else:
-        first = (it[1:j], gp[1:j - 1] + (gp[j - 1] + 1 + gp[0],))
+        first = (it[1:j], gp[1:j - 1] + (_CAP[gp[j - 1] + 1 + gp[0]],))
     if j == n - 1:
-        second = (None, gp[j] + 1)
+        second = (None, _CAP[gp[j] + 1])
     else:
-        second = (it[j + 1:], gp[j + 1:n - 1] + (gp[n - 1] + 1 + gp[j],))
+        second = (it[j + 1:], gp[j + 1:n - 1] + (_CAP[gp[n - 1] + 1 + gp[j]],))
     return first, second
 
 
 def grow(it, gp, new_darts):
     """Hang a new patch on the first dart of the walk; ``new_darts`` are its
-    darts 3, 2, 1 (the order in which the walk now meets them)."""
+    darts 3, 2, 1 (the order in which the walk now meets them); the gaps it
+    changes are capped (:func:`cap`)."""
     n = len(it)
-    return tuple(new_darts) + it[1:], (0, 0, gp[0] + 1) + gp[1:n - 1] + (gp[n - 1] + 1,)
+    return tuple(new_darts) + it[1:], (0, 0, _CAP[gp[0] + 1]) + gp[1:n - 1] + (_CAP[gp[n - 1] + 1],)
 
 
 def side_bounds(n, gaps, before, g0, j):
@@ -154,8 +156,9 @@ def closings(labels, gaps):
 
 
 def relabel(labels, gaps):
-    """A walk's patch classes renumbered by first appearance (0 stays the spoke) and its gaps capped."""
-    return _renumbered(labels), tuple(map(_CAP.__getitem__, gaps))
+    """A walk's patch classes renumbered by first appearance (0 stays the spoke), its gaps
+    (capped already: those of a region's shape, and what :func:`split` and :func:`grow` make) kept."""
+    return _renumbered(labels), gaps
 
 
 @lru_cache(maxsize=1 << 18)

@@ -8,7 +8,7 @@ from itertools import accumulate
 import pytest
 
 from pagenum.generators.canonical_growth import CanonicalGrowth, rules_for
-from pagenum.generators.regions import closes, grow, lower_bound, relabel, shape, side_bounds, split
+from pagenum.generators.regions import cap, closes, grow, lower_bound, shape, side_bounds, split
 
 
 def _met(b, p, pattern=None):
@@ -53,7 +53,7 @@ def test_side_bounds_are_the_bounds_of_the_sides_built():
         n = len(labels)
         before = list(accumulate(gaps, initial=0))
         for j in range(1, n, 2):
-            want = tuple(0 if it is None else lower_bound(len(it), sum(relabel(it, g)[1]))
+            want = tuple(0 if it is None else lower_bound(len(it), sum(cap(x) for x in g))
                          for it, g in split(labels, gaps, j))
             assert side_bounds(n, gaps, before, gaps[0], j) == want
             seen += 1

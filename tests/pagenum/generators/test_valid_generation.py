@@ -80,7 +80,8 @@ def test_random_patterns_b8(flags, p):
 @pytest.mark.parametrize("b,p,depth", [(8, 6, 3), (10, 7, 5), (6, 6, 2)])
 def test_prefixes_and_split_depth_keep_their_meaning(b, p, depth):
     """The plan at a depth, each prefix run on its own, is the serial output; a prefix item's
-    rank is the rank of its first code; the prefixes are those of the full plan that hold a valid code."""
+    rank is the rank of its first code; the prefixes hold those of the full plan that hold a valid code, and
+    any other holds no PAG at all."""
     for pattern in patterns(b, 2, depth)[1:]:
         plan = list(iter_ranked_codes(b, p, pattern, split_depth=depth))
         serial = list(iter_ranked_codes(b, p, pattern))
@@ -97,7 +98,8 @@ def test_prefixes_and_split_depth_keep_their_meaning(b, p, depth):
         assert joined == serial
         full_prefixes = [it[1] for it in iter_codes(b, p, split_depth=depth) if it[0] == "prefix"]
         valid_prefixes = [it[1] for it in iter_codes(b, p, split_depth=depth, pattern=pattern) if it[0] == "prefix"]
-        assert set(valid_prefixes) <= set(full_prefixes)
+        for extra in set(valid_prefixes) - set(full_prefixes):  # the oracles differ: a dead branch of the pattern's
+            assert not list(iter_codes(b, p, prefix=extra))
         holding = [q for q in full_prefixes if any(True for _ in iter_codes(b, p, prefix=q, pattern=pattern))]
         assert set(holding) <= set(valid_prefixes)
 
