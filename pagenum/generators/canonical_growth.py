@@ -195,7 +195,7 @@ class CanonicalGrowth:
         if depth == self.split_depth:
             if self.ranked:
                 self.out.append(("prefix", tuple(self.path), self.rank))
-                self.rank += self._full_count([r.full_shape(b) for r in regions], p - self.placed)
+                self.rank += self._full_count([r.full_shape() for r in regions], p - self.placed)
             else:
                 self.out.append(("prefix", tuple(self.path)))
             return
@@ -230,7 +230,7 @@ class CanonicalGrowth:
         want = self.prefix[depth] if depth < n_prefix else None
         counting = self.ranked and (want is None or self.count_before)
         if counting:
-            rest = [other.full_shape(b) for rj, other in enumerate(regions) if rj != ri]
+            rest = [other.full_shape() for rj, other in enumerate(regions) if rj != ri]
         path, enter = self.path, self._enter
         for k, (y, new, combined) in enumerate(entry.moves):
             if want is not None and y != want or not (
@@ -267,7 +267,7 @@ class CanonicalGrowth:
                 code[pos] = -1
                 code[limit] = -1
             elif counting:
-                self.rank += self._full_count(rest + [succ.full_shape(b)], spare - 1)
+                self.rank += self._full_count(rest + [succ.full_shape()], spare - 1)
 
 
 def iter_codes(b: int, p: int, prefix=(), split_depth=None, pattern=None, stats=None):

@@ -14,7 +14,7 @@ is cut), so the output does not depend on the oracle, only the time does.
   to ``PATTERN_EXACT`` new patches, the plain filling polynomial up to ``EXACT``,
   the Euler bound beyond (:func:`pattern_mask`).
 
-An exact oracle replaces these by another class with the same two members.
+An exact oracle replaces these by another class with the same members (:class:`FillingOracle`).
 """
 from __future__ import annotations
 
@@ -26,7 +26,7 @@ from .regions import lower_bound
 
 EXACT = 1  # the oracle is exact for regions that get at most this many patches (bench/oracle_choice.py)
 SMALL = 4  # ... and for regions with at most this many open darts, up to the cell's patches (bench/enumerate.py)
-PATTERN_EXACT = 0  # under a pattern: exact up to this many, the pattern known, nothing plain beyond (bench/oracle_choice.py)
+PATTERN_EXACT = 0  # under a pattern: exact to this many, the pattern known, no plain beyond (bench/oracle_choice.py)
 MASK_BITS = 15  # feasibility masks cover 0..MASK_BITS new patches
 
 
@@ -98,7 +98,7 @@ def pattern_mask(key, exact, qmax, plain=None, small=0, depth=0):
 
 
 class FillingOracle(Protocol):
-    """What generator G asks about a region it has not met before."""
+    """What generator G asks about a region shape it has not met before."""
 
     bits: int  # masks cover 0..bits new patches
 

@@ -17,10 +17,10 @@ only on its shape (masks, gluings, closings) is learnt once per shape
 from __future__ import annotations
 
 from dataclasses import dataclass, field
+from operator import itemgetter
 from typing import NamedTuple, Protocol
 
-from .feasibility import BoundedOracle
-from .region_shapes import Shape, ShapeBook
+from .region_shapes import EntryShape, Shape, ShapeBook
 from .regions import initial_region, shape
 
 MAX_REGIONS = 2_000_000  # a region table is emptied when it grows past this
@@ -37,7 +37,7 @@ class Region:
     closings: list | None = None  # the closings that keep the rules, as dart pairs, once asked
     all_closings: list | None = None  # every closing, flagged, once asked (for ranks)
 
-    def full_shape(self, b=None) -> tuple:
+    def full_shape(self) -> tuple:
         """Its shape in the full cell (:func:`~pagenum.generators.regions.shape`; no pattern)."""
         return self.shape.key[:2]
 
@@ -58,7 +58,7 @@ class Entry:
     walk: tuple  # the region's darts from the entry dart on
     moves: list  # the Moves, in increasing partner value
     sides: list  # per move, the plain shapes of its open sides (cut or not: for ranks)
-    shape: object  # the EntryShape it maps to darts
+    shape: EntryShape  # what it maps to darts
     grown: dict = field(default_factory=dict)  # patches placed -> the region after a new patch
 
 
@@ -127,15 +127,8 @@ class ShapeRules:
             i = darts.index(dart)
             walk = darts[i:] + darts[:i]
             es = self.book.entry(region.shape, i)
-            known, moves = self.known, []
-            for move in es.moves:
-                new = []
-                for start, stop, sh in move.sides:
-                    side = walk[start:stop]
-                    reg = known.get((side, sh))
-                    new.append(reg if reg is not None else self.region(side, sh))
-                moves.append((walk[move.j], new, move.mask, move.plain))
-            moves.sort(key=_partner)
+            moves = sorted(((walk[move.j], [self.region(walk[start:stop], sh) for start, stop, sh in move.sides],
+                             move.mask, move.plain) for move in es.moves), key=itemgetter(0))
             entry = region.entries[dart] = Entry(walk, [Move(y, new, mask) for y, new, mask, _ in moves],
                                                  [plain for *_, plain in moves], es)
         return entry
@@ -159,15 +152,10 @@ class ShapeRules:
         return list(entry.sides[k])
 
 
-def _partner(move):
-    return move[0]
-
-
 class FullRules(ShapeRules):
-    """G's rules in the full cell: every gluing into the same region, every closing."""
-
-    def __init__(self, b, oracle: BoundedOracle):
-        super().__init__(b, oracle)
+    """G's rules in the full cell under ``oracle`` (a
+    :class:`~pagenum.generators.feasibility.BoundedOracle`): every gluing into the same
+    region, every closing."""
 
     def initial(self):
         items, gaps = initial_region(self.b)

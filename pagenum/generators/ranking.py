@@ -28,7 +28,7 @@ def _walk(b, p, choose):
     rules = rules_for(b, p)
 
     def completions(regions, spare):
-        return product_coefficient(tuple(sorted(r.full_shape(b) for r in regions)), spare)
+        return product_coefficient(tuple(sorted(r.full_shape() for r in regions)), spare)
 
     code = [-1] * (4 * p)
     code[0] = 0
