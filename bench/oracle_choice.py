@@ -1,7 +1,7 @@
 """Benchmark: how exact generator G's filling oracle should be, cold and warm, per cell.
 
     python bench/oracle_choice.py [--rounds 3] [--cells 12,9 12,10 14,10] [--pattern CNNCCCCNNCCC]
-                                  [--configs 2,4 1,4 0,4] [--pattern-configs 1,2,4 1,1,4 0,0,4]
+                                  [--configs 2,4 1,4 0,4 1,4,10] [--pattern-configs 1,1,4 0,0,4 0,0,4,10]
 
 For every cell and oracle configuration G lists the cell in a **fresh process**
 (cold: no region known), then once more in it (warm); CPU seconds, the fastest
@@ -10,7 +10,8 @@ oracle exact up to ``E`` new patches per region and up to the cell's patches for
 regions of at most ``S`` open darts (``EXACT``, ``SMALL`` of
 :mod:`pagenum.generators.feasibility`); a pattern configuration ``P,E,S`` adds
 ``PATTERN_EXACT`` = ``P`` (the corner pattern known up to ``P`` new patches) for the
-valid-only search under ``--pattern`` on the cells of its b.  The branches entered
+valid-only search under ``--pattern`` on the cells of its b.  A last value ``L`` (optional)
+is ``LARGE``: regions of more than ``L`` open darts get the Euler bound only.  The branches entered
 and dead come from one more search (not timed).  The listing is the same for
 every configuration (the oracle only cuts branches with no PAG); the script
 checks the counts.  Prints a Markdown table and the load average.
@@ -23,6 +24,8 @@ import os
 import subprocess
 import sys
 
+from pagenum.generators.feasibility import LARGE
+
 SCRIPT = r"""
 import json, sys, time
 from pagenum.generators.canonical_growth import CanonicalGrowth, search_stats
@@ -31,15 +34,15 @@ from pagenum.generators.growth_rules import FullRules
 from pagenum.generators.pattern_rules import PatternRules
 from pagenum.model.corner_pattern import CornerPattern
 
-b, p, pe, ex, sm = map(int, sys.argv[1:6])
-pattern = None if sys.argv[6] == "-" else sys.argv[6]
+b, p, pe, ex, sm, large = map(int, sys.argv[1:7])
+pattern = None if sys.argv[7] == "-" else sys.argv[7]
 
 
 def rules():
     if pattern is None:
-        return FullRules(b, BoundedOracle(b, mask_bits(p), ex, sm, p - 1))
+        return FullRules(b, BoundedOracle(b, mask_bits(p), ex, sm, p - 1, large))
     flags = CornerPattern.parse(pattern, b)
-    return PatternRules(b, flags, PatternOracle(b, mask_bits(p), flags.flags, pe, ex, sm, p - 1))
+    return PatternRules(b, flags, PatternOracle(b, mask_bits(p), flags.flags, pe, ex, sm, p - 1, large))
 
 
 t = time.process_time()
@@ -48,15 +51,16 @@ cold = time.process_time() - t
 t = time.process_time()
 CanonicalGrowth(b, p, rules()).run()
 warm = time.process_time() - t
-stats = search_stats(b, p, rules=rules()) if sys.argv[7] == "stats" else None
+stats = search_stats(b, p, rules=rules()) if sys.argv[8] == "stats" else None
 print(json.dumps([n, cold, warm, stats]))
 """
 
 
 def fresh(b, p, config, pattern, stats):
     """``[PAGs, cold CPU s, warm CPU s, search stats or None]`` of one fresh process."""
-    pe, ex, sm = config if pattern else (0, *config)
-    args = [str(b), str(p), str(pe), str(ex), str(sm), pattern or "-", "stats" if stats else "-"]
+    pe, ex, sm, *large = config if pattern else (0, *config)
+    args = [str(b), str(p), str(pe), str(ex), str(sm), str(large[0] if large else LARGE), pattern or "-",
+            "stats" if stats else "-"]
     out = subprocess.run([sys.executable, "-c", SCRIPT, *args], capture_output=True, text=True,
                          env=dict(os.environ, OPENBLAS_NUM_THREADS="1"))
     if out.returncode:
@@ -69,8 +73,8 @@ def main(argv=None):
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--cells", nargs="+", default=["12,9", "12,10", "14,10"])
     ap.add_argument("--pattern", default="CNNCCCCNNCCC", help="a corner pattern (default: the Flow Passage's)")
-    ap.add_argument("--configs", nargs="+", default=["2,4", "1,4", "0,4"])
-    ap.add_argument("--pattern-configs", nargs="+", default=["1,2,4", "1,1,4", "0,0,4"])
+    ap.add_argument("--configs", nargs="+", default=["2,4", "1,4", "0,4", "1,4,10"])
+    ap.add_argument("--pattern-configs", nargs="+", default=["1,1,4", "0,0,4", "0,0,4,10"])
     args = ap.parse_args(argv)
     cells = [tuple(map(int, c.split(","))) for c in args.cells]
     jobs = []
@@ -82,7 +86,7 @@ def main(argv=None):
     for r in range(args.rounds):
         for job in jobs:
             results[job].append(fresh(*job, stats=r == 0))
-    print("| cell | pattern | PATTERN_EXACT, EXACT, SMALL | PAGs | cold CPU s | warm CPU s | branches (dead) |")
+    print("| cell | pattern | PATTERN_EXACT, EXACT, SMALL[, LARGE] | PAGs | cold CPU s | warm CPU s | branches (dead) |")
     print("|---|---|---|---|---|---|---|")
     counts = {}
     for (b, p, config, pattern), runs in results.items():

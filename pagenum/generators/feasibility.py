@@ -27,6 +27,7 @@ from .regions import lower_bound
 EXACT = 1  # the oracle is exact for regions that get at most this many patches (bench/oracle_choice.py)
 SMALL = 4  # ... and for regions with at most this many open darts, up to the cell's patches (bench/enumerate.py)
 PATTERN_EXACT = 0  # under a pattern: exact to this many, the pattern known, no plain beyond (bench/oracle_choice.py)
+LARGE = 12  # regions with more open darts than this get the Euler bound only (bench/oracle_choice.py)
 MASK_BITS = 15  # feasibility masks cover 0..MASK_BITS new patches
 
 
@@ -59,16 +60,18 @@ def hopeless(labels, gaps) -> bool:
     return max(labels) == 0 or max(gaps) >> 8 > 1
 
 
-def feasible_mask(labels, gaps, exact, qmax, small=0, depth=0):
+def feasible_mask(labels, gaps, exact, qmax, small=0, depth=0, large=LARGE):
     """Bit ``q`` (``q <= qmax``) set where a region of shape ``(labels, gaps)``
     (:func:`~pagenum.generators.regions.shape`) might be completed with
     exactly ``q`` new patches: decided exactly for ``q <= exact`` by the
     filling polynomial (for ``q <= depth`` where the region has at most ``small``
-    open darts), and by the Euler bound above
+    open darts; for no ``q`` where it has more than ``large``), and by the Euler bound above
     (:func:`~pagenum.generators.regions.lower_bound`; an over-estimate, so
     nothing that can be completed is ever cut)."""
     if len(labels) <= small:
         exact = max(exact, depth)
+    elif len(labels) > large:
+        exact = -1
     if hopeless(labels, gaps):
         return 0
     lb = lower_bound(len(labels), sum(gaps))
@@ -76,15 +79,18 @@ def feasible_mask(labels, gaps, exact, qmax, small=0, depth=0):
     return mask | _bound_bits(lb, exact + 1, qmax) if qmax > exact else mask
 
 
-def pattern_mask(key, exact, qmax, plain=None, small=0, depth=0):
+def pattern_mask(key, exact, qmax, plain=None, small=0, depth=0, large=LARGE):
     """Feasibility mask of a pattern shape ``key``: bit ``q`` exact for ``q <= exact``
     (:func:`~pagenum.generators.filling.pattern_filling`; for ``q <= depth`` where the
     region has at most ``small`` open darts), from the plain filling
     polynomial for ``exact < q <= plain`` (condition (2) ignored: an over-estimate),
-    the Euler bound above (an over-estimate)."""
+    the Euler bound above (an over-estimate; for every ``q`` where the region has more
+    than ``large`` open darts)."""
     labels, gaps, cons = key
     if len(labels) <= small:
         exact = max(exact, depth)
+    elif len(labels) > large:
+        exact = plain = -1
     if hopeless(labels, gaps):
         return 0
     plain = exact if plain is None else max(plain, exact)
@@ -123,13 +129,14 @@ class BoundedOracle:
     exact: int = EXACT
     small: int = 0
     depth: int = 0
+    large: int = LARGE
 
     @property
     def key(self) -> tuple:
-        return ("bounded", self.b, self.exact, self.bits) + ((self.small, self.depth) if self.small else ())
+        return ("bounded", self.b, self.exact, self.bits, self.large) + ((self.small, self.depth) if self.small else ())
 
     def shape_mask(self, key) -> int:
-        return feasible_mask(key[0], key[1], self.exact, self.bits, self.small, self.depth)
+        return feasible_mask(key[0], key[1], self.exact, self.bits, self.small, self.depth, self.large)
 
 
 @dataclass(frozen=True)
@@ -144,12 +151,14 @@ class PatternOracle:
     exact: int = EXACT
     small: int = 0
     depth: int = 0
+    large: int = LARGE
 
     @property
     def key(self) -> tuple:
         mask = sum(1 << k for k, f in enumerate(self.flags) if f)
-        key = ("pattern", self.b, self.exact, self.bits, mask, min(self.pattern_exact, self.exact))
+        key = ("pattern", self.b, self.exact, self.bits, mask, min(self.pattern_exact, self.exact), self.large)
         return key + ((self.small, self.depth) if self.small else ())
 
     def shape_mask(self, key) -> int:
-        return pattern_mask(key, min(self.pattern_exact, self.exact), self.bits, self.exact, self.small, self.depth)
+        return pattern_mask(key, min(self.pattern_exact, self.exact), self.bits, self.exact, self.small, self.depth,
+                            self.large)

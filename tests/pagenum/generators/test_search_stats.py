@@ -162,13 +162,15 @@ def test_the_masks_are_sound_and_hopeless_regions_have_none(b, p, small):
 
 @pytest.mark.parametrize("b,p", [(8, 7), (10, 7), pytest.param(10, 8, marks=pytest.mark.slow)])
 def test_no_dead_branch_on_these_full_cells(b, p):
-    """Measured, not proven: with the regions of at most 8 open darts exact G enters no
-    dead branch on these cells (nor on (12, 9)); with 4 (the default ``SMALL``) a few, with
-    none (``small = 0``) more.  A regression check of the oracle's sharpness."""
-    from pagenum.generators.feasibility import EXACT, SMALL
+    """Measured, not proven: with the regions of at most 8 open darts exact (and no region
+    left to the Euler bound alone) G enters no dead branch on these cells (nor on (12, 9)); with 4
+    (the default ``SMALL``) a few, with none (``small = 0``) more, and more again with the regions
+    past ``LARGE`` open darts left to the Euler bound.  A regression check of the oracle's sharpness."""
+    from pagenum.generators.feasibility import EXACT, LARGE, SMALL
 
-    def dead(small):
-        return search_stats(b, p, rules=FullRules(b, BoundedOracle(b, mask_bits(p), EXACT, small, p - 1)))["dead"]
+    def dead(small, large=LARGE):
+        oracle = BoundedOracle(b, mask_bits(p), EXACT, small, p - 1, large)
+        return search_stats(b, p, rules=FullRules(b, oracle))["dead"]
 
-    assert dead(8) == 0 <= search_stats(b, p)["dead"] == dead(SMALL) <= dead(0)
-    assert dead(0) > dead(SMALL) > 0
+    assert dead(8, 99) == 0 <= search_stats(b, p)["dead"] == dead(SMALL) <= dead(0)
+    assert dead(0) > dead(SMALL) > 0 and dead(SMALL) >= dead(SMALL, 99)
