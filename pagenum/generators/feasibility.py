@@ -24,9 +24,9 @@ from typing import Protocol
 from .filling import filling_polynomial, pattern_filling
 from .regions import lower_bound
 
-EXACT = 1  # the oracle is exact for regions that get at most this many patches (bench/oracle_choice.py)
+EXACT = 2  # the oracle is exact for regions that get at most this many patches (bench/oracle_choice.py)
 SMALL = 4  # ... and for regions with at most this many open darts, up to the cell's patches (bench/enumerate.py)
-PATTERN_EXACT = 0  # under a pattern: exact to this many, the pattern known, no plain beyond (bench/oracle_choice.py)
+PATTERN_EXACT = 1  # under a pattern: exact to this many, the pattern known, no plain beyond (bench/oracle_choice.py)
 LARGE = 12  # regions with more open darts than this get the Euler bound only (bench/oracle_choice.py)
 MASK_BITS = 15  # feasibility masks cover 0..MASK_BITS new patches
 
