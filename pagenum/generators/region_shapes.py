@@ -126,6 +126,7 @@ class ShapeBook:
         return tuple(moves)
 
     def _grown(self, key) -> Shape:
+        """The shape after a new patch is hung on position 0 (its class first, so class 1)."""
         labels, gaps, cons = key
         fresh = max(labels) + 1
         it, gp = grow(labels, gaps, (fresh, fresh, fresh))
