@@ -9,10 +9,12 @@ entered and found dead) but never under-estimate (nothing that can be completed
 is cut), so the output does not depend on the oracle, only the time does.
 
 * :class:`BoundedOracle` (no corner pattern): exact up to ``EXACT`` new patches
-  by the filling polynomial, the Euler bound beyond (:func:`feasible_mask`);
+  by the filling polynomial, the Euler bound beyond;
 * :class:`PatternOracle` (under a corner pattern): exact under condition (2) up
-  to ``PATTERN_EXACT`` new patches, the plain filling polynomial up to ``EXACT``,
-  the Euler bound beyond (:func:`pattern_mask`).
+  to ``PATTERN_EXACT`` new patches (optionally the plain filling polynomial a few
+  more), the Euler bound beyond;
+
+both with the layers ``SMALL`` and ``LARGE`` and both by one function, :func:`region_mask`.
 
 An exact oracle replaces these by another class with the same members (:class:`FillingOracle`).
 """
@@ -60,32 +62,15 @@ def hopeless(labels, gaps) -> bool:
     return max(labels) == 0 or max(gaps) >> 8 > 1
 
 
-def feasible_mask(labels, gaps, exact, qmax, small=0, depth=0, large=LARGE):
-    """Bit ``q`` (``q <= qmax``) set where a region of shape ``(labels, gaps)``
-    (:func:`~pagenum.generators.regions.shape`) might be completed with
-    exactly ``q`` new patches: decided exactly for ``q <= exact`` by the
-    filling polynomial (for ``q <= depth`` where the region has at most ``small``
-    open darts; for no ``q`` where it has more than ``large``), and by the Euler bound above
-    (:func:`~pagenum.generators.regions.lower_bound`; an over-estimate, so
-    nothing that can be completed is ever cut)."""
-    if len(labels) <= small:
-        exact = max(exact, depth)
-    elif len(labels) > large:
-        exact = -1
-    if hopeless(labels, gaps):
-        return 0
-    lb = lower_bound(len(labels), sum(gaps))
-    mask = _coefficient_bits(filling_polynomial(labels, gaps, exact)) if lb <= exact else 0
-    return mask | _bound_bits(lb, exact + 1, qmax) if qmax > exact else mask
-
-
-def pattern_mask(key, exact, qmax, plain=None, small=0, depth=0, large=LARGE):
-    """Feasibility mask of a pattern shape ``key``: bit ``q`` exact for ``q <= exact``
-    (:func:`~pagenum.generators.filling.pattern_filling`; for ``q <= depth`` where the
-    region has at most ``small`` open darts), from the plain filling
-    polynomial for ``exact < q <= plain`` (condition (2) ignored: an over-estimate),
-    the Euler bound above (an over-estimate; for every ``q`` where the region has more
-    than ``large`` open darts)."""
+def region_mask(key, exact, qmax, plain=None, small=0, depth=0, large=LARGE):
+    """Feasibility mask of a region shape ``key`` (labels, capped gaps, constraints under a
+    corner pattern or None): bit ``q`` (``q <= qmax``) exact for ``q <= exact`` (the filling
+    polynomial, :func:`~pagenum.generators.filling.pattern_filling` under the constraints;
+    for ``q <= depth`` where the region has at most ``small`` open darts), from the plain
+    filling polynomial for ``exact < q <= plain`` (condition (2) ignored: an over-estimate),
+    the Euler bound above (:func:`~pagenum.generators.regions.lower_bound`; an over-estimate,
+    and for every ``q`` where the region has more than ``large`` open darts), so nothing that
+    can be completed is ever cut."""
     labels, gaps, cons = key
     if len(labels) <= small:
         exact = max(exact, depth)
@@ -136,7 +121,7 @@ class BoundedOracle:
         return ("bounded", self.b, self.exact, self.bits, self.large) + ((self.small, self.depth) if self.small else ())
 
     def shape_mask(self, key) -> int:
-        return feasible_mask(key[0], key[1], self.exact, self.bits, self.small, self.depth, self.large)
+        return region_mask(key, self.exact, self.bits, None, self.small, self.depth, self.large)
 
 
 @dataclass(frozen=True)
@@ -148,7 +133,7 @@ class PatternOracle:
     bits: int
     flags: tuple
     pattern_exact: int = PATTERN_EXACT
-    exact: int = EXACT
+    exact: int = PATTERN_EXACT
     small: int = 0
     depth: int = 0
     large: int = LARGE
@@ -160,5 +145,5 @@ class PatternOracle:
         return key + ((self.small, self.depth) if self.small else ())
 
     def shape_mask(self, key) -> int:
-        return pattern_mask(key, min(self.pattern_exact, self.exact), self.bits, self.exact, self.small, self.depth,
-                            self.large)
+        return region_mask(key, min(self.pattern_exact, self.exact), self.bits, self.exact, self.small, self.depth,
+                           self.large)

@@ -39,7 +39,7 @@ class Region:
 
     def full_shape(self) -> tuple:
         """Its shape in the full cell (:func:`~pagenum.generators.regions.shape`; no pattern)."""
-        return self.shape.key[:2]
+        return self.shape.plain
 
 
 class Move(NamedTuple):
