@@ -1,7 +1,7 @@
 """Benchmark: how exact generator G's filling oracle should be, cold and warm, per cell.
 
     python bench/oracle_choice.py [--rounds 3] [--cells 12,9 12,10 14,10] [--pattern CNNCCCCNNCCC]
-                                  [--configs 2,4 1,4 0,4 1,4,10] [--pattern-configs 1,1,4 0,0,4 0,0,4,10]
+                                  [--configs 2,4 2,4,B=1 2,4,B=-1,M=0 2,4,L=14] [--pattern-configs 1,1,4 1,1,4,M=0]
 
 For every cell and oracle configuration G lists the cell in a **fresh process**
 (cold: no region known), then once more in it (warm); CPU seconds, the fastest
@@ -10,11 +10,14 @@ oracle exact up to ``E`` new patches per region and up to the cell's patches for
 regions of at most ``S`` open darts (``EXACT``, ``SMALL`` of
 :mod:`pagenum.generators.feasibility`); a pattern configuration ``P,E,S`` adds
 ``PATTERN_EXACT`` = ``P`` (the corner pattern known up to ``P`` new patches) for the
-valid-only search under ``--pattern`` on the cells of its b.  A last value ``L`` (optional)
-is ``LARGE``: regions of more than ``L`` open darts get the Euler bound only.  The branches entered
-and dead come from one more search (not timed).  The listing is the same for
-every configuration (the oracle only cuts branches with no PAG); the script
-checks the counts.  Prints a Markdown table and the load average.
+valid-only search under ``--pattern`` on the cells of its b.  Named values after them set
+the other layers (default: G's, :func:`~pagenum.generators.canonical_growth.rules_for`):
+``L=`` ``LARGE``, ``B=`` ``BEYOND`` (regions of more than ``LARGE`` open darts exact up to
+``B`` new patches; -1: the Euler bound only), ``M=`` ``MID`` and ``D=`` ``MID_DEPTH``
+(regions of at most ``M`` open darts exact up to ``D``; ``M=0``: no such layer).  A bare
+third (fourth) value is ``L``.  The branches entered and dead come from one more search
+(not timed).  The listing is the same for every configuration (the oracle only cuts
+branches with no PAG); the script checks the counts.  Prints a Markdown table and the load average.
 """
 from __future__ import annotations
 
@@ -24,7 +27,7 @@ import os
 import subprocess
 import sys
 
-from pagenum.generators.feasibility import LARGE
+from pagenum.generators.feasibility import BEYOND, LARGE, MID, MID_DEPTH
 
 SCRIPT = r"""
 import json, sys, time
@@ -34,15 +37,16 @@ from pagenum.generators.growth_rules import FullRules
 from pagenum.generators.pattern_rules import PatternRules
 from pagenum.model.corner_pattern import CornerPattern
 
-b, p, pe, ex, sm, large = map(int, sys.argv[1:7])
-pattern = None if sys.argv[7] == "-" else sys.argv[7]
+b, p, pe, ex, sm, large, beyond, mid, depth = map(int, sys.argv[1:10])
+pattern = None if sys.argv[10] == "-" else sys.argv[10]
 
 
 def rules():
+    layers = dict(large=large, mid=mid, mid_depth=depth, beyond=beyond)
     if pattern is None:
-        return FullRules(b, BoundedOracle(b, mask_bits(p), ex, sm, p - 1, large))
+        return FullRules(b, BoundedOracle(b, mask_bits(p), ex, sm, p - 1, **layers))
     flags = CornerPattern.parse(pattern, b)
-    return PatternRules(b, flags, PatternOracle(b, mask_bits(p), flags.flags, pe, ex, sm, p - 1, large))
+    return PatternRules(b, flags, PatternOracle(b, mask_bits(p), flags.flags, pe, ex, sm, p - 1, **layers))
 
 
 t = time.process_time()
@@ -51,17 +55,37 @@ cold = time.process_time() - t
 t = time.process_time()
 CanonicalGrowth(b, p, rules()).run()
 warm = time.process_time() - t
-stats = search_stats(b, p, rules=rules()) if sys.argv[8] == "stats" else None
+stats = search_stats(b, p, rules=rules()) if sys.argv[11] == "stats" else None
 print(json.dumps([n, cold, warm, stats]))
 """
+
+NAMES = {"L": "large", "B": "beyond", "M": "mid", "D": "depth"}
+
+
+def parse_config(text, pattern):
+    """``(pe, ex, sm, layers)`` of a configuration (module docstring); the pattern's
+    configurations have ``BEYOND = -1`` unless given, as G's."""
+    values, named = [], {}
+    for item in text.split(","):
+        if "=" in item:
+            k, v = item.split("=", 1)
+            if k not in NAMES:
+                raise SystemExit(f"oracle_choice.py: configuration {text!r}: {k}= is not one of L=, B=, M=, D=")
+            named[NAMES[k]] = int(v)
+        else:
+            values.append(int(item))
+    pe, ex, sm, *rest = values if pattern else [0, *values]
+    layers = dict(large=rest[0] if rest else LARGE, beyond=-1 if pattern else BEYOND, mid=MID, depth=MID_DEPTH)
+    layers.update(named)
+    return pe, ex, sm, layers
 
 
 def fresh(b, p, config, pattern, stats):
     """``[PAGs, cold CPU s, warm CPU s, search stats or None]`` of one fresh process."""
-    pe, ex, sm, *large = config if pattern else (0, *config)
-    args = [str(b), str(p), str(pe), str(ex), str(sm), str(large[0] if large else LARGE), pattern or "-",
+    pe, ex, sm, layers = parse_config(config, pattern)
+    args = [b, p, pe, ex, sm, layers["large"], layers["beyond"], layers["mid"], layers["depth"], pattern or "-",
             "stats" if stats else "-"]
-    out = subprocess.run([sys.executable, "-c", SCRIPT, *args], capture_output=True, text=True,
+    out = subprocess.run([sys.executable, "-c", SCRIPT, *map(str, args)], capture_output=True, text=True,
                          env=dict(os.environ, OPENBLAS_NUM_THREADS="1"))
     if out.returncode:
         raise RuntimeError(out.stderr)
@@ -73,20 +97,20 @@ def main(argv=None):
     ap.add_argument("--rounds", type=int, default=3)
     ap.add_argument("--cells", nargs="+", default=["12,9", "12,10", "14,10"])
     ap.add_argument("--pattern", default="CNNCCCCNNCCC", help="a corner pattern (default: the Flow Passage's)")
-    ap.add_argument("--configs", nargs="+", default=["2,4", "1,4", "0,4", "1,4,10"])
-    ap.add_argument("--pattern-configs", nargs="+", default=["1,1,4", "0,0,4", "0,0,4,10"])
+    ap.add_argument("--configs", nargs="+", default=["2,4", "2,4,B=1", "2,4,B=-1", "2,4,B=-1,M=0", "2,4,L=14"])
+    ap.add_argument("--pattern-configs", nargs="+", default=["1,1,4", "1,1,4,M=0", "1,1,4,B=0"])
     args = ap.parse_args(argv)
     cells = [tuple(map(int, c.split(","))) for c in args.cells]
     jobs = []
     for b, p in cells:
-        jobs += [(b, p, tuple(map(int, c.split(","))), None) for c in args.configs]
+        jobs += [(b, p, c, None) for c in args.configs]
         if len(args.pattern) == b:
-            jobs += [(b, p, tuple(map(int, c.split(","))), args.pattern) for c in args.pattern_configs]
+            jobs += [(b, p, c, args.pattern) for c in args.pattern_configs]
     results = {job: [] for job in jobs}
     for r in range(args.rounds):
         for job in jobs:
             results[job].append(fresh(*job, stats=r == 0))
-    print("| cell | pattern | PATTERN_EXACT, EXACT, SMALL[, LARGE] | PAGs | cold CPU s | warm CPU s | branches (dead) |")
+    print("| cell | pattern | PATTERN_EXACT, EXACT, SMALL, layers | PAGs | cold CPU s | warm CPU s | branches (dead) |")
     print("|---|---|---|---|---|---|---|")
     counts = {}
     for (b, p, config, pattern), runs in results.items():
@@ -94,7 +118,7 @@ def main(argv=None):
         if counts.setdefault((b, p, pattern), n) != n:
             raise RuntimeError(f"({b}, {p}) {pattern}: the configurations list different numbers of PAGs")
         st = runs[0][3]
-        name = ", ".join(map(str, config if pattern else ("-", *config)))
+        name = config if pattern else "-," + config
         print(f"| ({b}, {p}) | {pattern or 'full cell'} | {name} | {n} | {min(x[1] for x in runs):.2f} | "
               f"{min(x[2] for x in runs):.3f} | {st['entered']} ({st['dead']}) |")
     print(f"\nload average after the run: {os.getloadavg()[0]:.2f}")

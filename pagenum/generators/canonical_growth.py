@@ -35,7 +35,8 @@ from __future__ import annotations
 
 from ..model.cells import check_cell
 from ..model.pag import PAG
-from .feasibility import EXACT, MASK_BITS, PATTERN_EXACT, SMALL, BoundedOracle, PatternOracle, mask_bits
+from .feasibility import (BEYOND, EXACT, LARGE, MASK_BITS, MID, MID_DEPTH, PATTERN_EXACT, SMALL, BoundedOracle,
+                          PatternOracle, mask_bits)
 from .filling import filling_polynomial, product_coefficient
 from .growth_rules import FullRules, GrowthRules
 from .pattern_rules import PatternRules
@@ -64,14 +65,18 @@ def rules_for(b: int, p: int, pattern=None) -> GrowthRules:
     ``pattern`` (a :class:`~pagenum.model.corner_pattern.CornerPattern` or its
     N/C string), with the default filling oracle (exact up to ``EXACT`` new patches,
     under a pattern up to ``PATTERN_EXACT`` with the pattern known; exact up to the
-    cell's patches for regions with at most ``SMALL`` open darts; the Euler bound beyond)."""
+    cell's patches for regions with at most ``SMALL`` open darts, up to ``MID_DEPTH``
+    for those with at most ``MID``; past ``LARGE`` open darts up to ``BEYOND`` in the full
+    cell, none under a pattern; the Euler bound beyond)."""
     bits = mask_bits(p)
+    layers = dict(large=LARGE, mid=MID, mid_depth=MID_DEPTH)
     if pattern is None:
-        return FullRules(b, BoundedOracle(b, bits, EXACT, SMALL, p - 1))
+        return FullRules(b, BoundedOracle(b, bits, EXACT, SMALL, p - 1, beyond=BEYOND, **layers))
     from ..model.corner_pattern import CornerPattern
 
     pattern = CornerPattern.parse(pattern, b)
-    return PatternRules(b, pattern, PatternOracle(b, bits, pattern.flags, PATTERN_EXACT, PATTERN_EXACT, SMALL, p - 1))
+    oracle = PatternOracle(b, bits, pattern.flags, PATTERN_EXACT, PATTERN_EXACT, SMALL, p - 1, **layers)
+    return PatternRules(b, pattern, oracle)
 
 
 class CanonicalGrowth:

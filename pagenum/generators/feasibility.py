@@ -14,7 +14,11 @@ is cut), so the output does not depend on the oracle, only the time does.
   to ``PATTERN_EXACT`` new patches (optionally the plain filling polynomial a few
   more), the Euler bound beyond;
 
-both with the layers ``SMALL`` and ``LARGE`` and both by one function, :func:`region_mask`.
+both with the same layers by a region's number of open darts (:func:`exactness`):
+up to ``SMALL`` darts exact to the cell's patches, up to ``MID`` exact to ``MID_DEPTH``,
+past ``LARGE`` exact only to ``BEYOND`` (the full cell) or not at all (under a
+pattern), and both by one function, :func:`region_mask`.  With the default layers G
+enters no dead branch on most full cells measured (``bench/oracle_choice.py``).
 
 An exact oracle replaces these by another class with the same members (:class:`FillingOracle`).
 """
@@ -29,7 +33,9 @@ from .regions import lower_bound
 EXACT = 2  # the oracle is exact for regions that get at most this many patches (bench/oracle_choice.py)
 SMALL = 4  # ... and for regions with at most this many open darts, up to the cell's patches (bench/enumerate.py)
 PATTERN_EXACT = 1  # under a pattern: exact to this many, the pattern known, no plain beyond (bench/oracle_choice.py)
-LARGE = 12  # regions with more open darts than this get the Euler bound only (bench/oracle_choice.py)
+MID, MID_DEPTH = 6, 4  # ... and for regions with at most MID open darts, up to MID_DEPTH (bench/oracle_choice.py)
+LARGE = 12  # regions with more open darts than this are exact only up to BEYOND (bench/oracle_choice.py)
+BEYOND = 0  # ... in the full cell (whether they close by gluings alone); -1 (none) under a pattern
 MASK_BITS = 15  # feasibility masks cover 0..MASK_BITS new patches
 
 
@@ -62,20 +68,28 @@ def hopeless(labels, gaps) -> bool:
     return max(labels) == 0 or max(gaps) >> 8 > 1
 
 
-def region_mask(key, exact, qmax, plain=None, small=0, depth=0, large=LARGE):
+def exactness(oracle, n, exact, plain):
+    """``(exact, plain)`` for a region of ``n`` open darts under the ``oracle``'s layers: to the
+    cell's patches (``depth``) up to ``small`` darts, to ``mid_depth`` up to ``mid`` darts, to
+    ``beyond`` past ``large`` darts (the plain layer too), as given between."""
+    if n <= oracle.small:
+        return max(exact, oracle.depth), plain
+    if n <= oracle.mid:
+        return max(exact, oracle.mid_depth), plain
+    if n > oracle.large:
+        return oracle.beyond, oracle.beyond
+    return exact, plain
+
+
+def region_mask(key, exact, qmax, plain=None):
     """Feasibility mask of a region shape ``key`` (labels, capped gaps, constraints under a
     corner pattern or None): bit ``q`` (``q <= qmax``) exact for ``q <= exact`` (the filling
-    polynomial, :func:`~pagenum.generators.filling.pattern_filling` under the constraints;
-    for ``q <= depth`` where the region has at most ``small`` open darts), from the plain
-    filling polynomial for ``exact < q <= plain`` (condition (2) ignored: an over-estimate),
-    the Euler bound above (:func:`~pagenum.generators.regions.lower_bound`; an over-estimate,
-    and for every ``q`` where the region has more than ``large`` open darts), so nothing that
-    can be completed is ever cut."""
+    polynomial, :func:`~pagenum.generators.filling.pattern_filling` under the constraints),
+    from the plain filling polynomial for ``exact < q <= plain`` (condition (2) ignored: an
+    over-estimate), the Euler bound above (:func:`~pagenum.generators.regions.lower_bound`;
+    an over-estimate), so nothing that can be completed is ever cut.  The oracles choose
+    ``exact`` and ``plain`` by the region's size (:func:`exactness`)."""
     labels, gaps, cons = key
-    if len(labels) <= small:
-        exact = max(exact, depth)
-    elif len(labels) > large:
-        exact = plain = -1
     if hopeless(labels, gaps):
         return 0
     plain = exact if plain is None else max(plain, exact)
@@ -105,9 +119,11 @@ class FillingOracle(Protocol):
 
 @dataclass(frozen=True)
 class BoundedOracle:
-    """Exact by the filling polynomial up to ``exact`` new patches, and up to ``depth``
-    for the regions with at most ``small`` open darts (cheap: few darts, few shapes
-    below), the Euler bound beyond."""
+    """Exact by the filling polynomial up to ``exact`` new patches, and by the layers of
+    :func:`exactness` (up to ``depth`` for the regions with at most ``small`` open darts,
+    up to ``mid_depth`` for those with at most ``mid``, only up to ``beyond`` past ``large``),
+    the Euler bound beyond.  The defaults here are the bare oracle;
+    :func:`~pagenum.generators.canonical_growth.rules_for` gives G the measured layers."""
 
     b: int
     bits: int
@@ -115,19 +131,25 @@ class BoundedOracle:
     small: int = 0
     depth: int = 0
     large: int = LARGE
+    mid: int = 0
+    mid_depth: int = 0
+    beyond: int = -1
 
     @property
     def key(self) -> tuple:
-        return ("bounded", self.b, self.exact, self.bits, self.large) + ((self.small, self.depth) if self.small else ())
+        return ("bounded", self.b, self.exact, self.bits, self.large, self.beyond, self.mid, self.mid_depth) + (
+            (self.small, self.depth) if self.small else ())
 
     def shape_mask(self, key) -> int:
-        return region_mask(key, self.exact, self.bits, None, self.small, self.depth, self.large)
+        exact, plain = exactness(self, len(key[0]), self.exact, None)
+        return region_mask(key, exact, self.bits, plain)
 
 
 @dataclass(frozen=True)
 class PatternOracle:
     """Exact under condition (2) up to ``pattern_exact`` new patches (``flags``: the
-    corner pattern's), the plain filling polynomial up to ``exact``, the Euler bound beyond."""
+    corner pattern's), the plain filling polynomial up to ``exact``, the layers of
+    :func:`exactness` (pattern-exact), the Euler bound beyond."""
 
     b: int
     bits: int
@@ -137,13 +159,17 @@ class PatternOracle:
     small: int = 0
     depth: int = 0
     large: int = LARGE
+    mid: int = 0
+    mid_depth: int = 0
+    beyond: int = -1
 
     @property
     def key(self) -> tuple:
         mask = sum(1 << k for k, f in enumerate(self.flags) if f)
-        key = ("pattern", self.b, self.exact, self.bits, mask, min(self.pattern_exact, self.exact), self.large)
+        key = ("pattern", self.b, self.exact, self.bits, mask, min(self.pattern_exact, self.exact), self.large,
+               self.beyond, self.mid, self.mid_depth)
         return key + ((self.small, self.depth) if self.small else ())
 
     def shape_mask(self, key) -> int:
-        return region_mask(key, min(self.pattern_exact, self.exact), self.bits, self.exact, self.small, self.depth,
-                           self.large)
+        exact, plain = exactness(self, len(key[0]), min(self.pattern_exact, self.exact), self.exact)
+        return region_mask(key, exact, self.bits, plain)

@@ -126,51 +126,65 @@ def test_cli_stats_needs_generator_g(capsys):
         assert code == 2 and out == "" and "--method G" in err and len(err.strip().splitlines()) == 1
 
 
-@pytest.mark.parametrize("b,p,small", [(6, 6, 0), (8, 7, 0), (8, 7, 4)])
+@pytest.mark.parametrize("b,p,small", [(6, 6, 0), (8, 7, 0), (8, 7, 4), (8, 7, None), (12, 8, None)])
 def test_the_masks_are_sound_and_hopeless_regions_have_none(b, p, small):
     """Every region shape G met: its mask holds every q with a completion (the filling
     polynomial to q = p - 1, exact, computed here beyond the oracle's EXACT), and a
     region of spokes only, or with two boundary edges in a gap, has mask 0 and no completion;
     with ``small``, a region of at most that many open darts has exactly the bits q <= p - 1
-    of its completions.  Every region met has the shape of its darts and gaps."""
-    from pagenum.generators.feasibility import hopeless
+    of its completions; ``None``: G's default layers (``rules_for``), where moreover a region
+    of at most ``MID`` open darts has exactly the bits q <= ``MID_DEPTH`` and one of more than
+    ``LARGE`` the bits q <= ``BEYOND``.  Every region met has the shape of its darts and gaps."""
+    from pagenum.generators.canonical_growth import rules_for
+    from pagenum.generators.feasibility import BEYOND, LARGE, MID, MID_DEPTH, SMALL, hopeless
     from pagenum.generators.filling import filling_polynomial
     from pagenum.generators.growth_rules import region_table
     from pagenum.generators.regions import patch_classes
 
-    rules = FullRules(b, BoundedOracle(b, mask_bits(p), small=small, depth=p - 1))
+    if small is None:
+        rules, small, layers = rules_for(b, p), SMALL, True
+    else:
+        rules, layers = FullRules(b, BoundedOracle(b, mask_bits(p), small=small, depth=p - 1)), False
     list(CanonicalGrowth(b, p, rules).run())
     regions = list(region_table(rules.oracle.key).items())
     assert len(regions) > 100
     for (items, sh), reg in regions:
         assert sh is reg.shape and reg.mask == sh.mask and patch_classes(items, b)[0] == sh.key[0]
-    seen = hopeless_seen = 0
+    seen = hopeless_seen = large_seen = 0
     for sh in list(rules.book.shapes.values()):
         labels, capped, _ = sh.key
+        if layers and len(labels) > LARGE:
+            exact = filling_polynomial(labels, capped, BEYOND)
+            assert all(bool(sh.mask >> q & 1) == bool(c) for q, c in enumerate(exact))
+            large_seen += 1
         if len(labels) > 8:
             continue
         exact = filling_polynomial(labels, capped, p - 1)
         assert all(sh.mask >> q & 1 for q, c in enumerate(exact) if c)
-        if len(labels) <= small:
-            assert all(bool(sh.mask >> q & 1) == bool(c) for q, c in enumerate(exact))
+        upto = p - 1 if len(labels) <= small else MID_DEPTH if layers and len(labels) <= MID else -1
+        assert all(bool(sh.mask >> q & 1) == bool(c) for q, c in enumerate(exact[:upto + 1]))
         if hopeless(labels, capped):
             hopeless_seen += 1
             assert sh.mask == 0 and not any(exact)
         seen += 1
-    assert seen > 50 and hopeless_seen > 0
+    assert seen > 50 and hopeless_seen > 0 and (large_seen > 20 or not layers)
 
 
-@pytest.mark.parametrize("b,p", [(8, 7), (10, 7), pytest.param(10, 8, marks=pytest.mark.slow)])
+@pytest.mark.parametrize("b,p", [(6, 6), (8, 7), pytest.param(10, 7, marks=pytest.mark.slow),
+                                 pytest.param(10, 8, marks=pytest.mark.slow)])
 def test_no_dead_branch_on_these_full_cells(b, p):
-    """Measured, not proven: with the regions of at most 8 open darts exact (and no region
-    left to the Euler bound alone) G enters no dead branch on these cells (nor on (12, 9)); with 4
-    (the default ``SMALL``) a few, with none (``small = 0``) more, and more again with the regions
-    past ``LARGE`` open darts left to the Euler bound.  A regression check of the oracle's sharpness."""
-    from pagenum.generators.feasibility import EXACT, LARGE, SMALL
+    """Measured, not proven: with its default layers G enters no dead branch on these cells (nor on
+    (12, 9), (14, 10), (16, 10): ``bench/cold_listing.py``): every branch entered is on the path of
+    one of generator T's codes (the independent count of live branches).  Each layer counts: without the regions of
+    at most ``MID`` open darts exact to ``MID_DEPTH``, or with the regions past ``LARGE`` left to the
+    Euler bound (``BEYOND = -1``), it enters dead ones on each of these cells, and more with neither
+    (the oracle before them).  A regression check of the oracle's sharpness."""
+    from pagenum.generators.feasibility import BEYOND, EXACT, LARGE, MID, MID_DEPTH, SMALL
 
-    def dead(small, large=LARGE):
-        oracle = BoundedOracle(b, mask_bits(p), EXACT, small, p - 1, large)
+    def dead(mid=MID, beyond=BEYOND):
+        oracle = BoundedOracle(b, mask_bits(p), EXACT, SMALL, p - 1, LARGE, mid, MID_DEPTH, beyond)
         return search_stats(b, p, rules=FullRules(b, oracle))["dead"]
 
-    assert dead(8, 99) == 0 <= search_stats(b, p)["dead"] == dead(SMALL) <= dead(0)
-    assert dead(0) > dead(SMALL) > 0 and dead(SMALL) >= dead(SMALL, 99)
+    st = search_stats(b, p)
+    assert st["dead"] == 0 == dead() and st["entered"] == live_branches(b, p, iter_codes_tree(b, p))
+    assert dead(0, -1) > max(dead(0), dead(beyond=-1)) and dead(0) > 0 and dead(beyond=-1) > 0
