@@ -58,3 +58,57 @@ def test_side_bounds_are_the_bounds_of_the_sides_built():
             assert side_bounds(n, gaps, before, gaps[0], j) == want
             seen += 1
     assert seen > 1000
+
+
+def _noncrossing(positions):
+    """Every non-crossing perfect matching of the walk positions ``positions`` (a list)."""
+    if not positions:
+        yield ()
+        return
+    first = positions[0]
+    for k in range(1, len(positions), 2):
+        for inner in _noncrossing(positions[1:k]):
+            for outer in _noncrossing(positions[k + 1:]):
+                yield ((first, positions[k]),) + inner + outer
+
+
+def _closes_by_brute_force(labels, gaps):
+    """Independent oracle: some non-crossing matching of the walk glues no dart to its own patch
+    or to another spoke and leaves only faces of degree >= 3 with at most one boundary edge (each
+    face walked arc by arc: the gap after a position, then the chord from the next one)."""
+    n = len(labels)
+    for m in _noncrossing(list(range(n))):
+        partner = {a: c for a, c in m} | {c: a for a, c in m}
+        if any(labels[a] == labels[c] for a, c in m):
+            continue
+        seen, good = set(), True
+        for start in range(n):
+            if start in seen:
+                continue
+            i, degree, beta = start, 0, 0
+            while i not in seen:
+                seen.add(i)
+                degree += (gaps[i] & 0xFF) + 1
+                beta += gaps[i] >> 8
+                i = partner[(i + 1) % n]
+            good &= degree >= 3 and beta <= 1
+        if good:
+            return True
+    return False
+
+
+@pytest.mark.parametrize("b,p", [(8, 7), (12, 8)])
+def test_closable_is_the_brute_force_closing_test(b, p):
+    """``closable`` (the oracle's bit 0 past ``LARGE``) on every shape G met with at most 14 open
+    darts, against every non-crossing matching; both answers occur."""
+    from pagenum.generators.regions import closable, closings
+
+    rules, _ = _met(b, p)
+    answers = set()
+    for key in rules.book.shapes:
+        labels, gaps, _ = key
+        if len(labels) <= 14:
+            want = _closes_by_brute_force(labels, gaps)
+            assert closable(labels, gaps) == want == bool(closings(labels, gaps)), key
+            answers.add(want)
+    assert answers == {True, False}
