@@ -2,6 +2,7 @@
 
     python bench/oracle_choice.py [--rounds 3] [--cells 12,9 12,10 14,10] [--pattern CNNCCCCNNCCC]
                                   [--configs 2,4 2,4,B=1 2,4,B=-1,M=0 2,4,L=14] [--pattern-configs 1,1,4 1,1,4,M=0]
+                                  [--instructions]
 
 For every cell and oracle configuration G lists the cell in a **fresh process**
 (cold: no region known), then once more in it (warm); CPU seconds, the fastest
@@ -18,14 +19,19 @@ the other layers (default: G's, :func:`~pagenum.generators.canonical_growth.rule
 third (fourth) value is ``L``.  The branches entered and dead come from one more search
 (not timed).  The listing is the same for every configuration (the oracle only cuts
 branches with no PAG); the script checks the counts.  Prints a Markdown table and the load average.
+``--instructions``: the cold listing's instructions under valgrind's callgrind instead (imports
+subtracted; one run each, two at a time), which a shared machine's load does not move.
 """
 from __future__ import annotations
 
 import argparse
 import json
 import os
+import re
+import shutil
 import subprocess
 import sys
+from concurrent.futures import ThreadPoolExecutor
 
 from pagenum.generators.feasibility import BEYOND, LARGE, MID, MID_DEPTH
 
@@ -49,9 +55,13 @@ def rules():
     return PatternRules(b, flags, PatternOracle(b, mask_bits(p), flags.flags, pe, ex, sm, p - 1, **layers))
 
 
+if sys.argv[11] == "imports":
+    sys.exit()
 t = time.process_time()
 n = len(CanonicalGrowth(b, p, rules()).run())
 cold = time.process_time() - t
+if sys.argv[11] == "cold":
+    sys.exit()
 t = time.process_time()
 CanonicalGrowth(b, p, rules()).run()
 warm = time.process_time() - t
@@ -92,6 +102,33 @@ def fresh(b, p, config, pattern, stats):
     return json.loads(out.stdout)
 
 
+def instructions(b, p, config, pattern, what="cold"):
+    """Instructions (callgrind) of one fresh process's cold listing, its imports subtracted
+    (``what="imports"``: the imports alone): a figure that does not move with the machine's load."""
+    pe, ex, sm, layers = parse_config(config, pattern)
+    args = [b, p, pe, ex, sm, layers["large"], layers["beyond"], layers["mid"], layers["depth"], pattern or "-", what]
+    out = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", sys.executable, "-c",
+                          SCRIPT, *map(str, args)], capture_output=True, text=True,
+                         env=dict(os.environ, OPENBLAS_NUM_THREADS="1"))
+    found = re.search(r"Collected : (\d+)", out.stderr)
+    if out.returncode or not found:
+        raise RuntimeError(out.stderr[-2000:])
+    total = int(found.group(1))
+    return total if what == "imports" else total - instructions(b, p, config, pattern, "imports")
+
+
+def instruction_table(jobs, workers=2):
+    """The ``--instructions`` table: one callgrind run per job, ``workers`` at a time."""
+    if shutil.which("valgrind") is None:
+        raise SystemExit("oracle_choice.py: --instructions needs valgrind (apt install valgrind)")
+    with ThreadPoolExecutor(workers) as pool:
+        counts = list(pool.map(lambda job: instructions(*job), jobs))
+    print("| cell | pattern | PATTERN_EXACT, EXACT, SMALL, layers | cold instructions (10⁹, callgrind) |")
+    print("|---|---|---|---|")
+    for (b, p, config, pattern), n in zip(jobs, counts):
+        print(f"| ({b}, {p}) | {pattern or 'full cell'} | {config if pattern else '-,' + config} | {n / 1e9:.2f} |")
+
+
 def main(argv=None):
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=3)
@@ -99,6 +136,8 @@ def main(argv=None):
     ap.add_argument("--pattern", default="CNNCCCCNNCCC", help="a corner pattern (default: the Flow Passage's)")
     ap.add_argument("--configs", nargs="+", default=["2,4", "2,4,B=1", "2,4,B=-1", "2,4,B=-1,M=0", "2,4,L=14"])
     ap.add_argument("--pattern-configs", nargs="+", default=["1,1,4", "1,1,4,M=0", "1,1,4,B=0"])
+    ap.add_argument("--instructions", action="store_true",
+                    help="count the cold listing's instructions with valgrind instead of timing it (slow, ~50x)")
     args = ap.parse_args(argv)
     cells = [tuple(map(int, c.split(","))) for c in args.cells]
     jobs = []
@@ -106,6 +145,8 @@ def main(argv=None):
         jobs += [(b, p, c, None) for c in args.configs]
         if len(args.pattern) == b:
             jobs += [(b, p, c, args.pattern) for c in args.pattern_configs]
+    if args.instructions:
+        return instruction_table(jobs)
     results = {job: [] for job in jobs}
     for r in range(args.rounds):
         for job in jobs:

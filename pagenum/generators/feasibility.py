@@ -33,7 +33,7 @@ from .regions import closable, lower_bound
 EXACT = 2  # the oracle is exact for regions that get at most this many patches (bench/oracle_choice.py)
 SMALL = 4  # ... and for regions with at most this many open darts, up to the cell's patches (bench/enumerate.py)
 PATTERN_EXACT = 1  # under a pattern: exact to this many, the pattern known, no plain beyond (bench/oracle_choice.py)
-MID, MID_DEPTH = 6, 4  # ... and for regions with at most MID open darts, up to MID_DEPTH (bench/oracle_choice.py)
+MID, MID_DEPTH = 6, 3  # ... and for regions with at most MID open darts, up to MID_DEPTH (bench/oracle_choice.py)
 LARGE = 12  # regions with more open darts than this are exact only up to BEYOND (bench/oracle_choice.py)
 BEYOND = 0  # ... in the full cell (whether they close by gluings alone); -1 (none) under a pattern
 MASK_BITS = 15  # feasibility masks cover 0..MASK_BITS new patches
