@@ -27,8 +27,8 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Protocol
 
-from .filling import filling_polynomial, pattern_filling
-from .regions import closable, lower_bound
+from .filling import closable, filling_polynomial, pattern_filling
+from .regions import lower_bound
 
 EXACT = 2  # the oracle is exact for regions that get at most this many patches (bench/oracle_choice.py)
 SMALL = 4  # ... and for regions with at most this many open darts, up to the cell's patches (bench/enumerate.py)
@@ -95,10 +95,11 @@ def region_mask(key, exact, qmax, plain=None):
     plain = exact if plain is None else max(plain, exact)
     lb = lower_bound(len(labels), sum(gaps))
     mask = 0
-    if lb <= exact == 0 and not (cons and any(cons)):
-        mask = int(closable(labels, gaps))  # the constant term alone: whether a closing exists
+    cons = cons if cons and any(cons) else None
+    if lb <= exact == 0:
+        mask = int(closable(labels, gaps, cons))  # the constant term alone: whether a closing exists
     elif lb <= exact:
-        mask = _coefficient_bits(pattern_filling(labels, gaps, cons if cons and any(cons) else None, exact))
+        mask = _coefficient_bits(pattern_filling(labels, gaps, cons, exact))
     if lb <= plain and plain > exact:
         mask |= _coefficient_bits(filling_polynomial(labels, gaps, plain), exact)
     return mask | _bound_bits(lb, plain + 1, qmax) if qmax > plain else mask

@@ -11,7 +11,7 @@ the spoke of boundary segment ``k``, ``b + 4 t + r`` for dart ``r`` of patch
 A gluing of two open darts of a region splits it in two (:func:`split`), a
 new patch hung on an open dart grows it (:func:`grow`), a region with no
 open dart left is a face (:func:`closes`); :func:`closings` lists the ways to
-close a region by gluings alone, :func:`closable` says whether there is one.  Memo keys forget the dart numbers and keep
+close a region by gluings alone.  Memo keys forget the dart numbers and keep
 the region's *shape* (:func:`shape`: which darts belong to the same patch,
 which are spokes, the gaps capped).  How many ways a region can still be
 filled is :mod:`pagenum.generators.filling`.
@@ -153,24 +153,6 @@ def closings(labels, gaps):
             for m2 in sides[1]:
                 out.append(((0, j),) + m1 + m2)
     return tuple(out)
-
-
-@lru_cache(maxsize=None)
-def closable(labels, gaps):
-    """Whether a region shape closes by gluings alone (some matching of :func:`closings`
-    exists; the filling polynomial's constant term is not 0), by the same decomposition,
-    stopping at the first closing found."""
-    n = len(labels)
-    if n & 1 or max(gaps) >> 8 > 1 or lower_bound(n, sum(gaps)) > 0:
-        return False
-    x, g0 = labels[0], gaps[0]
-    before = list(accumulate(gaps, initial=0))
-    for j in range(1, n, 2):
-        if labels[j] == x or any(side_bounds(n, gaps, before, g0, j)):
-            continue
-        if all(closes(g) if it is None else closable(*relabel(it, g)) for it, g in split(labels, gaps, j)):
-            return True
-    return False
 
 
 def relabel(labels, gaps):

@@ -101,7 +101,8 @@ def _closes_by_brute_force(labels, gaps):
 def test_closable_is_the_brute_force_closing_test(b, p):
     """``closable`` (the oracle's bit 0 past ``LARGE``) on every shape G met with at most 14 open
     darts, against every non-crossing matching; both answers occur."""
-    from pagenum.generators.regions import closable, closings
+    from pagenum.generators.filling import closable
+    from pagenum.generators.regions import closings
 
     rules, _ = _met(b, p)
     answers = set()
@@ -112,3 +113,23 @@ def test_closable_is_the_brute_force_closing_test(b, p):
             assert closable(labels, gaps) == want == bool(closings(labels, gaps)), key
             answers.add(want)
     assert answers == {True, False}
+
+
+@pytest.mark.parametrize("b,p,pattern", [(8, 7, "NCCNCNCC"), (12, 8, "CNNCCCCNNCCC")])
+def test_closable_under_a_pattern_keeps_condition_2(b, p, pattern):
+    """Under a pattern shape's constraints ``closable`` is whether one of the plain closings is
+    admissible (``pattern_closings``: each closing checked against the forbidden classes), and
+    the pattern filling polynomial's constant term; some shapes close plainly but not validly."""
+    from pagenum.generators.filling import closable, pattern_filling
+    from pagenum.generators.pattern_regions import pattern_closings
+    from pagenum.generators.regions import closings
+
+    rules, _ = _met(b, p, pattern)
+    only_plain = 0
+    for labels, gaps, cons in rules.book.shapes:
+        if cons is None or len(labels) > 14:
+            continue
+        want = bool(pattern_closings(labels, gaps, cons))
+        assert closable(labels, gaps, cons) == want == bool(pattern_filling(labels, gaps, cons, 0)[0])
+        only_plain += bool(closings(labels, gaps)) and not want
+    assert only_plain > 0
