@@ -27,7 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Protocol
 
-from .filling import closable, filling_polynomial, pattern_filling
+from .filling import filling_polynomial, pattern_filling
 from .regions import lower_bound
 
 EXACT = 2  # the oracle is exact for regions that get at most this many patches (bench/oracle_choice.py)
@@ -95,11 +95,8 @@ def region_mask(key, exact, qmax, plain=None):
     plain = exact if plain is None else max(plain, exact)
     lb = lower_bound(len(labels), sum(gaps))
     mask = 0
-    cons = cons if cons and any(cons) else None
-    if lb <= exact == 0:
-        mask = int(closable(labels, gaps, cons))  # the constant term alone: whether a closing exists
-    elif lb <= exact:
-        mask = _coefficient_bits(pattern_filling(labels, gaps, cons, exact))
+    if lb <= exact:
+        mask = _coefficient_bits(pattern_filling(labels, gaps, cons if cons and any(cons) else None, exact))
     if lb <= plain and plain > exact:
         mask |= _coefficient_bits(filling_polynomial(labels, gaps, plain), exact)
     return mask | _bound_bits(lb, plain + 1, qmax) if qmax > plain else mask

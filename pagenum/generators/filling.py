@@ -112,33 +112,6 @@ def _filling(labels, gaps, cons, qmax):
     return tuple(res)
 
 
-@lru_cache(maxsize=None)
-def closable(labels, gaps, cons=None):
-    """Whether a region shape closes by gluings alone (under a pattern shape's constraints
-    ``cons``: keeping condition (2)), i.e. whether its filling polynomial's constant term is
-    not 0: the recursion's gluings, stopping at the first closing found."""
-    n = len(labels)
-    if n & 1 or max(gaps) >> 8 > 1 or lower_bound(n, sum(gaps)) > 0:
-        return False
-    x, g0 = labels[0], gaps[0]
-    before = list(accumulate(gaps, initial=0))
-    for j in range(1, n, 2):
-        if labels[j] == x or any(side_bounds(n, gaps, before, g0, j)):
-            continue
-        if cons is None:
-            side_cons = _PLAIN
-        else:
-            new = glue_constraints(labels, cons, j)
-            if new is None:
-                continue  # condition (2)
-            side_cons = (new[1:j], new[j + 1:])
-        if all(closes(g) if it is None else
-               closable(*relabel(it, g)) if cs is None else closable(*relabel_constraints(it, g, cs))
-               for (it, g), cs in zip(split(labels, gaps, j), side_cons)):
-            return True
-    return False
-
-
 @lru_cache(maxsize=1 << 20)
 def product_coefficient(shapes, q):
     """``[z^q]`` of the product of the filling polynomials of region ``shapes``

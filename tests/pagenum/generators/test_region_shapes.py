@@ -98,10 +98,11 @@ def _closes_by_brute_force(labels, gaps):
 
 
 @pytest.mark.parametrize("b,p", [(8, 7), (12, 8)])
-def test_closable_is_the_brute_force_closing_test(b, p):
-    """``closable`` (the oracle's bit 0 past ``LARGE``) on every shape G met with at most 14 open
-    darts, against every non-crossing matching; both answers occur."""
-    from pagenum.generators.filling import closable
+def test_the_constant_term_is_the_brute_force_closing_test(b, p):
+    """The filling polynomial's constant term (the oracle's only exact bit past ``LARGE``) is
+    non-zero exactly where some non-crossing matching closes the shape, on every shape G met
+    with at most 14 open darts, and it counts ``closings``; both answers occur."""
+    from pagenum.generators.filling import filling_polynomial
     from pagenum.generators.regions import closings
 
     rules, _ = _met(b, p)
@@ -110,17 +111,18 @@ def test_closable_is_the_brute_force_closing_test(b, p):
         labels, gaps, _ = key
         if len(labels) <= 14:
             want = _closes_by_brute_force(labels, gaps)
-            assert closable(labels, gaps) == want == bool(closings(labels, gaps)), key
+            count = filling_polynomial(labels, gaps, 0)[0]
+            assert bool(count) == want and count == len(closings(labels, gaps)), key
             answers.add(want)
     assert answers == {True, False}
 
 
 @pytest.mark.parametrize("b,p,pattern", [(8, 7, "NCCNCNCC"), (12, 8, "CNNCCCCNNCCC")])
-def test_closable_under_a_pattern_keeps_condition_2(b, p, pattern):
-    """Under a pattern shape's constraints ``closable`` is whether one of the plain closings is
-    admissible (``pattern_closings``: each closing checked against the forbidden classes), and
-    the pattern filling polynomial's constant term; some shapes close plainly but not validly."""
-    from pagenum.generators.filling import closable, pattern_filling
+def test_the_pattern_constant_term_counts_the_admissible_closings(b, p, pattern):
+    """Under a pattern shape's constraints the constant term counts the plain closings that are
+    admissible (``pattern_closings``: each closing checked against the forbidden classes); some
+    shapes close plainly but not validly."""
+    from pagenum.generators.filling import pattern_filling
     from pagenum.generators.pattern_regions import pattern_closings
     from pagenum.generators.regions import closings
 
@@ -129,7 +131,7 @@ def test_closable_under_a_pattern_keeps_condition_2(b, p, pattern):
     for labels, gaps, cons in rules.book.shapes:
         if cons is None or len(labels) > 14:
             continue
-        want = bool(pattern_closings(labels, gaps, cons))
-        assert closable(labels, gaps, cons) == want == bool(pattern_filling(labels, gaps, cons, 0)[0])
-        only_plain += bool(closings(labels, gaps)) and not want
+        valid = len(pattern_closings(labels, gaps, cons))
+        assert pattern_filling(labels, gaps, cons, 0)[0] == valid
+        only_plain += bool(closings(labels, gaps)) and not valid
     assert only_plain > 0
