@@ -60,24 +60,15 @@ def test_side_bounds_are_the_bounds_of_the_sides_built():
     assert seen > 1000
 
 
-def _noncrossing(positions):
-    """Every non-crossing perfect matching of the walk positions ``positions`` (a list)."""
-    if not positions:
-        yield ()
-        return
-    first = positions[0]
-    for k in range(1, len(positions), 2):
-        for inner in _noncrossing(positions[1:k]):
-            for outer in _noncrossing(positions[k + 1:]):
-                yield ((first, positions[k]),) + inner + outer
-
-
 def _closes_by_brute_force(labels, gaps):
     """Independent oracle: some non-crossing matching of the walk glues no dart to its own patch
     or to another spoke and leaves only faces of degree >= 3 with at most one boundary edge (each
-    face walked arc by arc: the gap after a position, then the chord from the next one)."""
+    face walked arc by arc: the gap after a position, then the chord from the next one); the
+    matchings are generator T's (``iter_matchings``), which shares nothing with G's recursion."""
+    from pagenum.generators.matchings import iter_matchings
+
     n = len(labels)
-    for m in _noncrossing(list(range(n))):
+    for m in iter_matchings(range(n)):
         partner = {a: c for a, c in m} | {c: a for a, c in m}
         if any(labels[a] == labels[c] for a, c in m):
             continue
