@@ -74,59 +74,71 @@ NAMES = {"L": "large", "B": "beyond", "M": "mid", "D": "depth"}
 
 def parse_config(text, pattern):
     """``(pe, ex, sm, layers)`` of a configuration (module docstring); the pattern's
-    configurations have ``BEYOND = -1`` unless given, as G's."""
+    configurations have ``BEYOND = -1`` unless given, as G's.  A malformed one stops the
+    script with one line naming it."""
     values, named = [], {}
-    for item in text.split(","):
-        if "=" in item:
-            k, v = item.split("=", 1)
-            if k not in NAMES:
-                raise SystemExit(f"oracle_choice.py: configuration {text!r}: {k}= is not one of L=, B=, M=, D=")
-            named[NAMES[k]] = int(v)
-        else:
-            values.append(int(item))
+    try:
+        for item in text.split(","):
+            if "=" in item:
+                k, v = item.split("=", 1)
+                if k not in NAMES:
+                    raise ValueError(f"{k}= is not one of L=, B=, M=, D=")
+                named[NAMES[k]] = int(v)
+            else:
+                values.append(int(item))
+        want = 3 if pattern else 2
+        if not want <= len(values) <= want + 1:
+            raise ValueError(f"{want} or {want + 1} numbers before the named values")
+    except ValueError as err:
+        print(f"oracle_choice.py: configuration {text!r}: expected integers, {err}", file=sys.stderr)
+        raise SystemExit(2) from None
     pe, ex, sm, *rest = values if pattern else [0, *values]
     layers = dict(large=rest[0] if rest else LARGE, beyond=-1 if pattern else BEYOND, mid=MID, depth=MID_DEPTH)
     layers.update(named)
     return pe, ex, sm, layers
 
 
+def script_args(b, p, config, pattern, what):
+    """The arguments of :data:`SCRIPT` for one job; ``what``: ``stats``, ``-``, ``cold`` or ``imports``."""
+    pe, ex, sm, layers = parse_config(config, pattern)
+    args = [b, p, pe, ex, sm, layers["large"], layers["beyond"], layers["mid"], layers["depth"], pattern or "-", what]
+    return [sys.executable, "-c", SCRIPT, *map(str, args)]
+
+
 def fresh(b, p, config, pattern, stats):
     """``[PAGs, cold CPU s, warm CPU s, search stats or None]`` of one fresh process."""
-    pe, ex, sm, layers = parse_config(config, pattern)
-    args = [b, p, pe, ex, sm, layers["large"], layers["beyond"], layers["mid"], layers["depth"], pattern or "-",
-            "stats" if stats else "-"]
-    out = subprocess.run([sys.executable, "-c", SCRIPT, *map(str, args)], capture_output=True, text=True,
-                         env=dict(os.environ, OPENBLAS_NUM_THREADS="1"))
+    out = subprocess.run(script_args(b, p, config, pattern, "stats" if stats else "-"), capture_output=True,
+                         text=True, env=dict(os.environ, OPENBLAS_NUM_THREADS="1"))
     if out.returncode:
         raise RuntimeError(out.stderr)
     return json.loads(out.stdout)
 
 
 def instructions(b, p, config, pattern, what="cold"):
-    """Instructions (callgrind) of one fresh process's cold listing, its imports subtracted
-    (``what="imports"``: the imports alone): a figure that does not move with the machine's load."""
-    pe, ex, sm, layers = parse_config(config, pattern)
-    args = [b, p, pe, ex, sm, layers["large"], layers["beyond"], layers["mid"], layers["depth"], pattern or "-", what]
-    out = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", sys.executable, "-c",
-                          SCRIPT, *map(str, args)], capture_output=True, text=True,
+    """Instructions (callgrind) of one fresh process: its cold listing (``what="cold"``, imports
+    included) or its imports alone (``what="imports"``)."""
+    out = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null",
+                          *script_args(b, p, config, pattern, what)], capture_output=True, text=True,
                          env=dict(os.environ, OPENBLAS_NUM_THREADS="1"))
     found = re.search(r"Collected : (\d+)", out.stderr)
     if out.returncode or not found:
         raise RuntimeError(out.stderr[-2000:])
-    total = int(found.group(1))
-    return total if what == "imports" else total - instructions(b, p, config, pattern, "imports")
+    return int(found.group(1))
 
 
 def instruction_table(jobs, workers=2):
-    """The ``--instructions`` table: one callgrind run per job, ``workers`` at a time."""
+    """The ``--instructions`` table: one callgrind run per job, ``workers`` at a time, less the
+    imports (counted once: they do not depend on the job)."""
     if shutil.which("valgrind") is None:
         raise SystemExit("oracle_choice.py: --instructions needs valgrind (apt install valgrind)")
     with ThreadPoolExecutor(workers) as pool:
+        imports = pool.submit(instructions, *jobs[0], "imports")
         counts = list(pool.map(lambda job: instructions(*job), jobs))
     print("| cell | pattern | PATTERN_EXACT, EXACT, SMALL, layers | cold instructions (10⁹, callgrind) |")
     print("|---|---|---|---|")
     for (b, p, config, pattern), n in zip(jobs, counts):
-        print(f"| ({b}, {p}) | {pattern or 'full cell'} | {config if pattern else '-,' + config} | {n / 1e9:.2f} |")
+        row = f"| ({b}, {p}) | {pattern or 'full cell'} | {config if pattern else '-,' + config} |"
+        print(f"{row} {(n - imports.result()) / 1e9:.2f} |")
 
 
 def main(argv=None):
