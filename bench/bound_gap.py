@@ -1,0 +1,84 @@
+"""Benchmark: how close the proven lower bound comes to the solved (6) at p = p_max, by ascent length.
+
+    python bench/bound_gap.py [NAME:P ...] [--sample 40] [--iterations 0 20 80 300]
+
+Why the pruned search (``proofs/lower_bounds.md``) prunes little where the best layout has p = p_max: per
+example, a seeded sample of its valid PAGs with p = P (default the paper's large examples at their p_max) is
+solved (the engine's (6), damped solver) and bounded by ``lower_bounds`` with each number of ascent steps
+(20 is the search's).  Printed per ascent length: the median and the largest LB/(6) over the sample, how
+many sampled PAGs have an LB above the best certified-regular (6) of the sample (those a search whose best
+were that one would prune), and the CPU ms per bound; then the best sampled PAG's (6) split into its
+weighted terms beside the layout-free bound λ_a A²/p, which shows which terms the bound does not see.
+Each example runs in a fresh interpreter on one thread.  Prints Markdown and the load average.
+"""
+from __future__ import annotations
+
+import argparse
+import os
+
+from common import ROOT, run_fresh
+
+DEFAULT = ("gear_tooth:10", "flow_passage:9", "blade_passage:10")
+
+GAP = r"""
+import json, sys, time
+import numpy as np
+from paramopt.layout_search.candidates import generated
+from paramopt.layout_search.search import corner_pattern
+from paramopt.solver.bounds import layout_free_bound, lower_bounds
+from paramopt.solver.problem import Problem
+from paramopt.solver.solve import solve_group
+name, p, n = sys.argv[1], int(sys.argv[2]), int(sys.argv[3])
+steps = [int(s) for s in sys.argv[4].split(",")]
+problem = Problem.of(name)
+pags = [pag for q, _, pag in generated(problem.b, p, corner_pattern(problem.boundary, "geometry")) if q == p]
+pick = np.random.default_rng(0).choice(len(pags), min(n, len(pags)), replace=False)
+sample = [pags[j] for j in sorted(pick)]
+solutions = solve_group(problem, sample)
+f = np.array([s.objective for s in solutions])
+regular = [s.objective for s in solutions if s.regular]
+best = min(regular) if regular else None
+rows = []
+for k in steps:
+    t = time.process_time()
+    lb = lower_bounds(problem, sample, iterations=k)
+    ms = 1000 * (time.process_time() - t) / len(sample)
+    r = lb / f
+    rows.append([k, float(np.median(r)), float(r.max()), None if best is None else int((lb > best).sum()), ms])
+top = solutions[int(np.argmin(np.where([s.regular for s in solutions], f, np.inf)))] if regular else None
+w = problem.settings.weights
+terms = {} if top is None else {t: getattr(w, t) * v for t, v in top.terms.items() if getattr(w, t) > 0}
+print(json.dumps({"valid": len(pags), "n": len(sample), "regular": len(regular), "best": best, "rows": rows,
+                  "terms": terms, "free": layout_free_bound(problem, p)}))
+"""
+
+
+def main():
+    ap = argparse.ArgumentParser()
+    ap.add_argument("examples", nargs="*", default=list(DEFAULT), help="NAME:P (an example and its p)")
+    ap.add_argument("--sample", type=int, default=40, help="PAGs solved and bounded per example")
+    ap.add_argument("--iterations", type=int, nargs="*", default=[0, 20, 80, 300])
+    args = ap.parse_args()
+    os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+    steps = ",".join(map(str, args.iterations))
+    print("| example | p | valid PAGs at p | sampled (regular) | ascent steps | median LB/(6) | max LB/(6) | "
+          "LB above the sample's best | ms per bound |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    splits = []
+    for spec in args.examples:
+        name, p = spec.split(":")
+        out = run_fresh(ROOT, GAP, name, p, args.sample, steps)
+        for k, med, top, above, ms in out["rows"]:
+            print(f"| {name} | {p} | {out['valid']} | {out['n']} ({out['regular']}) | {k} | {med:.3f} | {top:.3f} | "
+                  f"{'-' if above is None else above} | {ms:.1f} |")
+        if out["best"] is not None:
+            parts = ", ".join(f"{t} {v:.6g}" for t, v in out["terms"].items())
+            splits.append(f"* {name}, p = {p}: best sampled (6) = {out['best']:.6g} = {parts} (weighted); "
+                          f"layout-free bound λ_a A²/p = {out['free']:.6g}")
+    print()
+    print("\n".join(splits))
+    print(f"\n(load average {os.getloadavg()[0]:.2f} at the end)")
+
+
+if __name__ == "__main__":
+    main()
