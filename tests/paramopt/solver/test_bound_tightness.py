@@ -146,7 +146,7 @@ def test_theorem_5a_the_quadratic_touches_F0_at_the_solved_map(name, weights):
         e[i] = h
         gL = (lay.L(x + e, mu, nu) - lay.L(x - e, mu, nu)) / (2 * h)
         gF = (lay.F0(x + e) - lay.F0(x - e)) / (2 * h)
-        assert gL == pytest.approx(gF, rel=1e-6, abs=1e-7 * abs(lay.F0(x)) / h)
+        assert gL == pytest.approx(gF, rel=1e-6, abs=1e-9 * abs(lay.F0(x)) / h)   # rounding of the quotients
 
 
 def test_theorem_5b_tight_where_the_hessian_is_definite():
