@@ -94,6 +94,12 @@ def cmd_show(folder, *, top, as_json):
         mark = "best" if res["best"] else "best, NOT certified regular"
         print(f"{mark}: {best['label']}  authors {best['authors_id'] or '-'}  objective {best['objective']:.2f}  "
               f"{reg['status']}  min scaled Jacobian {reg['min_scaled_jacobian']:.3f}  code {best['pag']['code']}")
+        bound = best.get("layout_bound")
+        if bound:
+            from .solve import bound_words
+
+            print(f"  (6) >= {bound['lower_bound']:.6g} for every map with this layout: "
+                  f"{bound_words(bound['gap_relative'], bound['at_solved_map'])}")
     print(f"{'PAG':>14} {'authors':>12} {'objective':>11} {'regularity':>19} {'min sJ':>7}")
     for c in rows[:top]:
         reg = c["regularity"]

@@ -113,8 +113,22 @@ def reported(result, output, times=True):
               if result.pruning is not None else "")
     print(f"best of {result.valid_pags} valid PAGs{pruned}: {best.label}"
           + (f" = authors' {best.authors_id}" if best.authors_id else "")
-          + f", objective (6) {best.objective:.4g}, {best.solution.regularity}; files in {output}")
+          + f", objective (6) {best.objective:.4g}, {best.solution.regularity}{layout_bound_text(result)}; "
+          f"files in {output}")
     return 0
+
+
+def layout_bound_text(result) -> str:
+    """How far the best's (6) can be from its layout's optimum, proven (:attr:`SearchResult.layout_bound`)."""
+    bound = result.layout_bound
+    return "" if bound is None else ", " + bound_words(bound.gap_relative, bound.at_solved_map)
+
+
+def bound_words(gap, at_solved_map) -> str:
+    """``its layout's optimum is at most X % lower (proven)``, or that it is the optimum (to the gap)."""
+    if at_solved_map and gap < 1e-6:
+        return f"the optimum of its layout (proven to {max(gap, 0.0):.0e} of (6))"
+    return f"its layout's optimum is at most {100 * gap:.1f} % lower (proven)"
 
 
 def add_solve(sub):

@@ -25,7 +25,11 @@ every written file against it).  The file states
   normalisation used for ``terms_normalised`` (the terms divided by
   ``area^(exponent / 2)``, so domains of different size compare);
 * ``best``: the certified-regular layout chosen, with its PAG (the catalog
-  record: canonical code, I, E, N, W, S, mates, ...), or null;
+  record: canonical code, I, E, N, W, S, mates, ...) and its ``layout_bound``
+  (the proven lower bound of (6) over every map with that layout, the gap to it,
+  and whether it is the bound at the solved map, which is tight where that map
+  is the layout's global optimum; absent for NURBS patches and in files before
+  it, so it is optional in version 4), or null;
   ``best_uncertified``: when nothing is certified, the layout with the
   smallest (6) among the others (the one whose files are written), marked
   ``"certified_regular": false``;
@@ -150,6 +154,19 @@ def _chosen(c, area, times):
     return out
 
 
+def _best_json(result, area, times):
+    """``best``, with its ``layout_bound`` where one is proven (not for NURBS patches)."""
+    out = _chosen(result.best, area, times)
+    bound = result.layout_bound
+    if bound is not None:
+        out["layout_bound"] = {
+            "lower_bound": bound.value, "gap_relative": bound.gap_relative, "at_solved_map": bound.at_solved_map,
+            "meaning": "no map with this layout has a smaller (6) (in the input's units); at_solved_map: the bound "
+                       "at the solved map's own multipliers, which meets (6) when the map is the layout's global "
+                       "optimum; else the ascent's; proofs/lower_bounds.md section 5"}
+    return out
+
+
 def _boundary_json(result, corner_sources=None):
     flags = result.pattern.flags
     sources = corner_sources or ["given to the search"] * len(flags)
@@ -234,7 +251,7 @@ def result_json(result, times=True, given=None, corner_sources=None) -> dict:
         "valid_pags": result.valid_pags, "solved": result.solved, "screened": result.screened,
         "pruning": _pruning_json(result, times),
         "time_s": round(result.time_s, 6) if times else None,
-        "best": _chosen(result.best, A, times) if result.best else None,
+        "best": _best_json(result, A, times) if result.best else None,
         "best_uncertified": _chosen(fallback, A, times) if fallback else None,
         "candidates": [candidate_json(c, A, times) for c in result.candidates],
     }

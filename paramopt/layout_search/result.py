@@ -146,6 +146,18 @@ class SearchResult:
         return self.budget.solves if self.method == "screen" else None
 
     @cached_property
+    def layout_bound(self):
+        """The best's proven lower bound of (6) over every map with its layout
+        (:func:`paramopt.solver.bounds.layout_bound`, ``proofs/lower_bounds.md`` §5): how far its
+        Gauss–Newton result can be from that layout's optimum; None without a best or for NURBS patches."""
+        sol = None if self.best is None else self.best.solution
+        if sol is None or sol.multipatch is None or sol.pag is None:
+            return None  # a compact row (shards keep the patches of the best only)
+        from ..solver.bounds import layout_bound
+
+        return layout_bound(self.problem, self.best.solution)
+
+    @cached_property
     def best_uncertified(self):
         """The solved candidate with the smallest (6) that is not certified regular: what a user may
         look at when ``best`` is None (:func:`~paramopt.layout_search.candidates.best_uncertified`)."""

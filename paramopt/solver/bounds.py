@@ -34,11 +34,14 @@ for it here (``proofs/rational_certificate.md`` §4).
 """
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from scipy.linalg import lapack
 
 from ..errors import SearchError
 from .assembly import Assembly
+from .blas import single_threaded
 from .bound_certificate import certified_bounds, multiplier_blocks
 from .kernel import coordinate_major, patch_kernel
 from .structure import ControlStructure
@@ -151,6 +154,12 @@ def dual_values(kernel, batch, lam_a, lam_o, mu, nu):
     return value, D, P, z.reshape(n, p, 2 * N2)
 
 
+def interior_coordinates(kernel) -> np.ndarray:
+    """The local coordinates (x block, then y) of a patch's interior control points, those not on its sides."""
+    ij = [i * kernel.N + j for i in range(1, kernel.N - 1) for j in range(1, kernel.N - 1)]
+    return np.array(ij + [kernel.N2 + t for t in ij], dtype=int)
+
+
 def shor_bounds(problem, pags, iterations=ITERATIONS, above=None, A=None) -> np.ndarray:
     """The bound of the module docstring for PAGs of one p, after ``iterations`` ascent steps
     (a PAG stops early once its computed bound exceeds ``above``); NaN where no positive definite point was
@@ -158,9 +167,7 @@ def shor_bounds(problem, pags, iterations=ITERATIONS, above=None, A=None) -> np.
     check_polynomial(problem)
     w = problem.settings.weights
     k = patch_kernel(problem.space, w, w)
-    ij = [i * k.N + j for i in range(1, k.N - 1) for j in range(1, k.N - 1)]
-    interior = np.array(ij + [k.N2 + t for t in ij], dtype=int)
-    batch = Batch.of(pags, problem.segments, problem.space, interior)
+    batch = Batch.of(pags, problem.segments, problem.space, interior_coordinates(k))
     n, p, m2 = batch.n, batch.p, k.W.size
     lam_a, lam_o = w.area, w.orthogonality
     mu = np.full((n, p, m2), (area(problem) if A is None else A) / p)
@@ -240,3 +247,53 @@ def layout_free_bound(problem, p, A=None) -> float:
     check_polynomial(problem)
     A = area(problem) if A is None else A
     return problem.settings.weights.area * A ** 2 / p * (1 - GUARD)
+
+
+@dataclass(frozen=True)
+class LayoutBound:
+    """A proven lower bound ``value`` of (6) over every map with one layout, beside the ``objective`` (6) of
+    a solved map with it (``proofs/lower_bounds.md`` §5).  ``at_solved_map``: the bound is the one at the solved
+    map's own multipliers (μ = D, ν = P; Theorem 5 (b): tight up to the map's stationarity and rounding,
+    the map is then the layout's global optimum); otherwise the ascent's (:func:`lower_bound`), which at p =
+    p_max stays well below (Theorem 5 (c))."""
+
+    value: float
+    objective: float
+    at_solved_map: bool
+
+    @property
+    def gap_relative(self) -> float:
+        """((6) − bound) / |(6)|: how much lower (6) could be with this layout, at most."""
+        return (self.objective - self.value) / abs(self.objective) if self.objective else 0.0
+
+
+def bound_at_map(problem, pag, nets) -> float:
+    """The certified bound LB_{μ,ν} of ``pag`` at the multipliers of the map with control ``nets``
+    (μ = D, ν = P at its Gauss points; Theorem 5 of ``proofs/lower_bounds.md``), NaN where L_{μ,ν}
+    is not positive definite there or its value cannot be certified."""
+    check_polynomial(problem)
+    w = problem.settings.weights
+    k = patch_kernel(problem.space, w, w)
+    batch = Batch.of([pag], problem.segments, problem.space, interior_coordinates(k))
+    G = k.derivatives(np.asarray(nets, dtype=float))
+    (ux, uy), (vx, vy) = np.moveaxis(G[0], -1, 0), np.moveaxis(G[1], -1, 0)
+    mu, nu = (ux * vy - uy * vx)[None], (ux * vx + uy * vy)[None]
+    value, _, _, z = dual_values(k, batch, w.area, w.orthogonality, mu, nu)
+    if not np.isfinite(value[0]):
+        return float("nan")
+    return float(certified_bounds(k, batch.asms, w.area, w.orthogonality, mu, nu, z)[0])
+
+
+def layout_bound(problem, solution) -> LayoutBound | None:
+    """The proven lower bound of (6) over every map with ``solution``'s layout: the larger of the bound at
+    the solved map (:func:`bound_at_map`) and the ascent's (:func:`lower_bound`); None for a boundary with
+    NURBS segments (no bound is proven there, :func:`check_polynomial`).  On one BLAS thread, so the
+    bits do not depend on where the search ran."""
+    if problem.boundary.rational:
+        return None
+    with single_threaded():
+        ascent = lower_bound(problem, solution.pag)
+        at_map = bound_at_map(problem, solution.pag, solution.multipatch.nets)
+    if np.isfinite(at_map) and at_map >= ascent:
+        return LayoutBound(at_map, solution.objective, True)
+    return LayoutBound(ascent, solution.objective, False)

@@ -1,7 +1,7 @@
 """Check of proofs/lower_bounds.md §5: the bound is at most the value M(X) of every random map (Lemma G);
 at a solved map x̂ with μ̂ = D(x̂), ν̂ = P(x̂) the bound's quadratic touches F₀ (Theorem 5 (a)), is tight where
 its Hessian Ĥ is positive definite (b), and where Ĥ has a negative direction the two-point map x̂ ± tδ has
-M below F₀(x̂), so no multiplier reaches (6) (c).
+M below F₀(x̂), so no multiplier reaches (6) (c); and ``layout_bound``, the best's bound in ``paramopt solve``.
 
 The functionals here are evaluated from the kernel's basis derivatives at the Gauss points (D, P and the
 quadratic part q), and Ĥ by polarization of L_{μ̂,ν̂}: independent of paramopt.solver.bounds, whose
@@ -16,7 +16,7 @@ from pagenum.cell import Cell
 from paramopt.layout_search.candidates import generated
 from paramopt.layout_search.search import corner_pattern
 from paramopt.solver.blas import single_threaded
-from paramopt.solver.bounds import Batch, dual_values, lower_bound
+from paramopt.solver.bounds import Batch, bound_at_map, dual_values, layout_bound, lower_bound
 from paramopt.solver.kernel import patch_kernel
 from paramopt.solver.problem import Problem
 from paramopt.solver.solve import solve_group
@@ -191,3 +191,55 @@ def test_theorem_5c_no_multiplier_reaches_the_solved_objective():
     quartic = lay.mixture(x, 2 * t * d) - f0 - 4 * t * t * ev[0]        # the t⁴ term at 2t: 16 times that at t
     assert m - f0 == pytest.approx(t * t * ev[0] + quartic / 16, rel=1e-6)
     assert lower_bound(pr, pags[0]) <= m
+
+
+def test_layout_bound_meets_the_objective_where_the_map_is_the_layouts_optimum():
+    """paramopt.solver.bounds.layout_bound: on the hexagon with a length weight the bound at the solved map
+    is taken, below (6) and equal to it to the solver's stationarity, and equal to the independent minimum."""
+    pr = Problem.of("hexagon", weights=LENGTH)
+    pag = Cell(pr.b, 6).random_element(random.Random(3))
+    with single_threaded():
+        sol = solve_group(pr, [pag])[0]
+    bound = layout_bound(pr, sol)
+    assert bound.at_solved_map and bound.objective == sol.objective
+    assert bound.value <= sol.objective and 0 <= bound.gap_relative < 1e-8
+    lay = Layout(pr, pag)
+    _, mu, nu = lay.parts(np.asarray(lay.S.x_from_nets(np.asarray(sol.multipatch.nets))))
+    B, g, c = lay.quadratic(mu, nu)
+    assert bound.value == pytest.approx(c - g @ np.linalg.solve(B, g) / 4, rel=1e-9)
+    assert bound.value >= lower_bound(pr, pag)
+
+
+def test_layout_bound_falls_back_to_the_ascent_where_the_hessian_is_indefinite():
+    pr = Problem.of("puzzle_piece_1")
+    pag = next(pag for q, _, pag in generated(pr.b, 6, corner_pattern(pr.boundary, "geometry")) if q == 6)
+    with single_threaded():
+        sol = solve_group(pr, [pag])[0]
+    bound = layout_bound(pr, sol)
+    assert not bound.at_solved_map and bound.value == lower_bound(pr, pag) < sol.objective
+    assert np.isnan(bound_at_map(pr, pag, sol.multipatch.nets))
+    assert bound.gap_relative == pytest.approx((sol.objective - bound.value) / sol.objective)
+
+
+def test_no_layout_bound_for_nurbs_patches():
+    pr = Problem.of("plate_with_hole")
+    with single_threaded():
+        sol = solve_group(pr, [Cell(pr.b, 2).random_element(random.Random(1))])[0]
+    assert layout_bound(pr, sol) is None
+
+
+def test_solve_reports_the_layout_bound(tmp_path, capsys):
+    """`paramopt solve` and `show`: the best's layout_bound in result.json (schema-valid: read_result checks it),
+    on stdout, and its meaning."""
+    from paramopt.cli import main
+    from paramopt.io.result_json import read_result
+
+    out = tmp_path / "hex"
+    weights = ",".join(f"{k}={v}" for k, v in LENGTH.items())
+    assert main(["-q", "solve", "hexagon", "--p-max", "4", "--weights", weights, "--no-times", "-o", str(out)]) == 0
+    assert "the optimum of its layout (proven to" in capsys.readouterr().out
+    best = read_result(out)["best"]
+    lb = best["layout_bound"]
+    assert lb["at_solved_map"] and lb["lower_bound"] <= best["objective"] and lb["gap_relative"] < 1e-8
+    assert main(["show", str(out)]) == 0
+    assert f"(6) >= {lb['lower_bound']:.6g} for every map with this layout" in capsys.readouterr().out
