@@ -61,9 +61,8 @@ interior = np.array(ij + [k.N2 + t for t in ij], dtype=int)
 hess = []
 for j in np.argsort(f)[:int(sys.argv[5])]:
     asm = Assembly(ControlStructure(sample[j], problem.segments, problem.space), interior)
-    G = k.derivatives(np.asarray(solutions[j].multipatch.nets))
-    (ux, uy), (vx, vy) = np.moveaxis(G[0], -1, 0), np.moveaxis(G[1], -1, 0)
-    mu, nu = (ux * vy - uy * vx)[None], (ux * vx + uy * vy)[None]
+    D, P = k.det_and_dot(k.derivatives(np.asarray(solutions[j].multipatch.nets)))
+    mu, nu = D[None], P[None]
     ev = np.linalg.eigvalsh(asm.matrix(multiplier_blocks(k, w.area, w.orthogonality, mu, nu)))
     hess.append([float(f[j]), bool(solutions[j].regular), int((ev < 0).sum()), float(ev[0]), float(ev[-1])])
 top = solutions[int(np.argmin(np.where([s.regular for s in solutions], f, np.inf)))] if regular else None

@@ -162,8 +162,9 @@ def _best_json(result, area, times):
         out["layout_bound"] = {
             "lower_bound": bound.value, "gap_relative": bound.gap_relative, "at_solved_map": bound.at_solved_map,
             "meaning": "no map with this layout has a smaller (6) (in the input's units); at_solved_map: the bound "
-                       "at the solved map's own multipliers, which meets (6) when the map is the layout's global "
-                       "optimum; else the ascent's; proofs/lower_bounds.md section 5"}
+                       "at the solved map's own multipliers, which meets (6) where the relaxation's Hessian is "
+                       "positive definite there and then proves that map the layout's global optimum; else the "
+                       "ascent's; proofs/lower_bounds.md section 5"}
     return out
 
 

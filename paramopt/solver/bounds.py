@@ -275,9 +275,8 @@ def bound_at_map(problem, pag, nets) -> float:
     w = problem.settings.weights
     k = patch_kernel(problem.space, w, w)
     batch = Batch.of([pag], problem.segments, problem.space, interior_coordinates(k))
-    G = k.derivatives(np.asarray(nets, dtype=float))
-    (ux, uy), (vx, vy) = np.moveaxis(G[0], -1, 0), np.moveaxis(G[1], -1, 0)
-    mu, nu = (ux * vy - uy * vx)[None], (ux * vx + uy * vy)[None]
+    D, P = k.det_and_dot(k.derivatives(np.asarray(nets, dtype=float)))
+    mu, nu = D[None], P[None]
     value, _, _, z = dual_values(k, batch, w.area, w.orthogonality, mu, nu)
     if not np.isfinite(value[0]):
         return float("nan")

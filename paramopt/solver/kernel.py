@@ -74,13 +74,20 @@ class PatchKernel:
         G = np.matmul(self.K, nets.reshape(len(nets), self.N2, 2))
         return G.reshape(len(nets), 5, self.m2, 2).transpose(1, 0, 2, 3)
 
+    @staticmethod
+    def det_and_dot(G):
+        """D = det(g_u, g_v) and P = g_u · g_v, ``(P, m²)`` each, from :meth:`derivatives` ``G``."""
+        (ux, uy), (vx, vy) = np.moveaxis(G[0], -1, 0), np.moveaxis(G[1], -1, 0)
+        return ux * vy - uy * vx, ux * vx + uy * vy
+
     def terms(self, nets):
         """The five unweighted functionals ``{name: Q_f}`` of one multi-patch, summed over its patches."""
         G = self.derivatives(nets)
         (ux, uy), (vx, vy) = np.moveaxis(G[0], -1, 0), np.moveaxis(G[1], -1, 0)
-        P, U, V = ux * vx + uy * vy, ux * ux + uy * uy, vx * vx + vy * vy
+        D, P = self.det_and_dot(G)
+        U, V = ux * ux + uy * uy, vx * vx + vy * vy
         with np.errstate(divide="ignore", invalid="ignore"):
-            X = np.stack([U + V, P, P * P / (U * V), ux * vy - uy * vx])
+            X = np.stack([U + V, P, P * P / (U * V), D])
         q = (X[:1].sum(axis=1) @ self.W).tolist() + ((X[1:] ** 2).sum(axis=1) @ self.W).tolist()
         lin = ((G[2:] ** 2).sum(axis=(1, 3)) @ self.W).tolist()
         return {"length": q[0], "uniformity": lin[0] + 2 * lin[1] + lin[2], "orthogonality": q[1],
