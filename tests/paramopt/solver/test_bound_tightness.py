@@ -4,8 +4,9 @@ its Hessian Ĥ is positive definite (b), and where Ĥ has a negative direction t
 M below F₀(x̂), so no multiplier reaches (6) (c); and ``layout_bound``, the best's bound in ``paramopt solve``.
 
 The functionals here are evaluated from the kernel's basis derivatives at the Gauss points (D, P and the
-quadratic part q), and Ĥ by polarization of L_{μ̂,ν̂}: independent of paramopt.solver.bounds, whose
-``dual_values`` and ``lower_bound`` are what is checked."""
+quadratic part q), and Ĥ as the bilinear form of L_{μ̂,ν̂}'s quadratic part on the derivatives of the unit
+vectors (checked against values of L): independent of paramopt.solver.bounds, whose ``dual_values``,
+``lower_bound``, ``bound_at_map`` and ``layout_bound`` are what is checked."""
 import random
 
 import numpy as np
