@@ -19,6 +19,7 @@ from __future__ import annotations
 
 import argparse
 import os
+import sys
 
 from common import ROOT, run_fresh
 
@@ -31,7 +32,7 @@ from paramopt.layout_search.candidates import generated
 from paramopt.layout_search.search import corner_pattern
 from paramopt.solver.assembly import Assembly
 from paramopt.solver.bound_certificate import multiplier_blocks
-from paramopt.solver.bounds import layout_free_bound, lower_bounds
+from paramopt.solver.bounds import interior_coordinates, layout_free_bound, lower_bounds
 from paramopt.solver.kernel import patch_kernel
 from paramopt.solver.problem import Problem
 from paramopt.solver.solve import solve_group
@@ -56,8 +57,7 @@ for k in steps:
 # Theorem 5 (c): the Hessian of L at the solved map's own multipliers (μ = D, ν = P), for the best solved
 w = problem.settings.weights
 k = patch_kernel(problem.space, w, w)
-ij = [i * k.N + j for i in range(1, k.N - 1) for j in range(1, k.N - 1)]
-interior = np.array(ij + [k.N2 + t for t in ij], dtype=int)
+interior = interior_coordinates(k)
 hess = []
 for j in np.argsort(f)[:int(sys.argv[5])]:
     asm = Assembly(ControlStructure(sample[j], problem.segments, problem.space), interior)
@@ -72,6 +72,18 @@ print(json.dumps({"valid": len(pags), "n": len(sample), "regular": len(regular),
 """
 
 
+def parse_example(spec):
+    """``(name, p)`` of ``NAME:P``; anything else stops the script with one line (exit 2)."""
+    from paramopt.examples import names
+
+    name, _, p = spec.partition(":")
+    if name not in names() or not p.isdigit() or int(p) < 1:
+        print(f"bound_gap.py: {spec!r}: expected NAME:P, an example of 'paramopt examples' and a whole number "
+              "of patches >= 1", file=sys.stderr)
+        raise SystemExit(2)
+    return name, int(p)
+
+
 def main():
     ap = argparse.ArgumentParser()
     ap.add_argument("examples", nargs="*", default=list(DEFAULT), help="NAME:P (an example and its p)")
@@ -79,14 +91,16 @@ def main():
     ap.add_argument("--iterations", type=int, nargs="*", default=[0, 20, 80, 300])
     ap.add_argument("--hessians", type=int, default=8, help="sampled PAGs of the lowest (6) whose Ĥ is examined")
     args = ap.parse_args()
+    examples = [parse_example(spec) for spec in args.examples]   # every one checked before any output
+    if args.sample < 1 or args.hessians < 0 or not args.iterations or min(args.iterations) < 0:
+        ap.error("--sample >= 1, --hessians >= 0 and --iterations: one or more whole numbers >= 0")
     os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
     steps = ",".join(map(str, args.iterations))
     print("| example | p | valid PAGs at p | sampled (regular) | ascent steps | median LB/(6) | max LB/(6) | "
           "LB above the sample's best | ms per bound |")
     print("|---|---|---|---|---|---|---|---|---|")
     splits, hessians = [], []
-    for spec in args.examples:
-        name, p = spec.split(":")
+    for name, p in examples:
         out = run_fresh(ROOT, GAP, name, p, args.sample, steps, args.hessians)
         for k, med, top, above, ms in out["rows"]:
             print(f"| {name} | {p} | {out['valid']} | {out['n']} ({out['regular']}) | {k} | {med:.3f} | {top:.3f} | "

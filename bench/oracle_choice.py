@@ -130,7 +130,8 @@ def instruction_table(jobs, workers=2):
     """The ``--instructions`` table: one callgrind run per job, ``workers`` at a time, less the
     imports (counted once: they do not depend on the job)."""
     if shutil.which("valgrind") is None:
-        raise SystemExit("oracle_choice.py: --instructions needs valgrind (apt install valgrind)")
+        print("oracle_choice.py: --instructions needs valgrind on the PATH (apt install valgrind)", file=sys.stderr)
+        raise SystemExit(2)
     with ThreadPoolExecutor(workers) as pool:
         imports = pool.submit(instructions, *jobs[0], "imports")
         counts = list(pool.map(lambda job: instructions(*job), jobs))

@@ -17,7 +17,8 @@ from pagenum.cell import Cell
 from paramopt.layout_search.candidates import generated
 from paramopt.layout_search.search import corner_pattern
 from paramopt.solver.blas import single_threaded
-from paramopt.solver.bounds import Batch, bound_at_map, dual_values, layout_bound, lower_bound
+from paramopt.solver.bounds import (Batch, bound_at_map, dual_values, interior_coordinates, layout_bound,
+                                    lower_bound)
 from paramopt.solver.kernel import patch_kernel
 from paramopt.solver.problem import Problem
 from paramopt.solver.solve import solve_group
@@ -92,10 +93,7 @@ class Layout:
 
     def engine_dual(self, mu, nu):
         """paramopt.solver.bounds.dual_values at (μ, ν): min L_{μ,ν} as computed, NaN if not positive definite."""
-        N = self.k.N
-        ij = [i * N + j for i in range(1, N - 1) for j in range(1, N - 1)]
-        interior = np.array(ij + [self.k.N2 + t for t in ij], dtype=int)
-        batch = Batch.of([self.pag], self.problem.segments, self.problem.space, interior)
+        batch = Batch.of([self.pag], self.problem.segments, self.problem.space, interior_coordinates(self.k))
         value = dual_values(self.k, batch, self.w.area, self.w.orthogonality, mu[None], nu[None])[0]
         return float(value[0])
 
