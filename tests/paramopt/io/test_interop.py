@@ -124,14 +124,22 @@ def test_interfaces_equal_gismos_own_topology(case, tmp_path):
 
 
 def _barrier_nets(case, patchwise):
-    """Our multipatch and the control nets gsBarrierPatch2 makes of it (``patchwise`` or global)."""
+    """Our multipatch and the control nets gsBarrierPatch2 makes of it (``patchwise`` or global).
+
+    pygismo's objects own the memory of what they return: ``coefs()`` is a view into the result's
+    patch, and the barrier may keep a reference to its input.  So the input stays bound to a name
+    while the barrier works, and the nets are copied before the result is freed
+    (a view read after that returned freed memory: under valgrind always, in CI once)."""
     gs = _import("pygismo")
     s, path = case
     ours = s.multipatch
-    barrier = gs.modelling.gsBarrierPatch2(_gismo_multipatch(gs, path), patchwise)
+    given = _gismo_multipatch(gs, path)
+    barrier = gs.modelling.gsBarrierPatch2(given, patchwise)
     barrier.compute()
     result = barrier.result()
-    return ours, [coefs_to_net(result.patch(k).coefs(), ours.space.n + 1) for k in range(result.nPatches())]
+    nets = [np.array(coefs_to_net(result.patch(k).coefs(), ours.space.n + 1), copy=True)
+            for k in range(result.nPatches())]
+    return ours, nets
 
 
 def _side_kept(ours, nets, j, side):
