@@ -237,12 +237,15 @@ class CanonicalGrowth:
         if counting:
             rest = [other.full_shape() for rj, other in enumerate(regions) if rj != ri]
         path, enter = self.path, self._enter
-        for k, (y, new, combined) in enumerate(entry.moves):
+        for k, (y, _, combined) in enumerate(entry.moves):
             if want is not None and y != want or not (
                     combined if others == 1 else sumset(others, combined, bits)) >> spare & 1:
                 if counting and (want is None or y < want):
                     self.rank += self._full_count(rest + rules.side_shapes(entry, k), spare)
                 continue
+            new = entry.regions[k]
+            if new is None:
+                new = rules.side_regions(entry, k)
             code[pos] = y
             if y >= b:
                 code[y - b] = x

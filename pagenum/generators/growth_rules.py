@@ -43,11 +43,12 @@ class Region:
 
 
 class Move(NamedTuple):
-    """A gluing of the entry dart: the partner's code value, the regions it leaves
-    and their summed feasibility mask (0: the rules or the oracle cut it)."""
+    """A gluing of the entry dart: the partner's code value, the sides it leaves (as
+    ``(start, stop, Shape)`` spans of the entry's walk) and their summed feasibility mask
+    (0: the rules or the oracle cut it)."""
 
     partner: int
-    regions: list
+    spans: tuple
     mask: int
 
 
@@ -59,6 +60,7 @@ class Entry:
     moves: list  # the Moves, in increasing partner value
     sides: list  # per move, the plain shapes of its open sides (cut or not: for ranks)
     shape: EntryShape  # what it maps to darts
+    regions: list  # per move, the regions it leaves, made when G first takes it (None before)
     grown: dict = field(default_factory=dict)  # patches placed -> the region after a new patch
 
 
@@ -72,6 +74,9 @@ class GrowthRules(Protocol):
 
     def entry(self, region: Region, dart: int) -> Entry:
         """``region`` entered at its open ``dart`` (memoised in ``region.entries``)."""
+
+    def side_regions(self, entry: Entry, k: int) -> list:
+        """The regions move ``k`` of ``entry`` leaves (memoised in ``entry.regions``)."""
 
     def grown(self, entry: Entry, dart0: int) -> Region:
         """The region after hanging a new patch, whose dart 0 is ``dart0``, on the entry dart."""
@@ -127,11 +132,18 @@ class ShapeRules:
             i = darts.index(dart)
             walk = darts[i:] + darts[:i]
             es = self.book.entry(region.shape, i)
-            moves = sorted(((walk[move.j], [self.region(walk[start:stop], sh) for start, stop, sh in move.sides],
-                             move.mask, move.plain) for move in es.moves), key=itemgetter(0))
-            entry = region.entries[dart] = Entry(walk, [Move(y, new, mask) for y, new, mask, _ in moves],
-                                                 [plain for *_, plain in moves], es)
+            moves = sorted(((walk[move.j], move.sides, move.mask, move.plain) for move in es.moves),
+                           key=itemgetter(0))
+            entry = region.entries[dart] = Entry(walk, [Move(y, spans, mask) for y, spans, mask, _ in moves],
+                                                 [plain for *_, plain in moves], es, [None] * len(moves))
         return entry
+
+    def side_regions(self, entry, k):
+        new = entry.regions[k]
+        if new is None:
+            walk = entry.walk
+            new = entry.regions[k] = [self.region(walk[start:stop], sh) for start, stop, sh in entry.moves[k].spans]
+        return new
 
     def grown(self, entry, dart0):
         return self.region((dart0 + 3, dart0 + 2, dart0 + 1) + entry.walk[1:], entry.shape.grown)

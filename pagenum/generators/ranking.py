@@ -46,7 +46,8 @@ def _walk(b, p, choose):
         entry = rules.entry(regions[ri], x)
         others = regions[:ri] + regions[ri + 1:]
         spare = p - placed
-        options = [(move.partner, move.regions, completions(others + move.regions, spare)) for move in entry.moves]
+        sides = [rules.side_regions(entry, k) for k in range(len(entry.moves))]
+        options = [(move.partner, new, completions(others + new, spare)) for move, new in zip(entry.moves, sides)]
         v0 = b + 4 * placed
         if spare > 0:
             succ = rules.grown(entry, v0)

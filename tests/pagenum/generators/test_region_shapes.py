@@ -35,8 +35,9 @@ def test_every_entry_is_the_split_of_its_own_darts(b, p, pattern):
                 assert not any(it is None and not closes(g) for it, g in split(walk, gp, j))
                 assert list(plain) == [shape(it, g, b) for it, g in sides]
                 if move.mask:
-                    assert [r.darts for r in move.regions] == [it for it, _ in sides]
-                    assert [r.full_shape() for r in move.regions] == list(plain)
+                    new = rules.side_regions(entry, entry.moves.index(move))
+                    assert [r.darts for r in new] == [it for it, _ in sides]
+                    assert [r.full_shape() for r in new] == list(plain)
                 checked += 1
             for placed, grown in entry.grown.items():
                 v0 = b + 4 * placed
