@@ -7,11 +7,15 @@ import contextlib
 import json
 import os
 import pathlib
+import signal
 import subprocess
 import sys
 import tempfile
 
 ROOT = pathlib.Path(__file__).resolve().parents[1]
+
+# SIGTERM (kill, a scheduler) ends a benchmark as Ctrl-C does: its worktrees are removed on the way out
+signal.signal(signal.SIGTERM, lambda signum, frame: sys.exit(128 + signum))
 
 
 @contextlib.contextmanager

@@ -33,6 +33,9 @@ pattern, and only valid PAGs come out, in the same order;
 """
 from __future__ import annotations
 
+import contextlib
+import gc
+
 from ..model.cells import check_cell
 from ..model.pag import PAG
 from .feasibility import (BEYOND, EXACT, LARGE, MASK_BITS, MID, MID_DEPTH, PATTERN_EXACT, SMALL, BoundedOracle,
@@ -47,6 +50,21 @@ __all__ = ["CanonicalGrowth", "EXACT", "MASK_BITS", "PATTERN_EXACT", "STREAM_DEP
            "iter_pags", "iter_ranked_codes", "rules_for", "search_stats"]
 
 STREAM_DEPTH = 4  # codes are produced shard by shard, prefixes this deep
+
+
+@contextlib.contextmanager
+def collector_paused():
+    """Python's cyclic garbage collector paused, and restored as it was, while G runs one
+    shard (a plain recursion: no code of the caller's runs inside).  G only grows its memo
+    tables there, which the collector can never free but walks again and again: a quarter
+    of a cold listing's time (``bench/cold_profile.py``).  Between shards it runs as before."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if enabled:
+            gc.enable()
 
 
 def count_filling(b: int, p: int) -> int:
@@ -117,7 +135,8 @@ class CanonicalGrowth:
         self.n_prefix = len(self.prefix)
         self.rank = start or 0
         self.count_before = start is None
-        self._step(1, 0)
+        with collector_paused():
+            self._step(1, 0)
         if self.stats is not None:
             self.stats.codes += len(self.out) if split_depth is None else sum(it[0] == "code" for it in self.out)
         return self.out
