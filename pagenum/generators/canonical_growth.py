@@ -56,8 +56,10 @@ STREAM_DEPTH = 4  # codes are produced shard by shard, prefixes this deep
 def collector_paused():
     """Python's cyclic garbage collector paused, and restored as it was, while G runs one
     shard (a plain recursion: no code of the caller's runs inside).  G only grows its memo
-    tables there, which the collector can never free but walks again and again: a quarter
-    of a cold listing's time (``bench/cold_profile.py``).  Between shards it runs as before."""
+    tables there, which the collector can never free but walks again and again: a fifth to a
+    third of a cold listing's time (``bench/cold_profile.py``).  Between shards it runs as
+    before.  The switch is the process's: a ``gc.disable()`` another thread makes during a
+    shard is undone at the shard's end."""
     enabled = gc.isenabled()
     gc.disable()
     try:
