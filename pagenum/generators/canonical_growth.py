@@ -38,8 +38,8 @@ import gc
 
 from ..model.cells import check_cell
 from ..model.pag import PAG
-from .feasibility import (BEYOND, EXACT, LARGE, MASK_BITS, MID, MID_DEPTH, PATTERN_EXACT, SMALL, BoundedOracle,
-                          PatternOracle, mask_bits)
+from .feasibility import (BEYOND, EXACT, LARGE, MASK_BITS, MID, MID_DEPTH, PATTERN_EXACT, PATTERN_SMALL, SMALL,
+                          BoundedOracle, PatternOracle, mask_bits)
 from .filling import filling_polynomial, product_coefficient
 from .growth_rules import FullRules, GrowthRules
 from .pattern_rules import PatternRules
@@ -85,7 +85,8 @@ def rules_for(b: int, p: int, pattern=None) -> GrowthRules:
     ``pattern`` (a :class:`~pagenum.model.corner_pattern.CornerPattern` or its
     N/C string), with the default filling oracle (exact up to ``EXACT`` new patches,
     under a pattern up to ``PATTERN_EXACT`` with the pattern known; exact up to the
-    cell's patches for regions with at most ``SMALL`` open darts, up to ``MID_DEPTH``
+    cell's patches for regions with at most ``SMALL`` (under a pattern ``PATTERN_SMALL``)
+    open darts, up to ``MID_DEPTH``
     for those with at most ``MID``; past ``LARGE`` open darts up to ``BEYOND`` in the full
     cell, none under a pattern; the Euler bound beyond)."""
     bits = mask_bits(p)
@@ -95,7 +96,7 @@ def rules_for(b: int, p: int, pattern=None) -> GrowthRules:
     from ..model.corner_pattern import CornerPattern
 
     pattern = CornerPattern.parse(pattern, b)
-    oracle = PatternOracle(b, bits, pattern.flags, PATTERN_EXACT, PATTERN_EXACT, SMALL, p - 1, **layers)
+    oracle = PatternOracle(b, bits, pattern.flags, PATTERN_EXACT, PATTERN_EXACT, PATTERN_SMALL, p - 1, **layers)
     return PatternRules(b, pattern, oracle)
 
 

@@ -15,8 +15,8 @@ is cut), so the output does not depend on the oracle, only the time does.
   more), the Euler bound beyond;
 
 both with the same layers by a region's number of open darts (:func:`exactness`):
-up to ``SMALL`` darts exact to the cell's patches, up to ``MID`` exact to ``MID_DEPTH``,
-past ``LARGE`` exact only to ``BEYOND`` (the full cell) or not at all (under a
+up to ``SMALL`` darts (under a pattern ``PATTERN_SMALL``) exact to the cell's patches,
+up to ``MID`` exact to ``MID_DEPTH``, past ``LARGE`` exact only to ``BEYOND`` (the full cell) or not at all (under a
 pattern), and both by one function, :func:`region_mask`.  With the default layers G
 enters no dead branch on most full cells measured (``bench/oracle_choice.py``).
 
@@ -32,6 +32,7 @@ from .regions import lower_bound
 
 EXACT = 2  # the oracle is exact for regions that get at most this many patches (bench/oracle_choice.py)
 SMALL = 4  # ... and for regions with at most this many open darts, up to the cell's patches (bench/enumerate.py)
+PATTERN_SMALL = 2  # ... under a pattern (4 costs 18-27 % more work, saves few dead branches: bench/oracle_choice.py)
 PATTERN_EXACT = 1  # under a pattern: exact to this many, the pattern known, no plain beyond (bench/oracle_choice.py)
 MID, MID_DEPTH = 6, 3  # ... and for regions with at most MID open darts, up to MID_DEPTH (bench/oracle_choice.py)
 LARGE = 12  # regions with more open darts than this are exact only up to BEYOND (bench/oracle_choice.py)
