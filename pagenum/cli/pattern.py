@@ -15,6 +15,8 @@ import json
 from ..errors import UsageError
 from .listing import check_listable, progress, search_counter
 
+BAR_TOTAL_SECONDS = 1.0  # G's bar under a pattern gets its total from the ear recursion when that is this quick
+
 
 def add_pattern(c, what):
     """Add ``--pattern`` to the sub-parser ``c``."""
@@ -58,10 +60,12 @@ def print_valid_count(b, p, pattern, *, method, workers, as_json, quiet, yes=Fal
         how = "the ear recursion, no listing"
     else:
         from ..generators.parallel_listing import iter_codes_sharded
+        from ..theory.valid_counting import count_valid_cell, estimated_seconds
 
         check_listable(b, p)
+        total = count_valid_cell(b, p, pattern) if estimated_seconds(b, p) <= BAR_TOTAL_SECONDS else None
         with search_counter(stats, f"generator G on ({b}, {p}) under {pattern}") as counted, \
-                progress(f"G b={b} p={p} {pattern}", quiet) as bar:
+                progress(f"G b={b} p={p} {pattern}", quiet, total) as bar:
             n = sum(1 for _ in iter_codes_sharded(b, p, workers, progress=bar.update, pattern=pattern,
                                                   stats=counted))
         how = "generator G under the pattern, condition (2) during the construction"

@@ -28,6 +28,32 @@ def test_count_with_a_pattern_is_the_filter(tmp_path, capsys):
         assert json.loads(capsys.readouterr().out) == want
 
 
+def test_listing_under_a_pattern_shows_its_total_at_once(monkeypatch, capsys):
+    """``count --pattern --method G``: the bar's total is the ear recursion's count, known before the first
+    PAG; G, listing, must reach it (two independent counts); past the quick limit the bar goes without one."""
+    import io
+
+    from tqdm import tqdm
+
+    from pagenum.cli import pattern as cli_pattern
+
+    bars = []
+
+    def recording(desc, disable, total=None):
+        bar = tqdm(desc=desc, total=total, file=io.StringIO())  # counts as the real bar does, out of sight
+        bars.append(bar)
+        return bar
+
+    monkeypatch.setattr(cli_pattern, "progress", recording)
+    assert main(["count", "10", "8", "--pattern", "NCCNCNCCNC", "--method", "G"]) == 0
+    listed = int(capsys.readouterr().out.split()[-1])
+    (bar,) = bars
+    assert bar.total == bar.n == listed > 0
+    monkeypatch.setattr(cli_pattern, "BAR_TOTAL_SECONDS", -1.0)
+    assert main(["-q", "count", "10", "8", "--pattern", "NCCNCNCCNC", "--method", "G"]) == 0
+    assert bars[-1].total is None and bars[-1].n == listed
+
+
 def test_catalog_with_a_pattern_keeps_the_full_cell_ids(tmp_path, capsys):
     full, part = tmp_path / "full.jsonl", tmp_path / "valid.jsonl"
     assert main(["-q", "catalog", "8", "7", "--p-min", "3", "-o", str(full)]) == 0
