@@ -50,15 +50,15 @@ def cell(text):
         b, p = map(int, text.split(","))
     except ValueError:
         raise argparse.ArgumentTypeError(f"{text!r}: write a cell as B,P (e.g. 12,9)") from None
-    if not (2 <= b <= 24 and 1 <= p <= 12):
-        raise argparse.ArgumentTypeError(f"{text!r}: a cell here has 2 <= B <= 24 and 1 <= P <= 12")
+    if not (2 <= b <= 24 and b % 2 == 0 and 1 <= p <= 12):
+        raise argparse.ArgumentTypeError(f"{text!r}: a cell here has an even 2 <= B <= 24 and 1 <= P <= 12")
     return b, p
 
 
 def main():
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("--rounds", type=int, default=5, choices=range(1, 51), metavar="N")
-    ap.add_argument("--cells", nargs="*", type=cell, default=[(12, 9), (12, 10)])
+    ap.add_argument("--cells", nargs="+", type=cell, default=[(12, 9), (12, 10)])
     ap.add_argument("--pattern", default="CNNCCCCNNCCC", help="a corner pattern (N/C per corner); '' for none")
     args = ap.parse_args()
     if args.pattern and set(args.pattern) - set("NC"):

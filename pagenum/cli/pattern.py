@@ -15,8 +15,6 @@ import json
 from ..errors import UsageError
 from .listing import check_listable, progress, search_counter
 
-BAR_TOTAL_SECONDS = 1.0  # G's bar under a pattern gets its total from the ear recursion when that is this quick
-
 
 def add_pattern(c, what):
     """Add ``--pattern`` to the sub-parser ``c``."""
@@ -60,10 +58,10 @@ def print_valid_count(b, p, pattern, *, method, workers, as_json, quiet, yes=Fal
         how = "the ear recursion, no listing"
     else:
         from ..generators.parallel_listing import iter_codes_sharded
-        from ..theory.valid_counting import count_valid_cell, estimated_seconds
+        from ..theory.valid_counting import count_valid_cell, quick
 
         check_listable(b, p)
-        total = count_valid_cell(b, p, pattern) if estimated_seconds(b, p) <= BAR_TOTAL_SECONDS else None
+        total = count_valid_cell(b, p, pattern) if quick(b, p) else None  # the bar's total, from the ear recursion
         with search_counter(stats, f"generator G on ({b}, {p}) under {pattern}") as counted, \
                 progress(f"G b={b} p={p} {pattern}", quiet, total) as bar:
             n = sum(1 for _ in iter_codes_sharded(b, p, workers, progress=bar.update, pattern=pattern,

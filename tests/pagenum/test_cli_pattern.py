@@ -36,6 +36,7 @@ def test_listing_under_a_pattern_shows_its_total_at_once(monkeypatch, capsys):
     from tqdm import tqdm
 
     from pagenum.cli import pattern as cli_pattern
+    from pagenum.theory import valid_counting
 
     bars = []
 
@@ -49,7 +50,7 @@ def test_listing_under_a_pattern_shows_its_total_at_once(monkeypatch, capsys):
     listed = int(capsys.readouterr().out.split()[-1])
     (bar,) = bars
     assert bar.total == bar.n == listed > 0
-    monkeypatch.setattr(cli_pattern, "BAR_TOTAL_SECONDS", -1.0)
+    monkeypatch.setattr(valid_counting, "QUICK_SECONDS", -1.0)
     assert main(["-q", "count", "10", "8", "--pattern", "NCCNCNCCNC", "--method", "G"]) == 0
     assert bars[-1].total is None and bars[-1].n == listed
 
