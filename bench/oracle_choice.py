@@ -1,7 +1,7 @@
 """Benchmark: how exact generator G's filling oracle should be, cold and warm, per cell.
 
     python bench/oracle_choice.py [--rounds 3] [--cells 12,9 12,10 14,10] [--pattern CNNCCCCNNCCC]
-                                  [--configs [2,4 2,4,B=1 ...]] [--pattern-configs 1,1,4 1,1,4,M=0]
+                                  [--configs [2,4 2,4,B=1 ...]] [--pattern-configs [1,1,4 1,1,4,M=0 ...]]
                                   [--instructions]
 
 For every cell and oracle configuration G lists the cell in a **fresh process**
@@ -148,7 +148,7 @@ def main(argv=None):
     ap.add_argument("--cells", nargs="+", default=["12,9", "12,10", "14,10"])
     ap.add_argument("--pattern", default="CNNCCCCNNCCC", help="a corner pattern (default: the Flow Passage's)")
     ap.add_argument("--configs", nargs="*", default=["2,4", "2,4,B=1", "2,4,B=-1", "2,4,B=-1,M=0", "2,4,L=14"])
-    ap.add_argument("--pattern-configs", nargs="+", default=["1,1,4", "1,1,4,M=0", "1,1,4,B=0"])
+    ap.add_argument("--pattern-configs", nargs="*", default=["1,1,4", "1,1,4,M=0", "1,1,4,B=0"])
     ap.add_argument("--instructions", action="store_true",
                     help="count the cold listing's instructions with valgrind instead of timing it (slow, ~50x)")
     args = ap.parse_args(argv)

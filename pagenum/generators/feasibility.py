@@ -27,7 +27,7 @@ from __future__ import annotations
 from dataclasses import dataclass
 from typing import Protocol
 
-from .filling import filling_polynomial, pattern_filling
+from .filling import support
 from .regions import lower_bound
 
 EXACT = 2  # the oracle is exact for regions that get at most this many patches (bench/oracle_choice.py)
@@ -44,15 +44,6 @@ def mask_bits(p: int) -> int:
     """The masks' width for the cell ``(b, p)``: ``MASK_BITS`` whatever ``p`` is (only bits
     ``<= p - 1`` are read), so the regions met serve every cell of this ``b``."""
     return max(p - 1, MASK_BITS)
-
-
-def _coefficient_bits(poly, above=-1) -> int:
-    """Bit ``q`` for every non-zero coefficient ``q > above`` of ``poly``."""
-    mask = 0
-    for q, c in enumerate(poly):
-        if c and q > above:
-            mask |= 1 << q
-    return mask
 
 
 def _bound_bits(lb, lo, qmax) -> int:
@@ -84,10 +75,10 @@ def exactness(oracle, n, exact, plain):
 
 def region_mask(key, exact, qmax, plain=None):
     """Feasibility mask of a region shape ``key`` (labels, capped gaps, constraints under a
-    corner pattern or None): bit ``q`` (``q <= qmax``) exact for ``q <= exact`` (the filling
-    polynomial, :func:`~pagenum.generators.filling.pattern_filling` under the constraints),
-    from the plain filling polynomial for ``exact < q <= plain`` (condition (2) ignored: an
-    over-estimate), the Euler bound above (:func:`~pagenum.generators.regions.lower_bound`;
+    corner pattern or None): bit ``q`` (``q <= qmax``) exact for ``q <= exact`` (whether the
+    filling polynomial's coefficient is non-zero, :func:`~pagenum.generators.filling.support`,
+    under the constraints), from the plain filling polynomial for ``exact < q <= plain``
+    (condition (2) ignored: an over-estimate), the Euler bound above (:func:`~pagenum.generators.regions.lower_bound`;
     an over-estimate), so nothing that can be completed is ever cut.  The oracles choose
     ``exact`` and ``plain`` by the region's size (:func:`exactness`)."""
     labels, gaps, cons = key
@@ -97,9 +88,9 @@ def region_mask(key, exact, qmax, plain=None):
     lb = lower_bound(len(labels), sum(gaps))
     mask = 0
     if lb <= exact:
-        mask = _coefficient_bits(pattern_filling(labels, gaps, cons if cons and any(cons) else None, exact))
+        mask = support(labels, gaps, cons if cons and any(cons) else None, exact)
     if lb <= plain and plain > exact:
-        mask |= _coefficient_bits(filling_polynomial(labels, gaps, plain), exact)
+        mask |= support(labels, gaps, None, plain, exact)
     return mask | _bound_bits(lb, plain + 1, qmax) if qmax > plain else mask
 
 

@@ -14,7 +14,9 @@ Under a corner pattern the same recursion runs on a pattern shape
 break condition (2) of §3 (``proofs/valid_generation.md``, Lemma 3): one
 recursion, :func:`filling_polynomial` and :func:`pattern_filling` are its two
 entries.  Generator G's filling oracle (:mod:`pagenum.generators.feasibility`)
-reads its low coefficients, :func:`pagenum.generators.canonical_growth.count_filling`
+asks only which coefficients are non-zero: :func:`fillable` decides one by the same
+recursion, stopped at the first completion found (:func:`support`: the non-zero
+ones as a bit mask); :func:`pagenum.generators.canonical_growth.count_filling`
 counts a whole cell with it, and :func:`product_coefficient` the completions of
 several regions at once (ranks, :mod:`pagenum.generators.ranking`).
 """
@@ -59,20 +61,19 @@ def pattern_filling(labels, gaps, cons, qmax):
     return _filling(labels, gaps, cons, qmax)
 
 
-@lru_cache(maxsize=None)
-def _filling(labels, gaps, cons, qmax):
-    """The recursion; ``cons`` None: no constraint (the full cell)."""
+def _gluings(labels, gaps, cons, q):
+    """The gluings of walk position 0 that may leave a completion with ``q`` new
+    patches: per gluing, its open sides as ``(shape key, Euler bound)`` (none, one or
+    two) and the patches ``spare`` beyond the sides' bounds.  ``cons`` None: the full
+    cell; else the gluings that break condition (2) are left out."""
     n = len(labels)
-    res = [0] * (qmax + 1)
-    if lower_bound(n, sum(gaps)) > qmax or max(labels) == 0 or max(gaps) >> 8 > 1:
-        return tuple(res)
     x, g0 = labels[0], gaps[0]
     before = list(accumulate(gaps, initial=0))  # before[k]: the gaps of positions < k, summed
     for j in range(1, n, 2):  # an odd side never closes
         if labels[j] == x:
             continue  # a loop (same patch), or two spokes (both 0)
         lb1, lb2 = side_bounds(n, gaps, before, g0, j)
-        spare = qmax - lb1 - lb2
+        spare = q - lb1 - lb2
         if spare < 0:
             continue  # the two sides need more patches than there are (known before building them)
         if cons is None:
@@ -88,28 +89,83 @@ def _filling(labels, gaps, cons, qmax):
                 if not closes(g):
                     break
             else:
-                sides.append((it, g, cs, lb))
+                sides.append((relabel(it, g) + (None,) if cs is None else relabel_constraints(it, g, cs), lb))
         else:
-            if len(sides) == 2 and len(sides[1][0]) < len(sides[0][0]):
-                sides.reverse()  # the cheaper side first
-            polys = []
-            for it, g, cs, lb in sides:
-                side = relabel(it, g) + (None,) if cs is None else relabel_constraints(it, g, cs)
-                f = _filling(*side, spare + lb)  # a side's higher terms meet the other's zeros below its bound
-                if not any(f):
-                    break
-                polys.append(f)
-            else:
-                add_product(res, polys)
+            yield sides, spare
+
+
+def _grown(labels, gaps, cons):
+    """The shape key after a new patch is hung on walk position 0."""
+    fresh = max(labels) + 1
+    it, gp = grow(labels, gaps, (fresh, fresh, fresh))
+    if cons is None:
+        return relabel(it, gp) + (None,)
+    return relabel_constraints(it, gp, grow_constraints(labels, cons, fresh))
+
+
+def _unfillable(labels, gaps, q) -> bool:
+    """No completion with ``q`` new patches: the Euler bound needs more, every open dart
+    is a spoke, or one gap holds two boundary edges (``proofs/generator_g.md``, *Pruning*)."""
+    return lower_bound(len(labels), sum(gaps)) > q or max(labels) == 0 or max(gaps) >> 8 > 1
+
+
+@lru_cache(maxsize=None)
+def _filling(labels, gaps, cons, qmax):
+    """The recursion; ``cons`` None: no constraint (the full cell)."""
+    res = [0] * (qmax + 1)
+    if _unfillable(labels, gaps, qmax):
+        return tuple(res)
+    for sides, spare in _gluings(labels, gaps, cons, qmax):
+        if len(sides) == 2 and len(sides[1][0][0]) < len(sides[0][0][0]):
+            sides.reverse()  # the cheaper side first
+        polys = []
+        for key, lb in sides:
+            f = _filling(*key, spare + lb)  # a side's higher terms meet the other's zeros below its bound
+            if not any(f):
+                break
+            polys.append(f)
+        else:
+            add_product(res, polys)
     if qmax >= 1:
-        fresh = max(labels) + 1
-        it, gp = grow(labels, gaps, (fresh, fresh, fresh))
-        if cons is None:
-            sub = _filling(*relabel(it, gp), None, qmax - 1)
-        else:
-            sub = _filling(*relabel_constraints(it, gp, grow_constraints(labels, cons, fresh)), qmax - 1)
-        add_product(res, [sub], 1)
+        add_product(res, [_filling(*_grown(labels, gaps, cons), qmax - 1)], 1)
     return tuple(res)
+
+
+@lru_cache(maxsize=None)
+def fillable(labels, gaps, cons, q) -> bool:
+    """Whether a region shape (``cons``: its constraints under a corner pattern, or None)
+    has a completion with exactly ``q`` new patches: ``[z^q]`` of its filling
+    polynomial is non-zero.  The same recursion as the polynomial's, in the Boolean
+    semiring, stopped at the first completion found (a witness), so a feasible ``q``
+    costs one path of the recursion and only an infeasible one all of it
+    (``proofs/generator_g.md``, *The exact filling oracle*).  Generator G's oracle
+    (:mod:`pagenum.generators.feasibility`) asks this; the tests check it against
+    the polynomial."""
+    if _unfillable(labels, gaps, q):
+        return False
+    for sides, _ in _gluings(labels, gaps, cons, q):
+        if not sides:
+            if q == 0:
+                return True
+        elif len(sides) == 1:
+            if fillable(*sides[0][0], q):
+                return True
+        else:
+            (first, lb1), (second, lb2) = sides
+            for q1 in range(lb1, q - lb2 + 1):
+                if fillable(*first, q1) and fillable(*second, q - q1):
+                    return True
+    return q >= 1 and fillable(*_grown(labels, gaps, cons), q - 1)
+
+
+def support(labels, gaps, cons, qmax, above=-1) -> int:
+    """Bit ``q`` for every ``above < q <= qmax`` with :func:`fillable` (the support of the
+    filling polynomial there, as a bit mask)."""
+    mask = 0
+    for q in range(max(above + 1, lower_bound(len(labels), sum(gaps))), qmax + 1):
+        if fillable(labels, gaps, cons, q):
+            mask |= 1 << q
+    return mask
 
 
 @lru_cache(maxsize=1 << 20)
