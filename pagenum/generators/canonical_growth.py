@@ -80,7 +80,7 @@ def count_filling(b: int, p: int) -> int:
     return filling_polynomial(*shape(items, gaps, b), p - 1)[p - 1]
 
 
-def rules_for(b: int, p: int, pattern=None) -> GrowthRules:
+def rules_for(b: int, p: int, pattern=None, exact=False) -> GrowthRules:
     """G's rules for the cell ``(b, p)``: the full cell's, or those of a corner
     ``pattern`` (a :class:`~pagenum.model.corner_pattern.CornerPattern` or its
     N/C string), with the default filling oracle (exact up to ``EXACT`` new patches,
@@ -88,15 +88,19 @@ def rules_for(b: int, p: int, pattern=None) -> GrowthRules:
     cell's patches for regions with at most ``SMALL`` (under a pattern ``PATTERN_SMALL``)
     open darts, up to ``MID_DEPTH``
     for those with at most ``MID``; past ``LARGE`` open darts up to ``BEYOND`` in the full
-    cell, none under a pattern; the Euler bound beyond)."""
+    cell, none under a pattern; the Euler bound beyond).  ``exact``: every region decided
+    exactly up to the cell's patches instead, so that G enters no dead branch at all
+    (the same output; slower cold, ``bench/oracle_choice.py``: the layers pay)."""
     bits = mask_bits(p)
     layers = dict(large=LARGE, mid=MID, mid_depth=MID_DEPTH)
+    small = b + 4 * p if exact else None  # more open darts than a region of the cell has: all are small
     if pattern is None:
-        return FullRules(b, BoundedOracle(b, bits, EXACT, SMALL, p - 1, beyond=BEYOND, **layers))
+        return FullRules(b, BoundedOracle(b, bits, EXACT, small or SMALL, p - 1, beyond=BEYOND, **layers))
     from ..model.corner_pattern import CornerPattern
 
     pattern = CornerPattern.parse(pattern, b)
-    oracle = PatternOracle(b, bits, pattern.flags, PATTERN_EXACT, PATTERN_EXACT, PATTERN_SMALL, p - 1, **layers)
+    oracle = PatternOracle(b, bits, pattern.flags, PATTERN_EXACT, PATTERN_EXACT, small or PATTERN_SMALL, p - 1,
+                           **layers)
     return PatternRules(b, pattern, oracle)
 
 

@@ -9,9 +9,10 @@ entered and found dead) but never under-estimate (nothing that can be completed
 is cut), so the output does not depend on the oracle, only the time does.
 
 * :class:`BoundedOracle` (no corner pattern): exact up to ``EXACT`` new patches
-  by the filling polynomial, the Euler bound beyond;
+  (whether the filling polynomial's coefficient is non-zero, decided by a witness
+  search, :func:`~pagenum.generators.filling.fillable`), the Euler bound beyond;
 * :class:`PatternOracle` (under a corner pattern): exact under condition (2) up
-  to ``PATTERN_EXACT`` new patches (optionally the plain filling polynomial a few
+  to ``PATTERN_EXACT`` new patches (optionally without the pattern a few
   more), the Euler bound beyond;
 
 both with the same layers by a region's number of open darts (:func:`exactness`):
@@ -111,7 +112,7 @@ class FillingOracle(Protocol):
 
 @dataclass(frozen=True)
 class BoundedOracle:
-    """Exact by the filling polynomial up to ``exact`` new patches, and by the layers of
+    """Exact (:func:`~pagenum.generators.filling.support`) up to ``exact`` new patches, and by the layers of
     :func:`exactness` (up to ``depth`` for the regions with at most ``small`` open darts,
     up to ``mid_depth`` for those with at most ``mid``, only up to ``beyond`` past ``large``),
     the Euler bound beyond.  The defaults here are the bare oracle;
@@ -140,7 +141,7 @@ class BoundedOracle:
 @dataclass(frozen=True)
 class PatternOracle:
     """Exact under condition (2) up to ``pattern_exact`` new patches (``flags``: the
-    corner pattern's), the plain filling polynomial up to ``exact``, the layers of
+    corner pattern's), without the pattern up to ``exact``, the layers of
     :func:`exactness` (pattern-exact), the Euler bound beyond."""
 
     b: int

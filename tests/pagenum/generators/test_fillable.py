@@ -48,3 +48,20 @@ def test_fillable_decides_the_whole_cell():
         labels, gaps = shape(*initial_region(b), b)
         for p in range(1, 9):
             assert fillable(labels, gaps, None, p - 1) == (count(b, p) > 0), (b, p)
+
+
+@pytest.mark.parametrize("b,p,pattern", [(4, 8, None), (8, 9, None), (10, 9, None), (4, 8, "NCCC"),
+                                         (8, 7, "NCCNCNCC"), (10, 8, "CNNCCCNNCC")])
+def test_the_exact_oracle_enters_only_live_branches(b, p, pattern):
+    """With every region decided exactly (``rules_for(..., exact=True)``), G lists the same
+    codes and enters exactly the branches of the default search that are not dead: none dead,
+    on cells where the default oracle does enter dead ones.  A dead branch here would be a
+    ``fillable`` that says yes without a completion; a live one missing, one that says no."""
+    from pagenum.generators.canonical_growth import search_stats
+
+    default = CanonicalGrowth(b, p, rules_for(b, p, pattern)).run()
+    assert CanonicalGrowth(b, p, rules_for(b, p, pattern, exact=True)).run() == default
+    plain = search_stats(b, p, rules=rules_for(b, p, pattern))
+    exact = search_stats(b, p, rules=rules_for(b, p, pattern, exact=True))
+    assert plain["dead"] > 0 and exact["dead"] == 0
+    assert exact["entered"] == plain["entered"] - plain["dead"] and exact["codes"] == plain["codes"] == len(default)
