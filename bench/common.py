@@ -7,6 +7,8 @@ import contextlib
 import json
 import os
 import pathlib
+import re
+import shutil
 import signal
 import subprocess
 import sys
@@ -31,18 +33,38 @@ def worktree(rev):
         os.rmdir(tmp)
 
 
-def run_fresh(tree, script, *args):
-    """Run ``script`` (Python source that prints one JSON line last) in a new
-    interpreter with ``tree`` first on ``PYTHONPATH`` (and ``$PAG_SHARED`` set
-    to this checkout's shared folder); its JSON."""
+def fresh_env(tree) -> dict:
+    """The environment of a fresh interpreter on ``tree``: it first on ``PYTHONPATH``,
+    ``$PAG_SHARED`` pointing at this checkout's shared folder."""
     env = dict(os.environ, PYTHONPATH=str(tree))
     if "PAG_SHARED" not in env:  # a worktree elsewhere does not see ../shared: point it at ours
         from pagenum.shared import shared_dir
 
         if shared_dir() is not None:
             env["PAG_SHARED"] = str(shared_dir())
+    return env
+
+
+def run_fresh(tree, script, *args):
+    """Run ``script`` (Python source that prints one JSON line last) in a new
+    interpreter with ``tree`` first on ``PYTHONPATH`` (:func:`fresh_env`); its JSON."""
     out = subprocess.run([sys.executable, "-c", script, *map(str, args)], capture_output=True, text=True,
-                         env=env, cwd=tree)
+                         env=fresh_env(tree), cwd=tree)
     if out.returncode:
         raise RuntimeError(f"benchmark script failed in {tree}:\n{out.stderr}")
     return json.loads(out.stdout.strip().splitlines()[-1])
+
+
+def callgrind_instructions(argv, env=None, cwd=None) -> int:
+    """The instructions valgrind's callgrind counts for the process ``argv`` (about 50x its
+    time; a machine's load does not move them).  Without valgrind: one line, exit 2."""
+    if shutil.which("valgrind") is None:
+        print(f"{pathlib.Path(sys.argv[0]).name}: counting instructions needs valgrind on the PATH "
+              "(apt install valgrind)", file=sys.stderr)
+        raise SystemExit(2)
+    out = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null", *map(str, argv)],
+                         capture_output=True, text=True, env=env, cwd=cwd)
+    found = re.search(r"Collected : (\d+)", out.stderr)
+    if out.returncode or not found:
+        raise RuntimeError(out.stderr[-2000:])
+    return int(found.group(1))

@@ -27,12 +27,11 @@ from __future__ import annotations
 import argparse
 import json
 import os
-import re
-import shutil
 import subprocess
 import sys
 from concurrent.futures import ThreadPoolExecutor
 
+from common import callgrind_instructions
 from pagenum.generators.feasibility import BEYOND, LARGE, MID, MID_DEPTH
 
 SCRIPT = r"""
@@ -117,21 +116,13 @@ def fresh(b, p, config, pattern, stats):
 def instructions(b, p, config, pattern, what="cold"):
     """Instructions (callgrind) of one fresh process: its cold listing (``what="cold"``, imports
     included) or its imports alone (``what="imports"``)."""
-    out = subprocess.run(["valgrind", "--tool=callgrind", "--callgrind-out-file=/dev/null",
-                          *script_args(b, p, config, pattern, what)], capture_output=True, text=True,
-                         env=dict(os.environ, OPENBLAS_NUM_THREADS="1"))
-    found = re.search(r"Collected : (\d+)", out.stderr)
-    if out.returncode or not found:
-        raise RuntimeError(out.stderr[-2000:])
-    return int(found.group(1))
+    return callgrind_instructions(script_args(b, p, config, pattern, what),
+                                  env=dict(os.environ, OPENBLAS_NUM_THREADS="1"))
 
 
 def instruction_table(jobs, workers=2):
     """The ``--instructions`` table: one callgrind run per job, ``workers`` at a time, less the
     imports (counted once: they do not depend on the job)."""
-    if shutil.which("valgrind") is None:
-        print("oracle_choice.py: --instructions needs valgrind on the PATH (apt install valgrind)", file=sys.stderr)
-        raise SystemExit(2)
     with ThreadPoolExecutor(workers) as pool:
         imports = pool.submit(instructions, *jobs[0], "imports")
         counts = list(pool.map(lambda job: instructions(*job), jobs))

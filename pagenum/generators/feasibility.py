@@ -78,7 +78,7 @@ def region_mask(key, exact, qmax, plain=None):
     """Feasibility mask of a region shape ``key`` (labels, capped gaps, constraints under a
     corner pattern or None): bit ``q`` (``q <= qmax``) exact for ``q <= exact`` (whether the
     filling polynomial's coefficient is non-zero, :func:`~pagenum.generators.filling.support`,
-    under the constraints), from the plain filling polynomial for ``exact < q <= plain``
+    under the constraints), from the shape without its constraints for ``exact < q <= plain``
     (condition (2) ignored: an over-estimate), the Euler bound above (:func:`~pagenum.generators.regions.lower_bound`;
     an over-estimate), so nothing that can be completed is ever cut.  The oracles choose
     ``exact`` and ``plain`` by the region's size (:func:`exactness`)."""

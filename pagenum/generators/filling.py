@@ -63,9 +63,11 @@ def pattern_filling(labels, gaps, cons, qmax):
 
 def _gluings(labels, gaps, cons, q):
     """The gluings of walk position 0 that may leave a completion with ``q`` new
-    patches: per gluing, its open sides as ``(shape key, Euler bound)`` (none, one or
-    two) and the patches ``spare`` beyond the sides' bounds.  ``cons`` None: the full
-    cell; else the gluings that break condition (2) are left out."""
+    patches: per gluing, its open sides as ``(items, gaps, constraints, Euler bound)``
+    (none, one or two; the one of fewer open darts first; :func:`_side_key` makes a
+    side's shape key, only once it is needed) and the patches ``spare`` beyond the
+    sides' bounds.  ``cons`` None: the full cell; else the gluings that break
+    condition (2) are left out."""
     n = len(labels)
     x, g0 = labels[0], gaps[0]
     before = list(accumulate(gaps, initial=0))  # before[k]: the gaps of positions < k, summed
@@ -89,9 +91,16 @@ def _gluings(labels, gaps, cons, q):
                 if not closes(g):
                     break
             else:
-                sides.append((relabel(it, g) + (None,) if cs is None else relabel_constraints(it, g, cs), lb))
+                sides.append((it, g, cs, lb))
         else:
+            if len(sides) == 2 and len(sides[1][0]) < len(sides[0][0]):
+                sides.reverse()  # the cheaper side first
             yield sides, spare
+
+
+def _side_key(it, g, cs) -> tuple:
+    """The shape key of a side of a gluing (its classes renumbered, its constraints too)."""
+    return relabel(it, g) + (None,) if cs is None else relabel_constraints(it, g, cs)
 
 
 def _grown(labels, gaps, cons):
@@ -116,11 +125,9 @@ def _filling(labels, gaps, cons, qmax):
     if _unfillable(labels, gaps, qmax):
         return tuple(res)
     for sides, spare in _gluings(labels, gaps, cons, qmax):
-        if len(sides) == 2 and len(sides[1][0][0]) < len(sides[0][0][0]):
-            sides.reverse()  # the cheaper side first
         polys = []
-        for key, lb in sides:
-            f = _filling(*key, spare + lb)  # a side's higher terms meet the other's zeros below its bound
+        for it, g, cs, lb in sides:
+            f = _filling(*_side_key(it, g, cs), spare + lb)  # a side's higher terms meet the other's zeros below its bound
             if not any(f):
                 break
             polys.append(f)
@@ -148,13 +155,17 @@ def fillable(labels, gaps, cons, q) -> bool:
             if q == 0:
                 return True
         elif len(sides) == 1:
-            if fillable(*sides[0][0], q):
+            it, g, cs, _ = sides[0]
+            if fillable(*_side_key(it, g, cs), q):
                 return True
         else:
-            (first, lb1), (second, lb2) = sides
+            (it, g, cs, lb1), (it2, g2, cs2, lb2) = sides
+            first, second = _side_key(it, g, cs), None
             for q1 in range(lb1, q - lb2 + 1):
-                if fillable(*first, q1) and fillable(*second, q - q1):
-                    return True
+                if fillable(*first, q1):
+                    second = second or _side_key(it2, g2, cs2)  # built only once the first side fits
+                    if fillable(*second, q - q1):
+                        return True
     return q >= 1 and fillable(*_grown(labels, gaps, cons), q - 1)
 
 
