@@ -127,7 +127,8 @@ def _filling(labels, gaps, cons, qmax):
     for sides, spare in _gluings(labels, gaps, cons, qmax):
         polys = []
         for it, g, cs, lb in sides:
-            f = _filling(*_side_key(it, g, cs), spare + lb)  # a side's higher terms meet the other's zeros below its bound
+            # a side's higher terms meet the other's zeros below its bound:
+            f = _filling(*_side_key(it, g, cs), spare + lb)
             if not any(f):
                 break
             polys.append(f)
