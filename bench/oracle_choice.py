@@ -49,9 +49,9 @@ pattern = None if sys.argv[10] == "-" else sys.argv[10]
 def rules():
     layers = dict(large=large, mid=mid, mid_depth=depth, beyond=beyond)
     if pattern is None:
-        return FullRules(b, BoundedOracle(b, mask_bits(p), ex, sm, p - 1, **layers))
+        return FullRules(b, BoundedOracle(b, mask_bits(p), ex, small=sm, depth=p - 1, **layers))
     flags = CornerPattern.parse(pattern, b)
-    return PatternRules(b, flags, PatternOracle(b, mask_bits(p), flags.flags, pe, ex, sm, p - 1, **layers))
+    return PatternRules(b, flags, PatternOracle(b, mask_bits(p), flags.flags, pe, ex, small=sm, depth=p - 1, **layers))
 
 
 if sys.argv[11] == "imports":

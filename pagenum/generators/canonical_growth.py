@@ -95,12 +95,12 @@ def rules_for(b: int, p: int, pattern=None, exact=False) -> GrowthRules:
     layers = dict(large=LARGE, mid=MID, mid_depth=MID_DEPTH)
     small = b + 4 * p if exact else None  # more open darts than a region of the cell has: all are small
     if pattern is None:
-        return FullRules(b, BoundedOracle(b, bits, EXACT, small or SMALL, p - 1, beyond=BEYOND, **layers))
+        return FullRules(b, BoundedOracle(b, bits, EXACT, small=small or SMALL, depth=p - 1, beyond=BEYOND, **layers))
     from ..model.corner_pattern import CornerPattern
 
     pattern = CornerPattern.parse(pattern, b)
-    oracle = PatternOracle(b, bits, pattern.flags, PATTERN_EXACT, PATTERN_EXACT, small or PATTERN_SMALL, p - 1,
-                           **layers)
+    oracle = PatternOracle(b, bits, pattern.flags, PATTERN_EXACT, PATTERN_EXACT, small=small or PATTERN_SMALL,
+                           depth=p - 1, **layers)
     return PatternRules(b, pattern, oracle)
 
 

@@ -110,17 +110,13 @@ class FillingOracle(Protocol):
         might be filled with ``q`` new patches."""
 
 
-@dataclass(frozen=True)
-class BoundedOracle:
-    """Exact (:func:`~pagenum.generators.filling.support`) up to ``exact`` new patches, and by the layers of
-    :func:`exactness` (up to ``depth`` for the regions with at most ``small`` open darts,
-    up to ``mid_depth`` for those with at most ``mid``, only up to ``beyond`` past ``large``),
-    the Euler bound beyond.  The defaults here are the bare oracle;
+@dataclass(frozen=True, kw_only=True)
+class Layers:
+    """The layers of :func:`exactness`, shared by both oracles (keywords only): up to ``depth``
+    for the regions with at most ``small`` open darts, up to ``mid_depth`` for those with at
+    most ``mid``, only up to ``beyond`` past ``large``.  The defaults are the bare oracle;
     :func:`~pagenum.generators.canonical_growth.rules_for` gives G the measured layers."""
 
-    b: int
-    bits: int
-    exact: int = EXACT
     small: int = 0
     depth: int = 0
     large: int = LARGE
@@ -129,9 +125,22 @@ class BoundedOracle:
     beyond: int = -1
 
     @property
+    def layers_key(self) -> tuple:
+        return (self.large, self.beyond, self.mid, self.mid_depth) + ((self.small, self.depth) if self.small else ())
+
+
+@dataclass(frozen=True)
+class BoundedOracle(Layers):
+    """Exact (:func:`~pagenum.generators.filling.support`) up to ``exact`` new patches, and by the
+    :class:`Layers`, the Euler bound beyond."""
+
+    b: int
+    bits: int
+    exact: int = EXACT
+
+    @property
     def key(self) -> tuple:
-        return ("bounded", self.b, self.exact, self.bits, self.large, self.beyond, self.mid, self.mid_depth) + (
-            (self.small, self.depth) if self.small else ())
+        return ("bounded", self.b, self.exact, self.bits) + self.layers_key
 
     def shape_mask(self, key) -> int:
         exact, plain = exactness(self, len(key[0]), self.exact, None)
@@ -139,29 +148,21 @@ class BoundedOracle:
 
 
 @dataclass(frozen=True)
-class PatternOracle:
+class PatternOracle(Layers):
     """Exact under condition (2) up to ``pattern_exact`` new patches (``flags``: the
-    corner pattern's), without the pattern up to ``exact``, the layers of
-    :func:`exactness` (pattern-exact), the Euler bound beyond."""
+    corner pattern's), without the pattern up to ``exact``, the :class:`Layers`
+    (pattern-exact), the Euler bound beyond."""
 
     b: int
     bits: int
     flags: tuple
     pattern_exact: int = PATTERN_EXACT
     exact: int = PATTERN_EXACT
-    small: int = 0
-    depth: int = 0
-    large: int = LARGE
-    mid: int = 0
-    mid_depth: int = 0
-    beyond: int = -1
 
     @property
     def key(self) -> tuple:
         mask = sum(1 << k for k, f in enumerate(self.flags) if f)
-        key = ("pattern", self.b, self.exact, self.bits, mask, min(self.pattern_exact, self.exact), self.large,
-               self.beyond, self.mid, self.mid_depth)
-        return key + ((self.small, self.depth) if self.small else ())
+        return ("pattern", self.b, self.exact, self.bits, mask, min(self.pattern_exact, self.exact)) + self.layers_key
 
     def shape_mask(self, key) -> int:
         exact, plain = exactness(self, len(key[0]), min(self.pattern_exact, self.exact), self.exact)

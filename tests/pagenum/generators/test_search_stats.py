@@ -182,7 +182,8 @@ def test_no_dead_branch_on_these_full_cells(b, p):
     from pagenum.generators.feasibility import BEYOND, EXACT, LARGE, MID, MID_DEPTH, SMALL
 
     def dead(mid=MID, beyond=BEYOND):
-        oracle = BoundedOracle(b, mask_bits(p), EXACT, SMALL, p - 1, LARGE, mid, MID_DEPTH, beyond)
+        oracle = BoundedOracle(b, mask_bits(p), EXACT, small=SMALL, depth=p - 1, large=LARGE, mid=mid,
+                               mid_depth=MID_DEPTH, beyond=beyond)
         return search_stats(b, p, rules=FullRules(b, oracle))["dead"]
 
     st = search_stats(b, p)
