@@ -3,13 +3,13 @@
 Every error a user can cause (a cell that does not exist, a damaged catalog,
 an inconsistent PAG, a bad option) is a :class:`PagError`.  The command line
 turns exactly these into a one-line message and exit code 2; anything else is
-a bug and shows its traceback (:mod:`pagenum.cli_support`).  ``PagError`` is a
+a bug and shows its traceback (:mod:`pagenum.cli.run`).  ``PagError`` is a
 ``ValueError``, so ``except ValueError`` keeps working.
 
 What the user should know but is no error (a key a file has and the format does
 not know, ignored) is a :class:`PagWarning`, given with :func:`warnings.warn`; the
 commands print each one as one line ``prog: warning: ...`` on stderr
-(:mod:`pagenum.cli_warnings`), and in Python the ``warnings`` filters apply as to
+(:func:`pagenum.cli.run.printed_warnings`), and in Python the ``warnings`` filters apply as to
 any warning.
 
 ``PAGError`` is the old name of :class:`InvalidPAGError`, kept (with a

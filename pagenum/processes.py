@@ -10,7 +10,7 @@ takes SIGTERM/SIGHUP with the default action, and watches its parent: on
 Linux the kernel kills it when the parent dies (``prctl(PR_SET_PDEATHSIG)``),
 and everywhere a watchdog thread ends it once its parent is gone, so even a
 SIGKILLed parent leaves no orphan.  :func:`stop_all` ends the pools still
-alive (the end of a command, :func:`pagenum.cli_support.run_cli`).
+alive (the end of a command, :func:`pagenum.cli.run.run_cli`).
 """
 from __future__ import annotations
 

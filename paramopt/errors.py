@@ -9,6 +9,7 @@ anything else is a bug with a traceback (:mod:`pagenum.cli.run`).
 """
 from __future__ import annotations
 
+import pagenum.errors
 from pagenum.errors import PagWarning
 
 
@@ -41,8 +42,9 @@ class GismoXMLError(ParamoptError):
     """A G+Smo multipatch file that cannot be read."""
 
 
-class UsageError(ParamoptError):
-    """A command-line option that makes no sense."""
+class UsageError(ParamoptError, pagenum.errors.UsageError):
+    """A command-line option that makes no sense: :class:`pagenum.errors.UsageError` (the one concept, which
+    catches both packages' usage errors) as a :class:`ParamoptError`."""
 
 
 class ResultError(ParamoptError):

@@ -259,7 +259,7 @@ def certify(nets, space, max_depth=8, exact=False, sample_grid=101,
     (``witness``).  "undecided": cells remained at ``max_depth`` (or
     ``max_cells``).  Cells are halved in u and v by de Casteljau."""
     nets = _as_nets(nets)
-    p, d, ex = len(nets), space.degree, _extraction(space)
+    p, ex = len(nets), _extraction(space)
     br = ex.breaks
     if weights is None:
         c, M, eta = _coefficients(nets, space, exact)

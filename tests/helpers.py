@@ -44,7 +44,6 @@ def run_main(main, args, capsys=None):
 
 def snapshot(folder):
     """Every path below ``folder`` (relative) with its size and modification time."""
-    import os
     import pathlib
 
     root = pathlib.Path(folder)

@@ -104,16 +104,26 @@ def _moved_module_shim(path):
     if body and isinstance(body[0], ast.Expr) and isinstance(body[0].value, ast.Constant):
         body = body[1:]
     return (len(body) == 2 and isinstance(body[0], ast.ImportFrom) and body[0].module == "deprecation"
-            and isinstance(body[1], ast.Assign) and ast.unparse(body[1].value).startswith("moved_module("))
+            and isinstance(body[1], (ast.Assign, ast.Expr)) and ast.unparse(body[1].value).startswith("moved_module("))
 
 
-def test_no_two_modules_of_pagenum_share_a_name():
-    """A module's name says what it is, once in the package tree (a traceback's ``fewest.py``
-    must not leave open which); the deprecated old names of moved modules do not count."""
+def registered_commands(path):
+    """The command names a CLI module registers (``sub.add_parser("solve", ...)``)."""
+    return {n.args[0].value for n in ast.walk(ast.parse(path.read_text(encoding="utf-8")))
+            if isinstance(n, ast.Call) and getattr(n.func, "attr", None) == "add_parser" and n.args
+            and isinstance(n.args[0], ast.Constant)}
+
+
+@pytest.mark.parametrize("package", PACKAGES)
+def test_no_two_modules_of_a_package_share_a_name(package):
+    """A module's name says what it is, once in the package tree (a traceback's ``fewest.py`` must not leave
+    open which); the deprecated old names of moved modules do not count, nor a command-line module named for
+    the command it registers (``paramopt/cli/solve.py``: the ``solve`` command, which runs
+    ``paramopt/solver/solve.py``)."""
     by_name = {}
     for name, path in MODULES.items():
-        if name.startswith("pagenum") and path.name not in ("__init__.py", "__main__.py") \
-                and not _moved_module_shim(path):
+        if name.startswith(package + ".") and path.name not in ("__init__.py", "__main__.py") \
+                and not _moved_module_shim(path) and path.stem not in registered_commands(path):
             by_name.setdefault(path.name, []).append(name)
     assert not {k: v for k, v in by_name.items() if len(v) > 1}
 
@@ -262,14 +272,30 @@ def test_paramopt_has_a_cli_package():
     """paramopt's command line is a package like pagenum's (one module per command group, the option
     groups as modules); the old flat modules paramopt.cli_* are gone, nothing imported them."""
     assert "paramopt.cli" in CLI_PACKAGES
-    assert {"paramopt.cli.solve", "paramopt.cli.inputs", "paramopt.cli.space", "paramopt.cli.search"} <= set(MODULES)
+    assert {"paramopt.cli.solve", "paramopt.cli.inputs", "paramopt.cli.space", "paramopt.cli.search_options"} <= set(MODULES)
     assert not [m for m in MODULES if m.startswith("paramopt.cli_")]
 
 
-@pytest.mark.parametrize("name", [m for m in CLI_MODULES if m != CLI_RUNNER])
+@pytest.mark.parametrize("name", [m for m in MODULES if m != CLI_RUNNER])
 def test_no_namespace_below_the_dispatch_layer(name):
-    """Commands take the parsed values as keyword arguments; only the runner unpacks the Namespace."""
+    """Commands take the parsed values as keyword arguments; only the runner unpacks the Namespace: no other
+    module (of the command line or below it) has a function taking ``args`` or a Namespace."""
     assert not namespace_takers(MODULES[name]), f"{name} passes the argparse Namespace: {namespace_takers(MODULES[name])}"
+
+
+def test_only_the_command_line_imports_argparse():
+    """Option types and parsers live in the CLI packages; the mathematics and the readers never see argparse."""
+    bad = [f"{m}:{line}" for m in MODULES if m not in CLI_MODULES
+           for target, _, line in imports(m, MODULES[m]) if target == "argparse"]
+    assert not bad
+
+
+def test_the_namespace_rule_can_fail(tmp_path):
+    sample = tmp_path / "sample.py"
+    sample.write_text("def solved(args):\n    return args.p_max\n\n\ndef typed(ns: 'argparse.Namespace'):\n"
+                      "    return ns\n\n\nparser.set_defaults(func=solved)\n", encoding="utf-8")
+    assert [t.split(":")[1].strip() for t in namespace_takers(sample)] == ["solved(args)", "typed(ns)",
+                                                                           "set_defaults(func=...)"]
 
 
 @pytest.mark.parametrize("name", CLI_MODULES)
@@ -313,6 +339,18 @@ def test_one_search_entry_point():
              for n in ast.parse(MODULES[m].read_text(encoding="utf-8")).body
              if isinstance(n, ast.FunctionDef) and n.name.endswith("search") and not n.name.startswith("_")]
     assert sorted(entry) == [f"{SEARCH}.local.local_search", f"{SEARCH}.search.search"]
+    takers = [f"{m}.{n.name}" for m in MODULES if m.startswith("paramopt")
+              for n in ast.parse(MODULES[m].read_text(encoding="utf-8")).body
+              if isinstance(n, ast.FunctionDef) and not n.name.startswith("_")
+              and {"boundary", "p_max"} <= {a.arg for a in n.args.args + n.args.kwonlyargs + n.args.posonlyargs}]
+    assert sorted(takers) == [f"{SEARCH}.local.local_search", f"{SEARCH}.search.p_max_of", f"{SEARCH}.search.search"]
+    (table,) = [n.value for n in tree.body if isinstance(n, ast.Assign) and ast.unparse(n.targets[0]) == "RUNNERS"]
+    methods = {v.id for v in table.values}  # the runner of each method, as search() dispatches
+    assert methods >= {"run_full", "run_pruned", "run_sharded", "run_local"}
+    runners = [f"{m}:{line} imports {', '.join(set(names) & methods)}" for m in MODULES if m.startswith("paramopt")
+               and m != f"{SEARCH}.search" for target, names, line in imports(m, MODULES[m])
+               if target.startswith(SEARCH) and set(names) & methods]
+    assert not runners, "the methods' runners are called only by paramopt.search: " + "; ".join(runners)
     bad = [f"{m}:{line}" for m in MODULES if m.startswith("paramopt.cli") for f, line in calls(MODULES[m])
            if f == "hasattr"]
     assert not bad

@@ -13,8 +13,8 @@ import json
 
 from ..errors import UsageError
 from ..model.cells import check_cell
-from .listing import (FORMULA_LIMIT, LISTING_LIMIT, add_stats, add_yes, announce, check_listable, duration, progress,
-                      search_counter)
+from .listing import (FORMULA_LIMIT, LISTING_LIMIT, add_stats, add_yes, announce, announce_formula, check_listable,
+                      check_stats, duration, progress, search_counter)
 from .options import NON_NEGATIVE, POSITIVE, add_cell, add_workers, set_command
 from .pattern import add_pattern, parse_pattern, print_valid_count
 
@@ -32,9 +32,8 @@ def formula_count(b, p, yes, quiet):
 
     check_cell(b, p)
     eta = estimated_seconds(b, p)
-    if eta > FORMULA_LIMIT and not yes:
-        raise UsageError(f"'pagenum count {b} {p}' takes about {duration(eta)} with the counting formula on one core "
-                         f"(estimated from b and p: bench/limits.py); add --yes to go ahead")
+    announce_formula(eta, yes, f"'pagenum count {b} {p}'", "the counting formula (estimated from b and p: "
+                                                           "bench/limits.py)")
     if eta <= FORMULA_BAR:
         return count_cell(b, p)
     from tqdm import tqdm
@@ -48,11 +47,10 @@ def cmd_count(b, p, *, method, workers, yes, as_json, pattern, quiet, stats=Fals
     """``pagenum count B P``: the count is the last line (or one JSON object); ``stats``:
     generator G's search reported on stderr."""
     check_cell(b, p)
-    if stats and method == "T" or stats and method == "formula" and pattern is None:
-        raise UsageError(f"--stats reports generator G's search: add --method G (not {method})")
     if pattern is not None:
         return print_valid_count(b, p, parse_pattern(pattern, b), method=method, workers=workers, as_json=as_json,
                                  quiet=quiet, yes=yes, stats=stats)
+    check_stats(stats, method)
     if method == "formula":
         n = formula_count(b, p, yes, quiet)
     else:

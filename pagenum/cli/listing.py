@@ -33,6 +33,19 @@ def duration(seconds):
     return f"{seconds / 3.15e7:.2g} years"
 
 
+def announce_formula(eta, yes, what, how):
+    """A counting-formula run estimated at ``eta`` seconds (from b and p: ``how`` names the recursion and its
+    benchmark) above :data:`FORMULA_LIMIT` is refused with its estimate unless ``yes``."""
+    if eta > FORMULA_LIMIT and not yes:
+        raise UsageError(f"{what} takes about {duration(eta)} with {how} on one core; add --yes to go ahead")
+
+
+def check_stats(stats, method):
+    """``--stats`` reports generator G's search: only with ``--method G``."""
+    if stats and method != "G":
+        raise UsageError(f"--stats reports generator G's search: add --method G (not {method})")
+
+
 def check_listable(b, p):
     """A cell ``(b, p)`` that exists and is small enough to list (at most :data:`P_LIMIT` patches)."""
     check_cell(b, p)

@@ -13,7 +13,7 @@ from __future__ import annotations
 import json
 
 from ..errors import UsageError
-from .listing import check_listable, progress, search_counter
+from .listing import announce_formula, check_listable, check_stats, progress, search_counter
 
 
 def add_pattern(c, what):
@@ -41,19 +41,14 @@ def print_valid_count(b, p, pattern, *, method, workers, as_json, quiet, yes=Fal
     (:func:`pagenum.cli.listing.search_counter`)."""
     if method == "T":
         raise UsageError("--pattern counts with the formula or generator G under the pattern; leave out --method T")
-    if stats and method != "G":
-        raise UsageError(f"--stats reports generator G's search: add --method G (not {method})")
+    check_stats(stats, method)
     if method == "formula":
         from ..model.cells import check_cell
         from ..theory.valid_counting import count_valid_cell, estimated_seconds
-        from .listing import FORMULA_LIMIT, duration
 
         check_cell(b, p)
-        eta = estimated_seconds(b, p)
-        if eta > FORMULA_LIMIT and not yes:
-            raise UsageError(f"'pagenum count {b} {p} --pattern ...' takes up to about {duration(eta)} with the ear "
-                             f"recursion on one core (estimated from b and p: bench/valid_count.py); add --yes "
-                             f"to go ahead")
+        announce_formula(estimated_seconds(b, p), yes, f"'pagenum count {b} {p} --pattern ...'",
+                         "the ear recursion (an upper estimate from b and p: bench/valid_count.py)")
         n = count_valid_cell(b, p, pattern)
         how = "the ear recursion, no listing"
     else:

@@ -176,8 +176,9 @@ def dispatch(args):
     """Run the parsed command line ``args``: the one place where its Namespace is
     unpacked.  The function of :func:`pagenum.cli.options.set_command` gets the
     sub-parser's values as keyword arguments (without the runner's keys, and
-    ``quiet`` / ``debug`` only where its signature names them); a sub-parser that
-    set ``func`` instead (``paramopt``'s commands) gets the Namespace itself."""
+    ``quiet`` / ``debug`` only where its signature names them).  A sub-parser that
+    set ``func`` instead (the older way of tools built on the deprecated
+    ``pagenum.cli_support``, kept for one release; none of ours) gets the Namespace."""
     function = getattr(args, "command_function", None)
     if function is None:
         return args.func(args)

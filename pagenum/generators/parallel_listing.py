@@ -16,9 +16,9 @@ from .canonical_growth import iter_codes, iter_ranked_codes
 from .search_stats import SearchStats
 
 
-def _shard(args):
+def _shard(task):
     """A shard's codes, encoded if asked (and, if asked, its search counts)."""
-    b, p, prefix, pattern, ranked, start, counted, encode = args
+    b, p, prefix, pattern, ranked, start, counted, encode = task
     stats = SearchStats() if counted else None
     if ranked:
         codes = list(iter_ranked_codes(b, p, pattern, prefix=prefix, start=start, stats=stats))

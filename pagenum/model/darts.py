@@ -72,10 +72,6 @@ class DartMap:
     def outer_face(self):
         return self.face_of[2]
 
-    def corner_face(self, k):
-        """Face at the domain corner between segments ``k`` and ``k+1``."""
-        return self.face_of[3 * (k - 1)]
-
     @property
     def euler_characteristic(self):
         n_edges = self.n_darts // 2

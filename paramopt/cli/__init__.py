@@ -16,9 +16,9 @@
 ``examples`` in :mod:`paramopt.cli.report`, ``table1`` and ``table2`` in
 :mod:`paramopt.cli.tables`.  The option groups are modules of their own:
 the geometry and how to read it (:mod:`paramopt.cli.inputs`), the patches'
-spline space (:mod:`paramopt.cli.space`), the search (:mod:`paramopt.cli.search`),
+spline space (:mod:`paramopt.cli.space`), the search (:mod:`paramopt.cli.search_options`),
 ``--weights`` (:mod:`paramopt.cli.weights`); the problem they describe is
-:func:`paramopt.cli.problem.problem_and_default_space`'s.  The option types shared with
+:func:`paramopt.cli.problem_options.problem_and_default_space`'s.  The option types shared with
 ``pagenum`` are in :mod:`pagenum.cli.options`.
 
 Exit codes: 0 done; 2 bad input (one line naming the problem, no files;

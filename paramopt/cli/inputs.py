@@ -9,8 +9,11 @@ What the options say without the geometry is checked before any work
 """
 from __future__ import annotations
 
+import argparse
+import math
 import os
 from dataclasses import dataclass
+from fractions import Fraction
 
 from ..errors import UsageError
 from .space import SpaceOptions
@@ -24,6 +27,26 @@ CORNERS_HELP = ("non-convex corners (condition (2)): geometry (default: from the
                 "'groups,'); corner k lies between segments k and k+1 as 'paramopt check' numbers them")
 
 
+def check_units_name(text):
+    """An argparse type for ``--units``: a short name without control characters."""
+    name = text.strip()
+    if not name or len(name) > 30 or not name.isprintable():
+        raise argparse.ArgumentTypeError(f"{text[:30]!r}: give a unit name such as mm, m, in (at most 30 "
+                                         "printable characters)")
+    return name
+
+
+def check_scale(text):
+    """An argparse type for ``--scale``: a positive finite factor (decimal or a fraction such as 1/1000)."""
+    try:
+        value = float(Fraction(text.strip())) if len(text) <= 40 else float("nan")
+    except (ValueError, ZeroDivisionError, OverflowError):
+        value = float("nan")
+    if not (math.isfinite(value) and 1e-30 <= value <= 1e30):
+        raise argparse.ArgumentTypeError(f"{text[:40]!r} is not a factor in [1e-30, 1e30] (e.g. 0.001 or 1/1000)")
+    return value
+
+
 def add_geometry(c):
     """The positional geometry (a file or a shipped example's name)."""
     c.add_argument("geometry", help=GEOMETRY_HELP)
@@ -31,8 +54,6 @@ def add_geometry(c):
 
 def add_input_options(c):
     """--units, --scale, --fit, --tangents, --corners."""
-    from ..geometry.units import check_scale, check_units_name
-
     c.add_argument("--units", type=check_units_name, default=None, metavar="NAME",
                    help="the unit to solve in: converts the coordinates where the file's unit is known (an SVG in "
                         "mm read in m: --units m), else names the file's numbers; every length printed says its "

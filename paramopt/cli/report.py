@@ -10,7 +10,7 @@ from pagenum.cli.options import POSITIVE, bounded_int, set_command
 
 from ..errors import ParamoptError
 from .inputs import InputOptions, add_geometry, add_input_options
-from .problem import describe_space, problem_and_default_space
+from .problem_options import describe_space, problem_and_default_space
 from .space import add_space_options
 
 SHOWN_FIELDS = ("format", "schema_version", "upgraded_from", "tool", "input", "geometry", "boundary", "spline_space",

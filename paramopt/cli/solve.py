@@ -2,7 +2,7 @@
 p <= p_max (§3), and the files it writes.
 
 The options are checked before any work (the search's combinations by
-:func:`paramopt.cli.search.search_request`, the inputs and the space by
+:func:`paramopt.cli.search_options.search_request`, the inputs and the space by
 :class:`~paramopt.cli.inputs.InputOptions`, the output folder by
 :func:`pagenum.io.outputs.check_folder`).  ``DIR/result.json``,
 ``DIR/multipatch.xml`` (G+Smo), ``DIR/multipatch.vtu`` (ParaView) and
@@ -15,19 +15,20 @@ from __future__ import annotations
 
 import sys
 
-from pagenum.cli.options import POSITIVE, add_workers, bounded_int, set_command
+from pagenum.cli.options import NON_NEGATIVE, POSITIVE, add_workers, set_command
 
+from ..solver.settings import SCHEMES
 from .inputs import InputOptions, add_geometry, add_input_options
-from .problem import describe_space, problem_and_default_space
-from .search import add_search_options, search_request
+from .problem_options import describe_space, problem_and_default_space
+from .search_options import add_search_options, search_request
 from .space import add_space_options
 from .weights import add_weights, merged_weights, parse_weights
 
 EXIT_NOT_CERTIFIED = 3
 
 
-def cmd_solve(geometry, *, p_max, weights, workers, prune, screen, anytime, local_search, shards, scheduler, steps,
-              no_times, output, force, quiet, **input_options):
+def cmd_solve(geometry, *, p_max, weights, workers, prune, screen, anytime, local_search, shards, scheduler, scheme,
+              steps, no_times, output, force, quiet, **input_options):
     """``paramopt solve``: search, write the folder, print the best PAG (exit 0) or why none is certified (3)."""
     from pagenum.io.outputs import check_folder, output_folder
 
@@ -45,7 +46,7 @@ def cmd_solve(geometry, *, p_max, weights, workers, prune, screen, anytime, loca
     from ..layout_search.options import SearchOptions
     from ..layout_search.search import search
 
-    problem, (flags, sources) = prepared_problem(inputs, steps, given, quiet)
+    problem, (flags, sources) = prepared_problem(inputs, scheme_of(scheme, steps), given, quiet)
     result = search(problem, p_max, method=method, execution=execution, budget=budget, progress=not quiet,
                     options=SearchOptions(corners=CornerPattern(flags)))
     with output_folder(output, force, files, command="paramopt solve") as tmp:
@@ -54,14 +55,22 @@ def cmd_solve(geometry, *, p_max, weights, workers, prune, screen, anytime, loca
     return reported(result, output, times=not no_times)
 
 
-def prepared_problem(inputs, steps, given, quiet):
+def scheme_of(scheme, steps):
+    """The solver settings ``{scheme, steps}`` of ``--scheme`` and ``--steps`` (§3.3): damped by default,
+    ``--steps N`` alone the undamped scheme (as in earlier versions); ``--scheme damped --steps N`` is refused
+    by the settings (steps count undamped steps)."""
+    if scheme is None:
+        scheme = "damped" if steps is None else "undamped"
+    return {"scheme": scheme, "steps": steps}
+
+
+def prepared_problem(inputs, scheme, given, quiet):
     """``(problem, (corner flags, their sources))`` of the options, with the weights ``given`` on top of
     the geometry's; unless ``quiet``, three lines saying what will be solved."""
     from ..geometry.corners import describe
     from ..solver.problem import Problem
 
-    problem, default_space = problem_and_default_space(inputs, scheme=None if steps is None else "undamped",
-                                                        steps=steps)
+    problem, default_space = problem_and_default_space(inputs, **scheme)
     if given:
         problem = Problem.of(problem, problem.settings.but(
             weights=merged_weights(problem.settings.weights, given)))
@@ -143,9 +152,12 @@ def add_solve(sub):
     add_weights(c)
     add_workers(c, "worker processes (default 1); the result is the same for every number")
     add_search_options(c)
-    c.add_argument("--steps", type=bounded_int(0), default=None,
-                   help="at most this many undamped Gauss-Newton steps (25: the authors' scheme); "
-                        "default: the damped solver")
+    c.add_argument("--scheme", choices=SCHEMES, default=None,
+                   help="the Gauss-Newton scheme for (6) (section 3.3): damped (default: a line search until the "
+                        "convergence test) or undamped (the authors': at most --steps steps, default 25)")
+    c.add_argument("--steps", type=NON_NEGATIVE, default=None,
+                   help="at most this many undamped Gauss-Newton steps (25: the authors' scheme); alone it "
+                        "selects --scheme undamped")
     c.add_argument("--no-times", action="store_true", help="write null times (byte-identical reruns)")
     c.add_argument("-o", "--output", required=True, help="output folder (new, or replaced with --force)")
     c.add_argument("--force", action="store_true",

@@ -5,7 +5,7 @@ Each is checked before any work and in both commands alike, against the
 limits of :mod:`paramopt.geometry.limits` (degree <= 6, the patch kernel's
 memory, at most :data:`MAX_KNOTS` finite knots), with the limit in the one-line
 message; the checks that need the geometry (its default space) follow when
-the problem is built (:func:`paramopt.cli.problem.problem_and_default_space`).
+the problem is built (:func:`paramopt.cli.problem_options.problem_and_default_space`).
 """
 from __future__ import annotations
 

@@ -5,7 +5,7 @@ file of the same name that the tools did not write is refused (:mod:`pagenum.io.
 """
 from __future__ import annotations
 
-from pagenum.cli.options import TABLE_FORCE, add_table_outputs, add_workers, set_command
+from pagenum.cli.options import add_table_outputs, add_workers, set_command
 
 
 def cmd_table1(*, out_dir, force, quiet):
@@ -30,9 +30,8 @@ def add_table1(sub):
 
 def add_table2(sub):
     c = sub.add_parser("table2", help="regenerate tables/table2.md (Table 2 of the paper)")
-    c.add_argument("--out-dir", default="tables", help="folder of the tables (default tables)")  # --workers between
+    add_table_outputs(c)
     add_workers(c, "worker processes (default 1)")
-    c.add_argument("--force", action="store_true", help=TABLE_FORCE)
     set_command(c, cmd_table2)
 
 

@@ -139,31 +139,6 @@ def choose_units(file_unit, units_from, mm_per_unit=None, units=None, scale=None
                       LENGTH_UNITS.get(units))
 
 
-def check_units_name(text):
-    """An argparse type for ``--units``: a short name without control characters."""
-    import argparse
-
-    name = text.strip()
-    if not name or len(name) > 30 or not name.isprintable():
-        raise argparse.ArgumentTypeError(f"{text[:30]!r}: give a unit name such as mm, m, in (at most 30 "
-                                         "printable characters)")
-    return name
-
-
-def check_scale(text):
-    """An argparse type for ``--scale``: a positive finite factor (decimal or a fraction such as 1/1000)."""
-    import argparse
-    from fractions import Fraction
-
-    try:
-        value = float(Fraction(text.strip())) if len(text) <= 40 else float("nan")
-    except (ValueError, ZeroDivisionError, OverflowError):
-        value = float("nan")
-    if not (math.isfinite(value) and 1e-30 <= value <= 1e30):
-        raise argparse.ArgumentTypeError(f"{text[:40]!r} is not a factor in [1e-30, 1e30] (e.g. 0.001 or 1/1000)")
-    return value
-
-
 def symbol(unit):
     """How a length is labelled: the unit itself, "units" where none is given."""
     if unit in (None, NOT_GIVEN):

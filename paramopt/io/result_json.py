@@ -256,7 +256,7 @@ def result_json(result, times=True, given=None, corner_sources=None) -> dict:
         "best_uncertified": _chosen(fallback, A, times) if fallback else None,
         "candidates": [candidate_json(c, A, times) for c in result.candidates],
     }
-    if result.method == "local":  # the anytime local search (paramopt.layout_search.local)
+    if result.method == "local":  # the anytime local search (paramopt.layout_search.local_walk)
         out["search"] = _local_search_json(result, times)
     return out
 

@@ -19,6 +19,7 @@ from ..errors import SearchError
 from ..solver.problem import Problem
 from ..solver.settings import Settings
 from .options import Budget, Execution, SearchOptions
+from .plan import one_method
 
 NEW = ("method", "settings", "execution", "budget", "progress", "options")
 WHERE = ("workers", "executor", "scheduler", "shards")
@@ -63,14 +64,13 @@ def _translated(boundary, p_max, new, old):
         if given:
             new[key] = kind(**given)
     prune, screen = old.pop("prune", False), old.pop("screen", None)
-    if prune and screen is not None:
-        raise SearchError("prune and screen exclude each other: pruning is exact, screening a heuristic")
     if (prune or screen is not None) and "method" in new:
         raise TypeError("search(): give method= or prune=/screen=, not both")
-    if prune:
-        new["method"] = "prune"
+    if prune or screen is not None:
+        new["method"] = one_method([m for m, given in (("prune", prune), ("screen", screen is not None)) if given],
+                                   words={"prune": "prune", "screen": "screen"})
     if screen is not None:
-        new["method"], new["budget"] = "screen", old_budget(screen=screen)
+        new["budget"] = old_budget(screen=screen)
     if settings is not None or old:  # old: Settings fields and the space (steps=25, n_ctrl=, ...)
         given = new.pop("settings", None)
         if isinstance(given, Mapping):

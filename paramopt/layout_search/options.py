@@ -60,8 +60,6 @@ class Execution:
                               "number >= 1 (None: one per core)")
         if not isinstance(self.shards, bool):
             raise SearchError(f"Execution(shards={self.shards!r}): True or False")
-        if self.executor is not None and self.scheduler is not None:
-            raise SearchError("Execution: give scheduler= or executor=, not both")
         if self.executor is not None and not callable(getattr(self.executor, "submit", None)):
             raise SearchError(f"Execution(executor={self.executor!r}): a concurrent.futures.Executor (with submit)")
         if self.scheduler is not None and not isinstance(self.scheduler, str) \

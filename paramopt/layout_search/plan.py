@@ -29,10 +29,13 @@ API_WORDS = {
     "local": "method='local'", "shards": "Execution(shards=True)", "scheduler": "Execution(scheduler=...)",
     "catalog": "SearchOptions(catalog=...)", "budget": "a budget", "solves": "budget=Budget(solves=K)",
     "seconds": "Budget(seconds=...)", "local_budget": "budget=Budget(solves=..., seconds=...)",
+    "execution": "Execution",
 }
 """How the messages name the options (:func:`plan`'s ``words`` replace some)."""
 
 RULES = (
+    (lambda m, e, b, o: e.executor is not None and e.scheduler is not None,
+     "{execution}: give scheduler= or executor=, not both"),
     (lambda m, e, b, o: m in ("exhaustive", "prune") and b is not None,
      ("{method} is exact: it solves every valid PAG or rules it out by a proven bound, so it takes no {budget}; "
       "{local} stops at a budget")),
@@ -54,6 +57,25 @@ RULES = (
      "SearchOptions({fields}) belong to {local}, not to {method}"),
 )
 """``(breaks(method, execution, budget, options), message)``, checked in this order."""
+
+EXCLUSIVE = {
+    frozenset(("prune", "screen")): "{prune} and {screen} exclude each other: pruning is exact, screening a heuristic",
+    frozenset(("prune", "local")): ("{prune} belongs to the full search; {local} solves the layouts it visits and "
+                                    "skips those its proven bound rules out"),
+    frozenset(("screen", "local")): ("{screen} belongs to the full search; {local} solves the layouts it visits "
+                                     "and skips those its proven bound rules out"),
+}
+"""Why two methods asked for at once (by flags, :func:`one_method`) exclude each other."""
+
+
+def one_method(asked, *, words=None) -> str:
+    """The one method of a request that asks for methods by flags (``asked``: the methods whose flags are
+    given, in any order): ``"exhaustive"`` when none is, one SearchError naming the first two otherwise."""
+    asked = [m for m in METHODS if m in set(asked)]
+    if len(asked) > 1:
+        said = {**API_WORDS, **(words or {})}
+        raise SearchError(EXCLUSIVE[frozenset(asked[:2])].format_map(said))
+    return asked[0] if asked else "exhaustive"
 
 
 @dataclass(frozen=True)

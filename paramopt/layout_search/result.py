@@ -9,7 +9,7 @@ best it met), the ``best_uncertified`` (one definition:
 ``candidates``, the proven ``lower_bound`` of (6) over every layout with
 p <= p_max and the ``gap`` to it where it is known (prune, local), the times,
 and what the pruned search (``pruning``) or the local search (``walk``) did.
-``result.json`` is written from it by :func:`paramopt.export.result.result_json`.
+``result.json`` is written from it by :func:`paramopt.io.result_json.result_json`.
 """
 from __future__ import annotations
 

@@ -78,7 +78,7 @@ def search(boundary, p_max=None, *, method="exhaustive", settings=None, executio
     or example name; ``p_max``: default the geometry's; ``method``:
     ``"exhaustive"``, ``"prune"``, ``"screen"`` or ``"local"`` (module
     docstring); ``settings``: a :class:`~paramopt.solver.settings.Settings`
-    or a dict of overrides on the geometry's (e.g. ``{"steps": 25}``, the
+    or a dict of overrides on the geometry's (e.g. ``{"scheme": "undamped", "steps": 25}``, the
     authors' 25 undamped steps; ``n_ctrl``, ``degree``, ``space``), as
     :func:`paramopt.solve`; ``execution``: an :class:`Execution` (where it
     runs; default a pool of one process per core); ``budget``: a

@@ -96,7 +96,7 @@ def certified_bounds(kernel, asms, lam_a, lam_o, mu, nu, z, sign=-1.0):
     approximate minimiser); NaN where λ_min(H) is not certified positive.  ``sign``: the side the margin is
     applied on (−1; anything else is for the tests that must catch it)."""
     n, p, m2 = mu.shape
-    N2, N, m = kernel.N2, kernel.N, kernel.m
+    N2, m = kernel.N2, kernel.m
     zf = z.reshape(n * p, 2 * N2)
     val, bar, g, gb = _values_and_residuals(kernel, lam_a, lam_o, mu, nu, zf)
     d_value, d_grad, d_matrix = depths(N2, m2, m, p)

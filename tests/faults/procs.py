@@ -2,7 +2,6 @@
 /proc (the ppid chain), send signals, and look for what a run left behind."""
 import os
 import re
-import signal
 import subprocess
 import sys
 import time

@@ -101,6 +101,8 @@ def test_bad_gismo_xml(tmp_path, change, words):
     (["--screen", "0"], ["--screen"]),
     (["--screen", "-2"], ["--screen"]),
     (["--steps", "-1"], ["--steps"]),
+    (["--scheme", "fast"], ["--scheme", "invalid choice"]),
+    (["--scheme", "damped", "--steps", "3"], ["steps", "scheme='undamped'"]),
     (["--workers", "0"], ["--workers"]),
     (["--weights", "area=nan"], ["--weights", "area"]),
     (["--weights", "area=inf"], ["--weights", "area"]),
@@ -113,6 +115,16 @@ def test_bad_gismo_xml(tmp_path, change, words):
 def test_nonsense_options(tmp_path, opts, words):
     geo = write_json(tmp_path, SQUARE)
     expect_error(tmp_path, ["solve", str(geo), *opts, "-o", str(tmp_path / "out")], *words)
+
+
+@pytest.mark.parametrize("opts, said", [([], "; damped"), (["--scheme", "undamped"], "; undamped, 25 steps"),
+                                        (["--steps", "3"], "; undamped, 3 steps"),
+                                        (["--scheme", "undamped", "--steps", "4"], "; undamped, 4 steps")])
+def test_the_scheme_is_chosen_explicitly(tmp_path, opts, said):
+    geo = write_json(tmp_path, SQUARE)
+    code, out, err = run_main(main, ["solve", str(geo), *opts, "--no-times", "-o", str(tmp_path / "out")])
+    assert code == 0, err
+    assert out.splitlines()[0].endswith(said), out.splitlines()[0]
 
 
 def test_partial_weights_keep_the_geometrys_others(tmp_path):

@@ -7,7 +7,7 @@ import pytest
 
 import paramopt.cli
 from paramopt.cli.inputs import InputOptions
-from paramopt.cli.problem import problem_and_default_space
+from paramopt.cli.problem_options import problem_and_default_space
 from paramopt.cli.space import SpaceOptions
 
 PLAIN = {"units": None, "scale": None, "fit": None, "tangents": None, "corners": "geometry", "degree": None,

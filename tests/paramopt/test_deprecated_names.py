@@ -20,7 +20,8 @@ from paramopt.solver.settings import PAPER_STEPS, Settings
 MOVED = {"paramopt.export.gismo": "paramopt.io.gismo_multipatch", "paramopt.export.result": "paramopt.io.result_json",
          "paramopt.export.result_versions": "paramopt.io.result_json", "paramopt.export.vtk": "paramopt.io.vtk",
          "paramopt.export.plot": "paramopt.pictures.plot", "paramopt.export.redraw": "paramopt.pictures.redraw",
-         "paramopt.export.boundary_report": "paramopt.io.check_json", "paramopt.geometry.svg": "paramopt.io.svg"}
+         "paramopt.export.boundary_report": "paramopt.io.check_json", "paramopt.geometry.svg": "paramopt.io.svg",
+         "paramopt.reference.solve": "paramopt.reference.sparse_solve"}
 L_CORNERS = [(0, 0), (2, 0), (2, 1), (1, 1), (1, 2), (0, 2)]
 
 

@@ -1,6 +1,8 @@
 """The one entry point paramopt.search(boundary, p_max, method=..., settings=, execution=, budget=, progress=,
 options=): every method gives one SearchResult; a request that does not combine is one SearchError before any
 work (one line, exit 2 at the command line); the calls before method= warn and give the same result."""
+import concurrent.futures
+import itertools
 import json
 
 import pytest
@@ -75,6 +77,8 @@ BAD = [
     ({"execution": Execution(shards=True), "options": SearchOptions(catalog="x.jsonl")}, "catalog"),
     ({"options": SearchOptions(order="bound")}, "belong to method='local'"),
     ({"method": "best"}, "one of"),
+    ({"execution": Execution(executor=concurrent.futures.ThreadPoolExecutor(1), scheduler="tcp://h:1")},
+     "not both"),
     ({"execution": 4}, "Execution"),
 ]
 
@@ -92,7 +96,7 @@ def test_a_request_that_does_not_combine_is_one_error_before_any_work(monkeypatc
 @pytest.mark.parametrize("value", [
     lambda: Execution(workers=0), lambda: Execution(executor=object()), lambda: Budget(),
     lambda: Budget(solves=1.5), lambda: Budget(seconds=float("nan")), lambda: SearchOptions(group=0),
-    lambda: SearchOptions(tie_rtol=-1), lambda: Execution(executor=object(), scheduler="tcp://h:1")])
+    lambda: SearchOptions(tie_rtol=-1)])
 def test_each_value_checks_its_fields(value):
     with pytest.raises(SearchError) as e:
         value()
@@ -101,12 +105,26 @@ def test_each_value_checks_its_fields(value):
 
 @pytest.mark.parametrize("args", [
     ["--screen", "3", "--shards"], ["--screen", "3", "--scheduler", "tcp://127.0.0.1:1"],
-    ["--local-search", "4", "--shards"], ["--anytime", "5", "--prune"]])
+    ["--local-search", "4", "--shards"], ["--anytime", "5", "--prune"], ["--prune", "--screen", "3"],
+    ["--screen", "3", "--local-search", "4"]])
 def test_the_command_line_says_it_in_one_line_and_exits_2(tmp_path, args):
     code, _out, err = run_main(main, ["-q", "solve", HEX, "--p-max", str(P), *args, "-o", str(tmp_path / "o")])
     lines = err.strip().splitlines()
     assert code == 2 and len(lines) == 1 and args[0] in lines[0] and "Traceback" not in err, err
     assert not (tmp_path / "o").exists()
+
+
+def test_methods_asked_by_flags_are_one_or_one_error():
+    from paramopt.layout_search.options import METHODS
+    from paramopt.layout_search.plan import one_method
+
+    assert one_method([]) == "exhaustive"
+    assert all(one_method([m]) == m for m in METHODS)
+    for pair in itertools.combinations(("prune", "screen", "local"), 2):
+        for asked in (pair, pair[::-1]):
+            with pytest.raises(SearchError) as e:
+                one_method(asked)
+            assert "\n" not in str(e.value) and all(f"method='{m}'" in str(e.value) for m in pair), str(e.value)
 
 
 def test_the_old_keywords_warn_and_give_the_same_result(exhaustive):

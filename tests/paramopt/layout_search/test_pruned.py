@@ -71,7 +71,8 @@ def test_cli_prune_writes_a_valid_result(tmp_path):
 
 def test_prune_and_screen_exclude_each_other(tmp_path):
     code, out, err = run_main(main, ["solve", "hexagon", "--prune", "--screen", "3", "-o", str(tmp_path / "o")])
-    assert code == 2 and "not allowed" in err and not (tmp_path / "o").exists()
+    assert code == 2 and "--prune and --screen exclude each other" in err and not (tmp_path / "o").exists()
+    assert len(err.strip().splitlines()) == 1
 
 
 @pytest.mark.slow

@@ -11,7 +11,7 @@ from scipy.optimize import least_squares
 from pagenum import iter_pags
 from paramopt.reference.functionals import Functionals
 from paramopt.reference.gauss_newton import LeastSquaresProblem
-from paramopt.reference.solve import solve_reference
+from paramopt.reference.sparse_solve import solve_reference
 from paramopt.solver.problem import Problem
 from paramopt.solver.solve import solve, solve_group
 from paramopt.solver.structure import ControlStructure

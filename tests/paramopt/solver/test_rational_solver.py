@@ -11,7 +11,7 @@ from paramopt.geometry.spline import SplineSpace, side_indices
 from paramopt.layout_search.options import Budget, Execution
 from paramopt.layout_search.search import search
 from paramopt.reference.functionals import Functionals
-from paramopt.reference.solve import solve_reference
+from paramopt.reference.sparse_solve import solve_reference
 from paramopt.solver.blas import single_threaded
 from paramopt.solver.bounds import layout_free_bound, lower_bounds
 from paramopt.solver.kernel import DERIVATIVES, patch_kernel

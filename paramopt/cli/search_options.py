@@ -29,11 +29,10 @@ def positive_seconds(text):
 
 def add_search_options(c):
     """The options above on the ``solve`` parser ``c``."""
-    how = c.add_mutually_exclusive_group()
-    how.add_argument("--prune", action="store_true",
+    c.add_argument("--prune", action="store_true",
                      help="exact: solve the PAGs in increasing order of a proven lower bound on (6) and stop when "
                           "none left can win (proofs/lower_bounds.md); the same best PAG and (6) as solving all")
-    how.add_argument("--screen", type=POSITIVE, default=None, metavar="K",
+    c.add_argument("--screen", type=POSITIVE, default=None, metavar="K",
                      help="a heuristic, NOT exact (may miss the optimum): Gauss-Newton only on the K PAGs with "
                           "the best linear starts (5)")
     c.add_argument("--anytime", type=positive_seconds, default=None, metavar="SECONDS",
@@ -56,19 +55,23 @@ CLI_WORDS = {"exhaustive": "the full search", "prune": "--prune", "screen": "--s
 
 
 def method_of(prune=False, screen=None, anytime=None, local_search=None):
-    """``(method, budget)`` of the options; one line naming the two that choose different methods."""
+    """``(method, budget)`` of the options; which flags exclude each other is
+    :func:`paramopt.layout_search.plan.one_method`'s (one line, exit 2)."""
+    from ..errors import SearchError
     from ..layout_search.options import Budget
+    from ..layout_search.plan import one_method
 
-    local = anytime is not None or local_search is not None
-    if local and (screen is not None or prune):
-        raise UsageError(f"{'--screen' if screen is not None else '--prune'} belongs to the full search; the "
-                         "local search (--anytime, --local-search) solves the layouts it visits and skips those "
-                         "its proven bound rules out")
-    if local:
-        return "local", Budget(solves=local_search, seconds=anytime)
-    if screen is not None:
-        return "screen", Budget(solves=screen)
-    return ("prune" if prune else "exhaustive"), None
+    asked = [m for m, given in (("prune", prune), ("screen", screen is not None),
+                                ("local", anytime is not None or local_search is not None)) if given]
+    try:
+        method = one_method(asked, words=CLI_WORDS)
+    except SearchError as e:
+        raise UsageError(str(e)) from None
+    if method == "local":
+        return method, Budget(solves=local_search, seconds=anytime)
+    if method == "screen":
+        return method, Budget(solves=screen)
+    return method, None
 
 
 def search_request(*, prune=False, screen=None, anytime=None, local_search=None, workers=1, shards=False,
