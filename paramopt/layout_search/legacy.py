@@ -10,6 +10,8 @@
 """
 from __future__ import annotations
 
+import dataclasses
+import difflib
 import functools
 import warnings
 from collections.abc import Mapping
@@ -79,6 +81,20 @@ def _translated(boundary, p_max, new, old):
     return boundary, p_max, new
 
 
+def known_keywords() -> set:
+    """Every keyword ``search()`` takes: the new ones, the old ones and the Settings fields and space of
+    the old ``**overrides``."""
+    return {*NEW, *WHERE, *HOW, "p_max", "prune", "screen", "space", "degree", "n_ctrl",
+            *(f.name for f in dataclasses.fields(Settings))}
+
+
+def unknown_keyword(name):
+    """The TypeError of a keyword ``search()`` does not take, with the nearest one it does."""
+    near = difflib.get_close_matches(name, sorted(known_keywords()), n=1)
+    hint = f" (did you mean {near[0]!r}?)" if near else ""
+    return TypeError(f"search() got an unexpected keyword argument {name!r}{hint}")
+
+
 def old_keywords(search):
     """``search`` also taking the keywords it had before ``method=`` (deprecated)."""
     @functools.wraps(search)
@@ -86,6 +102,9 @@ def old_keywords(search):
         new = {k: keywords.pop(k) for k in NEW if k in keywords}
         if not keywords and not isinstance(p_max, Settings):
             return search(boundary, p_max, **new)
+        for name in keywords:
+            if name not in known_keywords():
+                raise unknown_keyword(name)
         deprecated(f"search(..., {', '.join(f'{k}=' for k in keywords) or 'settings'})")
         boundary, p_max, new = _translated(boundary, p_max, new, keywords)
         return search(boundary, p_max, **new)

@@ -135,13 +135,14 @@ RUNNERS = {"exhaustive": run_full, "screen": run_full, "prune": run_pruned, "sha
 
 
 def finished(found, problem, pattern, p_max, how, t0) -> SearchResult:
-    """The result of a run: the best (the local search's own, else :func:`best_of`), the authors'
-    ids, and the complete Solution on the best and the best uncertified where the run kept rows."""
+    """The result of a run: the best (:func:`best_of` over the solved candidates, whatever the method;
+    the local search's incumbent only steers its walk), the authors' ids, and the complete Solution on the
+    best and the best uncertified where the run kept rows."""
     cands = found.candidates
     if not cands:
         raise no_valid_pag(problem.b, p_max, pattern)
     attach_authors_ids(cands, problem.b, how.options.authors)
-    best = found.best if how.method == "local" else best_of(cands, how.options.tie_rtol)
+    best = best_of(cands, how.options.tie_rtol)
     result = SearchResult(best, cands, problem, pattern, p_max, time.perf_counter() - t0, how.method,
                           found.status, how.budget, found.lower_bound, found.bound_source, found.pruning, found.walk)
     for c in (result.best, result.best_uncertified):

@@ -139,6 +139,15 @@ def test_the_old_keywords_warn_and_give_the_same_result(exhaustive):
         search(HEX, P, screen=0, workers=1)  # the error names the keyword the caller wrote
 
 
+@pytest.mark.parametrize("typo, near", [("mehtod", "method"), ("exectuion", "execution"), ("wokers", "workers"),
+                                        ("colour", None)])
+def test_a_misspelt_keyword_is_a_type_error_of_search(typo, near):
+    with pytest.raises(TypeError) as e:
+        search(HEX, P, **{typo: 1})
+    assert str(e.value).startswith(f"search() got an unexpected keyword argument {typo!r}")
+    assert (f"did you mean {near!r}" in str(e.value)) if near else "did you mean" not in str(e.value)
+
+
 def test_the_old_local_search_warns_and_gives_the_same_result():
     from paramopt.layout_search import local
 
