@@ -110,11 +110,13 @@ class InputOptions:
         if not self.corners.strip():
             raise UsageError("--corners is empty: give geometry, groups, a pattern of N/C letters or K=nonconvex")
 
-    def load(self, per_segment=True):
-        """The boundary the options describe (:func:`~paramopt.geometry.resolve.load_boundary`)."""
+    def load(self, per_segment=True, join_smooth=None):
+        """The boundary the options describe (:func:`~paramopt.geometry.resolve.load_boundary`); ``join_smooth``
+        (default: ``--join-smooth``'s) to see the boundary without the joining."""
         from ..geometry.resolve import load_boundary
 
-        return load_boundary(self.geometry, join_smooth=self.space.join_smooth, units=self.units, scale=self.scale,
+        join = self.space.join_smooth if join_smooth is None else join_smooth
+        return load_boundary(self.geometry, join_smooth=join, units=self.units, scale=self.scale,
                              fit=self.fit_choice(per_segment))
 
     def corners_of(self, boundary):

@@ -25,7 +25,11 @@ def problem_and_default_space(inputs, **settings):
     except SpaceError as exc:  # the space the segments need (or --ctrl with their degree) is out of range
         if options.ctrl is not None:
             raise SpaceError(f"--ctrl {options.ctrl}: {exc}") from None
-        hint = " (or leave out --join-smooth: it put its joints' knots into the space)" if options.join_smooth else ""
+        hint = ""
+        if options.join_smooth:
+            n = inputs.load(per_segment=False, join_smooth=False).default_space().n + 1
+            hint = (f" (or leave out --join-smooth: it put its joints' knots into the space; without it {n} control "
+                    "points per side)")
         raise SpaceError(f"{B.meta.get('source') or inputs.geometry}: {exc}; give --degree and --ctrl{hint}") from None
 
 

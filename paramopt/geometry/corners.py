@@ -24,10 +24,14 @@ tangent directions by construction (SVG arcs, NURBS curves, points with
 ``--tangents``, least squares into the patches' space;
 :mod:`paramopt.geometry.fitting`), so they are exact up to the rounding of one
 addition (measured below 1e-12 rad), and data given to 6 digits leave G1
-joints a few 1e-6 rad off.  What the tolerance cannot judge: a points fit
-with free end tangents (the default, as earlier versions) turns a tangent by
-up to a few degrees (its ``tangent_deviation_deg`` is reported).  Hence
-every corner within :data:`NEAR_STRAIGHT_DEG` of 180 degrees is listed by
+joints a few 1e-6 rad off.  A points fit with free end tangents (the
+default, as earlier versions) turns a tangent by up to a few degrees (its
+``tangent_deviation_deg``, measured against the points' own end directions,
+is reported): at a corner next to such a fit the tolerance is the sum of the
+two sides' measured deviations (:func:`corner_tolerance`), so a tangent joint
+of the points stays non-convex however the fit turned it; ``paramopt check``
+states that tolerance.  What no tolerance can judge is a true corner that
+turns less than the fit's error.  Hence every corner within :data:`NEAR_STRAIGHT_DEG` of 180 degrees is listed by
 ``paramopt check`` with its angle, and :func:`corner_choice` lets the user
 set any corner: ``--corners`` takes ``geometry``, ``groups``, a pattern of
 ``N``/``C`` letters (as ``pagenum --pattern``: letter k is corner k) or a list
@@ -67,6 +71,7 @@ class Corner:
     angle: float  # interior angle, radians in [0, 2 pi)
     nonconvex: bool
     g1: bool  # |turning angle| <= tol
+    tol: float = ANGLE_TOL  # radians: the tolerance used here (corner_tolerance)
 
     @property
     def degrees(self):
@@ -81,17 +86,35 @@ def _direction(ctrl, at_end, tol):
     return v
 
 
+def fit_deviations(boundary: Boundary):
+    """Per segment, radians: how far its fit may have turned an end tangent from the data's (the
+    reader's ``tangent_deviation_deg``; 0 where the tangents are exact, estimated or given)."""
+    infos = boundary.meta.get("segments") or []
+    if len(infos) != boundary.b:
+        return [0.0] * boundary.b
+    fits = [(info or {}).get("fit") or {} for info in infos]
+    return [math.radians(f.get("tangent_deviation_deg") or 0.0) if f.get("tangents") == "free" else 0.0
+            for f in fits]
+
+
+def corner_tolerance(boundary: Boundary, tol=ANGLE_TOL):
+    """Per corner, radians: ``tol``, or the fits' measured tangent deviations on its two sides where they
+    are larger (module doc)."""
+    dev, b = fit_deviations(boundary), boundary.b
+    return [max(tol, dev[k] + dev[(k + 1) % b]) for k in range(b)]
+
+
 def classify_corners(boundary: Boundary, tol=ANGLE_TOL):
     """The b corners of ``boundary`` from its end tangents (see module doc)."""
     segs, b = boundary.segments, boundary.b
     eps = boundary.rel_tol * boundary.size
     out = []
-    for k in range(b):
+    for k, tol_k in enumerate(corner_tolerance(boundary, tol)):
         a = _direction(segs[k].ctrl, True, eps)
         c = _direction(segs[(k + 1) % b].ctrl, False, eps)
         theta = math.atan2(a[0] * c[1] - a[1] * c[0], float(a @ c))
         interior = (math.pi - theta) % (2 * math.pi)
-        out.append(Corner(k + 1, interior, theta <= tol, abs(theta) <= tol))
+        out.append(Corner(k + 1, interior, theta <= tol_k, abs(theta) <= tol_k, tol_k))
     return out
 
 
@@ -185,8 +208,12 @@ def describe(boundary: Boundary, tol=ANGLE_TOL, chosen=None):
         lines.append(f"corner {c.k} ({c.k}/{c.k % b + 1}): {c.degrees:8.3f} deg, {kind(c)}{note}")
         if near_straight(c):
             near.append(f"{c.k} ({c.degrees:.4f} deg, {kind(c)})")
+    corners = classify_corners(boundary, tol)
+    wider = [f"{c.k}: {math.degrees(c.tol):.2g} deg" for c in corners if c.tol > tol]
+    widened = (f"; next to fits with free end tangents, by the fits' measured tangent deviation ({', '.join(wider)})"
+               if wider else "")
     lines.append(f"corners: non-convex where the interior angle is >= 180 deg - {tol:g} rad (§2.1; the readers keep "
-                 "tangents exact to rounding); within {:g} deg of 180: {}".format(
-                     NEAR_STRAIGHT_DEG, ", ".join(near) or "none")
+                 "tangents exact to rounding){}; within {:g} deg of 180: {}".format(
+                     widened, NEAR_STRAIGHT_DEG, ", ".join(near) or "none")
                  + ("; set any corner with --corners K=convex|nonconvex" if near else ""))
     return "\n".join(lines)

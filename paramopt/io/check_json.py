@@ -12,6 +12,8 @@ angle, its class from the geometry, the class used and where that came from
 """
 from __future__ import annotations
 
+import math
+
 from ..geometry.corners import classify_corners, kind, near_straight
 from ..geometry.provenance import REVERSED, file_order_note, segment_rows
 from ..geometry.units import NOT_GIVEN, area_text, length_text
@@ -40,7 +42,7 @@ def corners_json(boundary, flags, sources):
     b = boundary.b
     return [{"corner": c.k, "between": [c.k, c.k % b + 1], "angle_deg": c.degrees, "geometry": kind(c),
              "used": "non-convex" if flags[c.k - 1] else "convex", "source": sources[c.k - 1],
-             "near_180": near_straight(c)} for c in classify_corners(boundary)]
+             "near_180": near_straight(c), "tolerance_deg": math.degrees(c.tol)} for c in classify_corners(boundary)]
 
 
 def boundary_json(problem, flags, sources):

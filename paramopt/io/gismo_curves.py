@@ -162,7 +162,7 @@ def _nurbs_note(k, seg, w):
     how = "" if (w[0], w[-1]) == (1.0, 1.0) else (
         f"; end weights {w[0]:.6g}, {w[-1]:.6g} brought to 1 by scaling" + (
             "" if w[0] == w[-1] else " and the reparameterisation u = s / (s + c (1 - s)) (the same curve)"))
-    return f"segment {k + 1}: a NURBS curve, kept exact (rational, degree {seg.degree}, {len(seg.ctrl)} " \
+    return f"segment {k + 1}: a NURBS curve, read exactly (rational, degree {seg.degree}, {len(seg.ctrl)} " \
            f"control points{how})"
 
 

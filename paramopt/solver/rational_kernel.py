@@ -140,12 +140,16 @@ class MixedKernel:
 
 def describe_rational(problem) -> str:
     """One line on the NURBS patches of a rational problem: weights, quadrature, exactness, pruning."""
+    from ..geometry.units import length_text
+
     segs = [k + 1 for k, s in enumerate(problem.boundary.segments) if s.rational]
     rep, space = problem.space_report, problem.space
     lossy = [] if rep is None else [e for e in rep.entries if e["method"] == "least squares"]
+    err, B = max((e["max_error"] for e in lossy), default=0.0), problem.boundary
     exact = ("the boundary is exact in this space" if not lossy else
-             f"the boundary is NOT exact in this space: least squares on segment(s) "
-             f"{', '.join(str(e['segment']) for e in lossy)}, largest error {max(e['max_error'] for e in lossy):.3g}")
+             f"the boundary is NOT exact in this space (the segments read exactly above are not kept): least "
+             f"squares on segment(s) {', '.join(str(e['segment']) for e in lossy)}, largest error "
+             f"{length_text(err, B.meta.get('units'), 3)} ({err / B.size:.2g} of the diagonal)")
     return (f"patches: NURBS with fixed weights (segment(s) {', '.join(map(str, segs))} rational: their weights on "
             f"the boundary sides, 1 elsewhere); {exact}; {rational_points(space)} Gauss points per knot span on "
             f"NURBS patches (not exact), {2 * space.degree} on B-spline patches (exact); no --prune")

@@ -205,7 +205,7 @@ def test_gismo_nurbs_circle_kept_exact(tmp_path):
     path = tmp_path / "disk.xml"
     path.write_text(quarter_circle_xml())
     B = load_boundary(path)
-    assert B.b == 4 and B.rational and all("kept exact" in n for n in B.meta["notes"])
+    assert B.b == 4 and B.rational and all("read exactly" in n for n in B.meta["notes"])
     assert not B.meta["approximations"]
     for seg in B.segments:
         assert np.abs(np.linalg.norm(seg(np.linspace(0, 1, 500)), axis=1) - 1).max() <= 3e-16

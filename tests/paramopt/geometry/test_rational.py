@@ -114,7 +114,7 @@ def test_reader_keeps_nurbs_exact_and_normalises_end_weights(tmp_path):
     B = load_boundary(path)
     arc = B.segments[0]
     assert arc.weights[0] == arc.weights[-1] == 1 and radial_error(arc) <= 1e-15
-    assert "brought to 1" in B.meta["notes"][0] and "kept exact" in B.meta["notes"][0]
+    assert "brought to 1" in B.meta["notes"][0] and "read exactly" in B.meta["notes"][0]
     assert B.area == pytest.approx(math.pi / 4, rel=1e-14)
     approx = Boundary.from_file(path, rel_tol_nurbs=1e-4)  # the old reading, on request
     assert not approx.rational and 0 < approx.meta["approximations"][0]["max_error"] <= 1e-4 * math.sqrt(2)

@@ -171,3 +171,37 @@ def test_check_lists_the_corners_near_180_and_the_override_is_used(tmp_path):
     b = json.loads(out)["boundary"]
     assert b["nonconvex_corners"] == [4, 6, 7] and b["corners"][2]["source"] == "given"
     assert [c["corner"] for c in b["corners"] if c["near_180"]] == [3, 4, 6, 7]
+
+
+def notched_square_csv(tmp_path):
+    """A 10 x 10 square less a quarter disc of radius 4 at (10, 10), the arc as two point lists that meet
+    tangentially (corner 3), the points to 4 decimals, as a user exports them."""
+    def line(a, b, n):
+        return [tuple(np.add(a, np.subtract(b, a) * t)) for t in np.linspace(0, 1, n)]
+
+    def arc(t0, t1):
+        return [(10 + 4 * math.cos(t), 10 + 4 * math.sin(t)) for t in np.linspace(t0, t1, 7)]
+
+    lists = [line((0, 0), (10, 0), 6), line((10, 0), (10, 6), 7), arc(-math.pi / 2, -3 * math.pi / 4),
+             arc(-3 * math.pi / 4, -math.pi), line((6, 10), (0, 10), 7), line((0, 10), (0, 0), 6)]
+    path = tmp_path / "notched.csv"
+    path.write_text("segment,x,y\n" + "".join(f"s{k},{x:.4f},{y:.4f}\n" for k, P in enumerate(lists) for x, y in P))
+    return path
+
+
+def test_a_free_fit_keeps_a_tangent_joint_of_the_points_non_convex(tmp_path):
+    """The fit turns the joint's tangents by ~0.02 deg (far above 1e-5 rad); the tolerance there is the
+    fits' measured deviation, so the joint is non-convex by default, and check says so."""
+    path = notched_square_csv(tmp_path)
+    corners = classify_corners(load_boundary(path))
+    joint = corners[2]
+    assert abs(joint.degrees - 180) > math.degrees(ANGLE_TOL)  # the fit did turn it ...
+    assert joint.nonconvex and joint.g1 and joint.tol > ANGLE_TOL  # ... and it is still the points' tangent joint
+    assert [c.nonconvex for c in corners] == [False, False, True, False, False, False]
+    assert all(c.tol == ANGLE_TOL for c in corners if c.k in (1, 5, 6))  # no free fit beside them turns a tangent
+    code, out, err = run_main(main, ["check", str(path), "--json"])
+    assert code == 0, err
+    rows = json.loads(out)["boundary"]["corners"]
+    assert rows[2]["used"] == "non-convex" and rows[2]["tolerance_deg"] == pytest.approx(math.degrees(joint.tol))
+    code, out, err = run_main(main, ["check", str(path)])
+    assert "by the fits' measured tangent deviation (" in out and f"3: {math.degrees(joint.tol):.2g} deg" in out
