@@ -3,8 +3,10 @@ doctest, every ``python`` block runs, and every command line of a ``bash`` block
 parser of its program (a renamed option or command fails here). The README's commands also run as a script.
 
 A fenced block may be preceded by a marker line ``<!-- docs-test: FLAGS -->`` with FLAGS separated by ``;``:
-``slow`` (only in the slow set), ``needs-shared`` (skipped without ../shared), ``skip REASON``, or
-``setup: COMMAND`` (a paramopt or pagenum command run first, in the same folder).
+``slow`` (only in the slow set), ``needs-shared`` (skipped without ../shared), ``skip REASON``,
+``setup: COMMAND`` (a paramopt or pagenum command run first, in the same folder) or ``shared: PATH`` (a file of
+../shared copied into the folder first). Every ``bash`` block says whether it runs: ``run`` (executed as a script
+in an empty folder, in the slow set; the minutes-long commands of :data:`LONG` left out) or ``parse-only: WHY``.
 """
 import doctest
 import json
@@ -71,6 +73,10 @@ def prepare(flags, tmp_path, monkeypatch):
         if flag == "needs-shared" and shared_dir() is None:
             pytest.skip("needs ../shared (or $PAG_SHARED)")
     monkeypatch.chdir(tmp_path)
+    for flag in flags:
+        if flag.startswith("shared:"):
+            source = shared_dir() / flag[len("shared:"):].strip()
+            (tmp_path / source.name).write_bytes(source.read_bytes())
     for flag in flags:
         if flag.startswith("setup:"):
             argv = shlex.split(flag[len("setup:"):])
@@ -225,6 +231,36 @@ def test_shell_commands_are_real(code):
             check_command(cmd)
 
 
+def test_every_shell_block_runs_or_says_why():
+    """No example goes untried by accident: a bash block is run by the test below or says why it is only parsed."""
+    silent = [ident for ident, _code, flags, _path, _line in blocks("bash")
+              if "run" not in flags and not any(f.startswith("parse-only:") and f[11:].strip() for f in flags)]
+    assert not silent, f"mark these with <!-- docs-test: run --> or <!-- docs-test: parse-only: WHY -->: {silent}"
+
+
+def runnable_shell_params():
+    return [pytest.param(code, flags, id=ident, marks=[pytest.mark.slow])
+            for ident, code, flags, _path, _line in blocks("bash") if "run" in flags]
+
+
+def run_script(code, folder):
+    """The block's command lines (those of :data:`LONG` left out) as one bash script in ``folder``, with this
+    interpreter's commands first on the PATH; ``(returncode, stdout, stderr)``."""
+    kept = [line for line in command_lines(code) if not any(tuple(cmd[:2]) in LONG for cmd in commands(line))]
+    env = dict(os.environ, PATH=f"{pathlib.Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}")
+    run = subprocess.run(["bash", "-e", "-o", "pipefail", "-c", "\n".join(kept)], cwd=folder, env=env, check=False,
+                         capture_output=True, text=True, timeout=900)
+    return run.returncode, run.stdout, run.stderr
+
+
+@pytest.mark.parametrize("code, flags", runnable_shell_params())
+def test_shell_block_runs(code, flags, tmp_path, monkeypatch):
+    prepare(flags, tmp_path, monkeypatch)
+    returncode, _out, err = run_script(code, tmp_path)
+    assert returncode == 0, err[-3000:]
+    assert "Traceback" not in err
+
+
 def test_the_shell_parser_sees_every_command():
     """The helpers above find the commands of a line (a check of the check)."""
     assert commands("a=1 pagenum count 8 6 --json > x.txt && paramopt check L.csv  # comment") == [
@@ -269,16 +305,12 @@ def test_ci_runs_exactly_the_readme_test_command():
 def test_readme_commands_run(tmp_path):
     """The five commands, as a shell script in an empty folder (the minutes-long `pagenum table` left out)."""
     code = readme_bash_blocks()[1]
-    kept = [line for line in command_lines(code)
-            if not any(tuple(cmd[:2]) in LONG for cmd in commands(line))]
-    assert len(kept) >= 6
-    env = dict(os.environ, PATH=f"{pathlib.Path(sys.executable).parent}{os.pathsep}{os.environ.get('PATH', '')}")
-    run = subprocess.run(["bash", "-e", "-o", "pipefail", "-c", "\n".join(kept)], cwd=tmp_path, env=env,
-                         check=False, capture_output=True, text=True, timeout=900)
-    assert run.returncode == 0, run.stderr[-3000:]
-    assert "\n84\n" in f"\n{run.stdout}"
+    assert len(command_lines(code)) >= 6
+    returncode, out, err = run_script(code, tmp_path)
+    assert returncode == 0, err[-3000:]
+    assert "\n84\n" in f"\n{out}"
     assert (tmp_path / "out" / "L" / "result.json").is_file() and (tmp_path / "c86.jsonl").is_file()
-    assert "(6|2|1)" in run.stdout and "certified-regular" in run.stdout
+    assert "(6|2|1)" in out and "certified-regular" in out
 
 
 # --- the L-shape of "Your own domain" (what it promises: certified, and G+Smo opens the file) ----------------
