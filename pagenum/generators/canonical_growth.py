@@ -122,6 +122,17 @@ class CanonicalGrowth:
         self.b, self.p, self.rules, self.ranked, self.stats = b, p, rules, ranked, stats
         self.bits = rules.bits
         self._enter = self._step if stats is None else self._counted_step
+        # the state of one run (set by _start, changed and restored by _step)
+        self.code: list = []         # the partial code: code[i] = the dart glued to dart b + i, -1 undecided
+        self.regions: list = []      # the open faces, one Region each
+        self.placed = 0              # patches placed so far
+        self.path: list = []         # the decisions taken, in order
+        self.out: list = []          # what the run gives (codes, or split items)
+        self.prefix: tuple = ()      # the decisions the run is confined to
+        self.n_prefix = 0
+        self.split_depth = None      # the depth at which the run stops and reports prefixes
+        self.rank = 0                # full-cell codes before the next one (ranked runs)
+        self.count_before = True     # count the branches before the prefix (no start rank given)
 
     def run(self, prefix=(), split_depth=None, start=None) -> list:
         """The codes below ``prefix`` (decisions, in order) in catalog order
@@ -129,24 +140,28 @@ class CanonicalGrowth:
         ``("prefix", decisions[, rank of its first code])`` at that depth and
         ``("code", code)`` for the codes complete before it.  ``start``: the rank
         at ``prefix`` (None: the branches before it are counted)."""
+        if self._start(prefix, split_depth, start):
+            with collector_paused():
+                self._step(1, 0)
+        if self.stats is not None:
+            self.stats.codes += len(self.out) if split_depth is None else sum(it[0] == "code" for it in self.out)
+        return self.out
+
+    def _start(self, prefix, split_depth, start) -> bool:
+        """The state at the root (patch 1 placed, its first dart glued to the boundary); False if the
+        cell has no PAG at all."""
         p = self.p
         self.out = []
         self.code = [-1] * (4 * p)
         self.code[0] = 0
         self.regions = [self.rules.initial()]
-        if not self.regions[0].mask >> (p - 1) & 1:
-            return self.out
         self.placed = 1
         self.path = []
         self.prefix, self.split_depth = tuple(prefix), split_depth
         self.n_prefix = len(self.prefix)
         self.rank = start or 0
         self.count_before = start is None
-        with collector_paused():
-            self._step(1, 0)
-        if self.stats is not None:
-            self.stats.codes += len(self.out) if split_depth is None else sum(it[0] == "code" for it in self.out)
-        return self.out
+        return bool(self.regions[0].mask >> (p - 1) & 1)
 
     def stream(self, prefix=(), split_depth=None, start=None):
         """:meth:`run`, produced shard by shard (prefixes ``STREAM_DEPTH`` deeper than
@@ -177,6 +192,27 @@ class CanonicalGrowth:
     def _full_count(shapes, q):
         """The full-cell completions of regions of these plain ``shapes`` with ``q`` new patches."""
         return product_coefficient(tuple(sorted(shapes)), q)
+
+    def _report_prefix(self):
+        """At ``split_depth``: the decisions so far as a prefix item (with the rank of its first code)."""
+        if self.ranked:
+            self.out.append(("prefix", tuple(self.path), self.rank))
+            self.rank += self._full_count([r.full_shape() for r in self.regions], self.p - self.placed)
+        else:
+            self.out.append(("prefix", tuple(self.path)))
+
+    def _region_of(self, x):
+        """``(index, region, others)``: the open region holding dart ``x``, and the summed filling masks of
+        the other regions (1: none)."""
+        regions, bits = self.regions, self.bits
+        for ri, reg in enumerate(regions):
+            if x in reg.darts:
+                break
+        others = 1
+        for rj, other in enumerate(regions):
+            if rj != ri:
+                others = other.mask if others == 1 else sumset(others, other.mask, bits)
+        return ri, reg, others
 
     def _close_all(self):
         """No patch left: every region closes by gluing alone."""
@@ -224,20 +260,11 @@ class CanonicalGrowth:
         decisions deep, and go on below each option that the oracle lets pass."""
         b, p, rules, code, regions = self.b, self.p, self.rules, self.code, self.regions
         if depth == self.split_depth:
-            if self.ranked:
-                self.out.append(("prefix", tuple(self.path), self.rank))
-                self.rank += self._full_count([r.full_shape() for r in regions], p - self.placed)
-            else:
-                self.out.append(("prefix", tuple(self.path)))
-            return
+            return self._report_prefix()
         placed = self.placed
         n_prefix = self.n_prefix
         if placed == p and depth >= n_prefix:
-            if regions:
-                self._close_all()
-            else:
-                self._emit(tuple(code))
-            return
+            return self._close_all() if regions else self._emit(tuple(code))
         limit = 4 * placed
         while pos < limit and code[pos] >= 0:
             pos += 1
@@ -246,23 +273,18 @@ class CanonicalGrowth:
                 self._emit(tuple(code))
             return
         x = b + pos
-        for ri, reg in enumerate(regions):
-            if x in reg.darts:
-                break
+        ri, reg, others = self._region_of(x)
         entry = reg.entries.get(x)
         if entry is None:
             entry = rules.entry(reg, x)
         spare = p - placed
         bits = self.bits
-        others = 1  # the summed masks of the other regions
-        for rj, other in enumerate(regions):
-            if rj != ri:
-                others = other.mask if others == 1 else sumset(others, other.mask, bits)
         want = self.prefix[depth] if depth < n_prefix else None
         counting = self.ranked and (want is None or self.count_before)
         if counting:
             rest = [other.full_shape() for rj, other in enumerate(regions) if rj != ri]
         path, enter = self.path, self._enter
+        # glue dart x to an open dart y of its region (a move of the entry), where the oracle lets it pass
         for k, (y, _, combined) in enumerate(entry.moves):
             if want is not None and y != want or not (
                     combined if others == 1 else sumset(others, combined, bits)) >> spare & 1:
@@ -283,6 +305,7 @@ class CanonicalGrowth:
             code[pos] = -1
             if y >= b:
                 code[y - b] = -1
+        # or glue it to the first dart v0 of a new patch
         v0 = b + 4 * placed
         if spare > 0 and (want is None or want == v0):
             succ = entry.grown.get(placed)
