@@ -122,10 +122,11 @@ def test_no_two_modules_of_a_package_share_a_name(package):
     ``paramopt/solver/solve.py``)."""
     by_name = {}
     for name, path in MODULES.items():
-        if name.startswith(package + ".") and path.name not in ("__init__.py", "__main__.py") \
-                and not _moved_module_shim(path) and path.stem not in registered_commands(path):
+        if name.startswith(package + ".") and path.name not in ("__init__.py", "__main__.py"):
             by_name.setdefault(path.name, []).append(name)
-    assert not {k: v for k, v in by_name.items() if len(v) > 1}
+    shared = {k: [m for m in v if not _moved_module_shim(MODULES[m]) and MODULES[m].stem
+                  not in registered_commands(MODULES[m])] for k, v in by_name.items() if len(v) > 1}
+    assert not {k: v for k, v in shared.items() if len(v) > 1}
 
 
 def test_moved_module_shims_point_at_a_module():
