@@ -15,7 +15,7 @@ from ..errors import UsageError
 from ..model.cells import check_cell
 from .listing import (FORMULA_LIMIT, LISTING_LIMIT, add_stats, add_yes, announce, announce_formula, check_listable,
                       check_stats, duration, progress, search_counter)
-from .options import NON_NEGATIVE, POSITIVE, add_cell, add_workers, set_command
+from .options import NON_NEGATIVE, POSITIVE, add_cell, add_workers, bounded_int, set_command
 from .pattern import add_pattern, parse_pattern, print_valid_count
 
 FORMULA_BAR = 2.0  # seconds: a formula run estimated longer shows a progress bar
@@ -73,15 +73,23 @@ def cmd_count(b, p, *, method, workers, yes, as_json, pattern, quiet, stats=Fals
     print(n)
 
 
-def cmd_random(b, p, *, seed, count):
+RANDOM_LIMIT = 1_000_000  # PAGs one 'pagenum random' prints
+
+
+def cmd_random(b, p, *, seed, count, yes):
     """``pagenum random B P [--seed S] [--count K]``: K uniform random PAGs of the
     cell (without listing it), each as the five functions and the mates; the same
-    seed gives byte-identical output."""
+    seed gives byte-identical output.  The sampler draws from the counting
+    formula's tables: a cell whose count is estimated above :data:`FORMULA_LIMIT`
+    seconds needs ``yes``."""
     import random
 
     from ..cell import Cell
+    from ..theory.counting import estimated_seconds
 
     check_cell(b, p)
+    announce_formula(estimated_seconds(b, p), yes, f"'pagenum random {b} {p}'",
+                     "the counting formula's tables the sampler draws from (estimated from b and p)")
     cell = Cell(b, p)
     if cell.cardinality() == 0:
         raise UsageError(f"the cell ({b}, {p}) holds no PAG")
@@ -115,7 +123,9 @@ def add_random(sub):
     add_cell(c)
     c.add_argument("--seed", type=NON_NEGATIVE, default=None,
                    help="seed of the random generator (the same seed gives the same output)")
-    c.add_argument("--count", type=POSITIVE, default=1, help="how many PAGs (default 1)")
+    c.add_argument("--count", type=bounded_int(1, RANDOM_LIMIT, "a whole number of PAGs"), default=1,
+                   help=f"how many PAGs (default 1, at most {RANDOM_LIMIT:,})")
+    add_yes(c, f"go ahead with a cell whose counting tables are estimated to take more than {FORMULA_LIMIT:.0f} s")
     set_command(c, cmd_random)
 
 

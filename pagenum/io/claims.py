@@ -1,9 +1,11 @@
 """One run at a time per output: a lock beside the target, and the temporaries a killed run left.
 
 A run that writes ``DIR/NAME`` (a file or a folder) first *claims* it: it
-holds an exclusive ``fcntl.flock`` on ``DIR/.NAME.lock`` (holding the pid of
-the run) from the check before the work through the commit, and removes the
-lock file at the end.  A second run into the same place fails at once with one
+holds an exclusive ``fcntl.flock`` on ``DIR/.NAME.pagtoolkit-lock`` (its
+content ``pagtoolkit-lock PID``) from the check before the work through the
+commit, and removes the lock file at the end.  A file of that name that the
+tools did not write (other content) is never taken over or removed: the run
+is refused with one line.  A second run into the same place fails at once with one
 line naming the pid of the first.  The lock file is unlinked while it is still
 locked; a run that locked an unlinked file notices (its inode is no longer the
 one of the name) and tries again, so unlink races are safe.  A forked worker
@@ -37,6 +39,13 @@ except ImportError:  # not POSIX: the lock file is written, but nothing holds it
     fcntl = None
 
 TEMP = "pagtoolkit-{kind}-{pid}-"
+LOCK_SUFFIX = "pagtoolkit-lock"
+LOCK_TEXT = re.compile(rb"(pagtoolkit-lock \d+\n)?")  # what the tools write in a lock file (empty: being made)
+
+
+def lock_path(target: Path) -> Path:
+    """The lock file of ``target`` (module docstring)."""
+    return target.parent / f".{target.name}.{LOCK_SUFFIX}"
 _HELD = {}  # absolute target -> Claim held by this process
 _TEMP_FOLDERS = {}  # absolute temporary folder -> the user's name of the folder it will become
 
@@ -87,8 +96,16 @@ class Claim:
 def _read_pid(fd):
     with contextlib.suppress(OSError, ValueError):
         text = os.pread(fd, 64, 0).decode("ascii", "replace").split()
-        return int(text[0]) if text else None
+        return int(text[1]) if len(text) == 2 else None
     return None
+
+
+def _ours(fd) -> bool:
+    """Whether the lock file's content is what the tools write (module docstring)."""
+    try:
+        return LOCK_TEXT.fullmatch(os.pread(fd, 64, 0)) is not None
+    except OSError:
+        return False
 
 
 def _lock(lock: Path, user):
@@ -114,10 +131,14 @@ def _lock(lock: Path, user):
             same = os.path.samestat(os.stat(lock), os.fstat(fd))
         except FileNotFoundError:
             same = False
+        if same and not _ours(fd):
+            os.close(fd)  # unlocks it: the user's file, untouched
+            raise OutputError(f"{user}: a file {lock.name} is beside it that pagtoolkit did not write; remove it "
+                              "or choose another output")
         if same:
             previous = _read_pid(fd)
             os.ftruncate(fd, 0)
-            os.pwrite(fd, f"{os.getpid()}\n".encode("ascii"), 0)
+            os.pwrite(fd, f"{LOCK_SUFFIX} {os.getpid()}\n".encode("ascii"), 0)
             return fd, previous
         os.close(fd)  # the holder unlinked it meanwhile: lock the new one
 
@@ -143,13 +164,13 @@ def claim(target, user=None, make_parents=False) -> Claim:
     except OSError as exc:
         raise OutputError(f"{user}: cannot create its folder {target.parent}: {exc.strerror or exc}") from None
     try:
-        fd, previous = _lock(target.parent / f".{target.name}.lock", user)
+        fd, previous = _lock(lock_path(target), user)
     except BaseException:
         for folder in made:
             with contextlib.suppress(OSError):
                 folder.rmdir()
         raise
-    c = _HELD[target] = Claim(target, user, fd, target.parent / f".{target.name}.lock", previous, made)
+    c = _HELD[target] = Claim(target, user, fd, lock_path(target), previous, made)
     try:
         clean_stale(target, user, previous)
     except BaseException:

@@ -1,4 +1,4 @@
-"""The issue-12 commands (pagenum.commands) and count through pagenum's command line: exit codes and output."""
+"""The commands count, random and the tables through pagenum's command line: exit codes and output."""
 import pytest
 
 from pagenum.cli import main
@@ -36,6 +36,23 @@ def test_random_is_reproducible_and_in_the_cell(capsys):
     assert code == 0 and out1 == out2 and out1.count("PAG b=8 p=6") == 2
     _, out3, _ = run(["random", "8", "6", "--seed", "4", "--count", "2"], capsys)
     assert out3 != out1
+
+
+def test_random_on_a_huge_cell_announces_its_time_first(monkeypatch, capsys):
+    """The sampler's tables cost what the counting formula costs: above the limit, the estimate and --yes;
+    nothing is computed before the refusal (the tables would take minutes), and an absurd --count is refused."""
+    import time
+
+    from pagenum.cli.listing import FORMULA_LIMIT
+    from pagenum.theory.counting import estimated_seconds
+
+    assert estimated_seconds(400, 240) > FORMULA_LIMIT
+    t0 = time.perf_counter()
+    code, _, err = run(["random", "400", "240"], capsys)
+    assert code == 2 and "add --yes" in err and "about" in err and len(err.strip().splitlines()) == 1
+    assert time.perf_counter() - t0 < 5
+    code, _, err = run(["random", "8", "6", "--count", "99999999999999999999"], capsys)
+    assert code == 2 and "1..1000000" in err
 
 
 def test_table_commands_write_files(tmp_path, capsys):
