@@ -58,6 +58,7 @@ from pagenum.io.markers import XML_COMMENT
 from pagenum.io.xmldoc import parse_xml
 
 from ..errors import GismoXMLError, ParamoptError
+from ..geometry.limits import DERIVED_LIMIT, coordinate_message, coordinate_problem
 from ..geometry.multipatch import MultiPatch
 from ..geometry.spline import SplineSpace
 
@@ -200,8 +201,10 @@ def _read_geometry(g, path):
         vals = np.array(coefs.text.split(), dtype=float)
     except ValueError:
         raise GismoXMLError(f"{where}, {coefs.where()}: expected numbers") from None
-    if not np.all(np.isfinite(vals)):
-        raise GismoXMLError(f"{where}, {coefs.where()}: a number is not finite")
+    bad = coordinate_problem(vals, DERIVED_LIMIT)
+    if bad is not None:
+        raise GismoXMLError(f"{where}, {coefs.where()}: coefficient {bad[0][0] + 1} "
+                            f"{coordinate_message(bad[1], DERIVED_LIMIT)}")
     try:
         space = SplineSpace(*kvs[0])
     except ParamoptError as exc:

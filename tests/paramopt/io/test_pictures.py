@@ -337,6 +337,11 @@ def _damage(folder, how):
         xml_path.unlink()
     elif how == "truncated xml":
         xml_path.write_text(xml_path.read_text()[:300])
+    elif how in ("coefficient 1e300", "coefficient nan"):
+        text = xml_path.read_text()
+        start = text.index(">", text.index("<coefs")) + 1
+        first = text[start:].split()[0]
+        xml_path.write_text(text[:start] + text[start:].replace(first, how.split()[1], 1))
     if how not in ("no result.json", "truncated json", "NaN") and res_path.exists():
         res_path.write_text(json.dumps(res))
 
@@ -349,6 +354,8 @@ DAMAGE = {
     "bad record": (ResultError, "cannot be rebuilt"), "wrong code": (ResultError, "does not fit"),
     "another PAG": (ResultError, "not from one run"), "no multipatch.xml": (ResultError, "no multipatch.xml"),
     "truncated xml": (GismoXMLError, "multipatch.xml"),
+    "coefficient 1e300": (GismoXMLError, r"<coefs>: coefficient 1 = 1e\+300 is outside"),
+    "coefficient nan": (GismoXMLError, "coefficient 1 is not finite"),
 }
 
 
