@@ -32,6 +32,9 @@ value out of range ends in one line naming the file, the place and the limit
   :data:`MAX_SEGMENTS` = 1000 segments (the intersection test compares every
   pair of segments; a solvable domain has b <= 30 since p >= b/2 - 1 and the
   listings stop at p = 14).
+* :data:`MAX_GEOMETRY_BYTES`: a geometry file (JSON, XML, SVG, CSV) has at most
+  8 MiB (the SVG reader's time grows faster than the file: 10 s at 16 MB), and
+  :data:`MAX_POINTS` = 100,000 points per fitted segment.
 """
 from __future__ import annotations
 
@@ -44,6 +47,8 @@ MAX_DEGREE = 6
 MAX_CONTROL_POINTS = 1000
 MAX_SEGMENTS = 1000
 KERNEL_BYTES = 1 << 30
+MAX_GEOMETRY_BYTES = 8 << 20
+MAX_POINTS = 100_000
 DEGREE_WHY = "the det J certificate needs 1.8 GB at degree 6, doubling per degree"
 KERNEL_BYTES_PER_ENTRY = 56  # the arrays of PatchKernel: 7 float64 entries per (Gauss point, basis pair)
 
@@ -83,6 +88,19 @@ def check_patch_space(degree, n_ctrl, spans=None, per_span=None):
         raise SpaceError(f"{n_ctrl} control points per side at degree {degree}: the {what} of (6) needs about "
                          f"{gigabytes(need)} (limit {gigabytes(KERNEL_BYTES)}), at most "
                          f"{max_control_points(degree, per_span)} fit at degree {degree}")
+
+
+def check_file_size(path):
+    """A regular file of at most :data:`MAX_GEOMETRY_BYTES` (:class:`~paramopt.errors.BoundaryError`)."""
+    import os
+
+    try:
+        size = os.stat(path).st_size if os.path.isfile(path) else 0
+    except OSError:
+        return  # the reader says why it cannot open it
+    if size > MAX_GEOMETRY_BYTES:
+        raise BoundaryError(f"{path}: {size / (1 << 20):.1f} MiB; geometry files are read up to "
+                            f"{MAX_GEOMETRY_BYTES >> 20} MiB (a boundary of b <= 30 segments needs far less)")
 
 
 def check_segment_count(b, where):

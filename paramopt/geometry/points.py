@@ -21,7 +21,7 @@ import numpy as np
 from ..errors import BoundaryError
 from .fits import FitChoice, point_tangents
 from .fitting import end_direction, estimate_tangent, fit_points
-from .limits import check_segment_count, extent_problem
+from .limits import MAX_POINTS, check_segment_count, extent_problem
 from .provenance import Reading
 from .segments import check_points
 
@@ -40,6 +40,9 @@ def read_points(points_per_segment, fit: FitChoice, origins=None) -> Reading:
         if P.ndim != 2 or P.shape[1:] != (2,) or len(P) == 0:
             raise BoundaryError(f"segment {k + 1}: points must be a non-empty (m, 2) array, got shape {P.shape}")
         check_points(P, f"segment {k + 1}", "point")
+        if len(P) > MAX_POINTS:
+            raise BoundaryError(f"segment {k + 1}: {len(P):,} points; a fitted segment takes at most {MAX_POINTS:,} "
+                                "(thin them out: the fit has at most 1000 control points)")
     allp = np.vstack(lists)
     if extent_problem(allp):
         raise BoundaryError(extent_problem(allp))

@@ -21,6 +21,7 @@ from __future__ import annotations
 import pathlib
 
 from ..errors import BoundaryError
+from ..geometry.limits import check_file_size
 from . import check_json, csv_points, geometry_json, gismo_curves, gismo_multipatch, result_json, svg, vtk
 
 BOUNDARY_READERS = {".json": geometry_json, ".xml": gismo_curves, ".svg": svg, ".csv": csv_points}
@@ -42,6 +43,7 @@ def read_boundary(path, *, join_smooth=False, fit=None, **options):
     them.  ``join_smooth`` applies to SVG.  ``options`` go to the reader (e.g.
     ``rel_tol_nurbs`` for G+Smo XML, ``reverse``, ``validate``)."""
     path = pathlib.Path(path)
+    check_file_size(path)
     suffix = path.suffix.lower()
     reader = BOUNDARY_READERS.get(suffix) or format_by_content(path)
     if reader is None:

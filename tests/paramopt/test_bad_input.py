@@ -209,3 +209,24 @@ def test_no_valid_pag_below_p_max_is_refused_before_any_listing(tmp_path):
     need = int(re.search(r"needs at least (\d+) patches", err).group(1))
     bounds = fewest_bounds((True,) * 20)
     assert 12 < need and bounds.lower <= need <= bounds.upper
+
+
+def test_a_huge_geometry_file_is_refused_before_it_is_read(tmp_path):
+    """9 MiB of comment in an SVG (its parse time grows faster than its size): refused at the limit."""
+    from paramopt.geometry.limits import MAX_GEOMETRY_BYTES
+
+    path = tmp_path / "big.svg"
+    path.write_text('<svg xmlns="http://www.w3.org/2000/svg"><!--' + "x" * (MAX_GEOMETRY_BYTES + 1)
+                    + '--><path d="M 0 0 L 1 0 L 1 1 Z"/></svg>')
+    expect_error(tmp_path, ["check", str(path)], str(path), f"up to {MAX_GEOMETRY_BYTES >> 20} MiB")
+
+
+def test_a_fitted_segment_takes_a_bounded_number_of_points(tmp_path):
+    from paramopt.geometry.limits import MAX_POINTS
+
+    n = MAX_POINTS + 1
+    rows = [f"a,{10 * k / n:.7f},0" for k in range(n)] + ["b,10,0", "b,10,5", "b,10,10", "b,5,10", "b,0,10",
+                                                           "b,0,5"]
+    path = tmp_path / "many.csv"
+    path.write_text("segment,x,y\n" + "\n".join(rows) + "\n")
+    expect_error(tmp_path, ["check", str(path)], str(path), f"{n:,} points", f"at most {MAX_POINTS:,}")
