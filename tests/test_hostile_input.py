@@ -285,11 +285,22 @@ def test_many_control_points_are_checked_quickly(tmp_path):
     ("rotate()", ["rotate(...) takes 1 or 3 numbers, got 0"]),
     ("foo(1)", ["'foo'(...) is not an SVG transform"]),
     ("matrix(" + "1 " * 100000 + ")", ["takes 6 numbers, got 100000", "characters"]),
+    ("matrix(0 0 0 0 0 0)", ["matrix(0 0 0 0 0 0) is singular"]),
+    ("translate(3) scale(0, 2)", ["scale(0, 2) is singular"]),
 ])
 def test_bad_svg_transform_is_named(tmp_path, transform, words):
     svg = write(tmp_path, "t.svg", SVG.format(SVG_SQUARE.format(f'transform="{transform}" ', x=10)))
     line = refused(tmp_path, paramopt_main, ["check", svg], "t.svg: line 1: <path>", *words)
     assert "IndexError" not in line
+
+
+@pytest.mark.parametrize("d, words", [("M 0 0 L 1 0 L x 1 L 0 1 Z", ["attribute d: 'x 1 L 0 1 Z' at character 15"]),
+                                      ("M 0 0 L 1 0 L 1 1 # L 0 1 Z", ["'# L 0 1 Z' at character 19"])])
+def test_bad_path_data_names_the_token(tmp_path, d, words):
+    """svgelements stops at the first character it cannot read and keeps the rest of the path open: the
+    message names that character, not the open path it leaves."""
+    svg = write(tmp_path, "t.svg", SVG.format(f'<path d="{d}"/>'))
+    refused(tmp_path, paramopt_main, ["check", svg], "t.svg: line 1: <path>", *words)
 
 
 def test_good_svg_transforms_still_read(tmp_path):

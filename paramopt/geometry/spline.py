@@ -36,6 +36,8 @@ from scipy.interpolate import BSpline
 from ..errors import SpaceError
 from .limits import MAX_CONTROL_POINTS
 
+KNOT_GAP = 1e-12  # interior knots keep at least this distance from 0 and 1 (their reversal 1 - t must stay inside)
+
 
 def side_indices(n, side):
     """``(i, j)`` index arrays of the control points of ``side`` (0..3 =
@@ -69,6 +71,9 @@ class SplineSpace:
         if not np.all(np.isfinite(t)):
             raise SpaceError(f"knot {int(np.argmin(np.isfinite(t))) + 1} is {t[~np.isfinite(t)][0]}: every knot "
                              "must be a finite number")
+        if np.any((t < 0) | (t > 1)):
+            k = int(np.argmax((t < 0) | (t > 1)))
+            raise SpaceError(f"knot {k + 1} ({t[k]:.6g}) is outside [0, 1]: the knot vector runs from 0 to 1")
         if np.any(np.diff(t) < 0):
             k = int(np.argmax(np.diff(t) < 0))
             raise SpaceError(f"knot {k + 2} ({t[k + 1]:.6g}) is smaller than knot {k + 1} ({t[k]:.6g}): the knot "
@@ -81,6 +86,11 @@ class SplineSpace:
         if np.any((inner <= 0) | (inner >= 1)):
             raise SpaceError(f"the knot {inner[(inner <= 0) | (inner >= 1)][0]:.6g} is repeated more than d+1 = "
                              f"{d + 1} times at an end (a basis function would vanish)")
+        near = inner[(inner > 0) & (inner < 1) & (np.minimum(inner, 1 - inner) < KNOT_GAP)]
+        if near.size:
+            raise SpaceError(f"the interior knot {near[0]:.6g} lies within {KNOT_GAP:g} of an end: reversed "
+                             f"(t -> 1 - t, as every space is closed) it would be the end itself; interior knots lie "
+                             f"in [{KNOT_GAP:g}, 1 - {KNOT_GAP:g}]")
         if np.any(mult > d):
             raise SpaceError(f"the interior knot {inner[mult > d][0]:.6g} has multiplicity {mult.max()}, more than "
                              f"the degree {d} (the patches would be discontinuous there)")

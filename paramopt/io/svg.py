@@ -71,6 +71,7 @@ TRANSFORM_ARITY = {"matrix": (6,), "translate": (1, 2), "scale": (1, 2), "rotate
 """How many numbers each SVG transform takes (SVG 1.1, 7.6)."""
 _NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?(?:deg|rad|grad|turn|px|pt|pc|mm|cm|in|em|ex|%)?"
 _TRANSFORM = re.compile(r"\s*([A-Za-z]+)\s*\(([^()]*)\)\s*,?")
+_PATH_TOKEN = re.compile(r"[MmLlHhVvCcSsQqTtAaZz]|[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|[\s,]+")
 
 
 def read_boundary(path, join_smooth=False, fit: FitChoice | None = None, **kw):
@@ -104,6 +105,32 @@ def transform_problem(text):
             return f"{name}(...): {excerpt(bad, 30)} is not a number"
         if len(values) not in arity:
             return f"{name}(...) takes {' or '.join(map(str, arity))} numbers, got {len(values)}"
+        if _singular(name.lower(), values):
+            return f"{name}({clip(m.group(2).strip(), 30)}) is singular: it maps the drawing onto a line or a point"
+        pos = m.end()
+    return None
+
+
+def _singular(name, values):
+    """Whether a transform of numbers ``values`` (units ignored) has determinant 0."""
+    try:
+        v = [float(re.match(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?", x).group()) for x in values]
+    except (AttributeError, ValueError, OverflowError):
+        return False
+    if name == "matrix":
+        return v[0] * v[3] - v[1] * v[2] == 0
+    return name == "scale" and (v[0] == 0 or v[-1] == 0)
+
+
+def path_data_problem(d):
+    """What is wrong with a path's ``d`` attribute (a character that is no command, number or separator), or None
+    (svgelements stops at it and keeps what came before)."""
+    pos = 0
+    while pos < len(d):
+        m = _PATH_TOKEN.match(d, pos)
+        if m is None:
+            return (f"{excerpt(d[pos:pos + 12], 20)} at character {pos + 1} is not a path command or a number "
+                    f"(expected M, L, H, V, C, S, Q, T, A, Z and numbers)")
         pos = m.end()
     return None
 
@@ -116,6 +143,10 @@ def _check_element(tag, attrs):
             why = transform_problem(value)
             if why:
                 return f"attribute {name}={clip(repr(value), 50)}: {why}"
+    if _local(tag) == "path" and attrs.get("d") is not None:
+        why = path_data_problem(attrs["d"])
+        if why:
+            return f"attribute d: {why}"
     return None
 
 
