@@ -102,6 +102,8 @@ def test_bad_gismo_xml(tmp_path, change, words):
     (["--screen", "-2"], ["--screen"]),
     (["--steps", "-1"], ["--steps"]),
     (["--scheme", "fast"], ["--scheme", "invalid choice"]),
+    (["--knots", "0,0,0,1.5,1,1,1"], ["--knots", "knot 4 (1.5) is outside [0, 1]"]),
+    (["--knots", "0,0,0,1e-320,1,1,1"], ["--knots", "within 1e-12 of an end"]),
     (["--scheme", "damped", "--steps", "3"], ["steps", "scheme='undamped'"]),
     (["--workers", "0"], ["--workers"]),
     (["--weights", "area=nan"], ["--weights", "area"]),
