@@ -9,6 +9,7 @@ import json
 from pagenum.cli.options import POSITIVE, bounded_int, set_command
 
 from ..errors import ParamoptError
+from ..geometry.units import lengths_note
 from .inputs import InputOptions, add_geometry, add_input_options
 from .problem_options import describe_space, problem_and_default_space
 from .space import add_space_options
@@ -86,9 +87,10 @@ def cmd_show(folder, *, top, as_json):
     if as_json:
         print(json.dumps({**{k: res[k] for k in SHOWN_FIELDS if k in res}, "top": rows[:top]}, indent=1))
         return
+    unit = (res.get("boundary") or {}).get("units")
     print(f"geometry {res['geometry']}: b = {res['b']}, p <= {res['p_max']}, {res['valid_pags']} valid PAGs"
-          f"{pruned_text(res)}, search time {res['time_s']} s; {space_text(res['spline_space'])}; written by "
-          f"{written_by(res)}")
+          f"{pruned_text(res)}, search time {res['time_s']} s; {lengths_note(unit)}; {space_text(res['spline_space'])}; "
+          f"written by {written_by(res)}")
     if best:
         reg = best["regularity"]
         mark = "best" if res["best"] else "best, NOT certified regular"

@@ -17,6 +17,7 @@ import sys
 
 from pagenum.cli.options import NON_NEGATIVE, POSITIVE, add_workers, set_command
 
+from ..geometry.units import lengths_note
 from ..solver.settings import SCHEMES
 from .inputs import InputOptions, add_geometry, add_input_options
 from .problem_options import describe_space, problem_and_default_space
@@ -77,7 +78,7 @@ def prepared_problem(inputs, scheme, given, quiet):
     B, s = problem.boundary, problem.settings
     chosen = inputs.corners_of(B)
     if not quiet:
-        print(f"{B.name or inputs.geometry}: b = {B.b}; weights of (6): {s.weights}; linear start (5): "
+        print(f"{B.name or inputs.geometry}: b = {B.b}, {lengths_note(B.meta.get('units'))}; weights of (6): {s.weights}; linear start (5): "
               f"{s.start_weights}; {s.scheme_text}", flush=True)
         print("\n".join(describe_space(problem, default_space)), flush=True)
         print(f"non-convex corners: {', '.join(str(k + 1) for k, f in enumerate(chosen[0]) if f) or 'none'}; "
@@ -122,8 +123,8 @@ def reported(result, output, times=True):
               if result.pruning is not None else "")
     print(f"best of {result.valid_pags} valid PAGs{pruned}: {best.label}"
           + (f" = authors' {best.authors_id}" if best.authors_id else "")
-          + f", objective (6) {best.objective:.4g}, {best.solution.regularity}{layout_bound_text(result)}; "
-          f"files in {output}")
+          + f", objective (6) {best.objective:.4g} ({lengths_note(result.problem.boundary.meta.get('units'))}), "
+          f"{best.solution.regularity}{layout_bound_text(result)}; files in {output}")
     return 0
 
 

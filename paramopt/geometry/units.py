@@ -148,6 +148,11 @@ def symbol(unit):
     return unit if unit in LENGTH_UNITS or " " not in unit else f"({unit})"
 
 
+def lengths_note(unit) -> str:
+    """What the numbers of (6) are measured in: ``"lengths in mm"``, or the file's own units."""
+    return "lengths in the file's units" if unit in (None, NOT_GIVEN) else f"lengths in {symbol(unit)}"
+
+
 def length_text(x, unit, digits=4):
     return f"{x:.{digits}g} {symbol(unit)}"
 
