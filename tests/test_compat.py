@@ -21,6 +21,7 @@ from pagenum.cli import main as pagenum_main
 from pagenum.generators.canonical_growth import iter_codes, iter_ranked_codes
 from pagenum.io.catalog import iter_records, read_header
 from paramopt.cli import main as paramopt_main
+from pagenum.errors import PagWarning
 from paramopt.errors import ParamoptWarning
 from paramopt.geometry.resolve import load_boundary
 from paramopt.io.result_json import read_result
@@ -152,17 +153,42 @@ def test_a_wrong_value_is_still_an_error(tmp_path):
 # ---------------------------------------------------------------- catalogs
 @pytest.mark.parametrize("name", CATALOGS)
 def test_catalog_of_an_earlier_version_verifies(name):
-    code, out, err = run_main(pagenum_main, ["verify", str(CORPUS / "catalogs" / name)])
+    path = CORPUS / "catalogs" / name
+    code, out, err = run_main(pagenum_main, ["verify", str(path)])
     assert code == 0, err
-    assert err == ""
+    if "user-keys" not in name:
+        assert err == ""
+    for line in warning_lines(err, "pagenum"):
+        assert str(path) in line and "unknown key, ignored" in line
+
+
+def test_catalog_user_keys_warn_with_the_nearest_key():
+    """The user's keys (header and records) are warnings naming the key, its line and the nearest
+    known key; null derived fields are computed: the records are those of the file they were added to."""
+    path = CORPUS / "catalogs" / "b6-p2-4-user-keys.jsonl"
+    code, _, err = run_main(pagenum_main, ["verify", str(path)])
+    assert code == 0
+    assert warning_lines(err, "pagenum") == [f"pagenum: warning: {path}:{where}: {text}" for where, text in [
+        ("1 (header)", "$.comment: unknown key, ignored; did you mean 'count'?"),
+        ("1 (header)", "$.author: unknown key, ignored"),
+        ("1 (header)", "$.sorce: unknown key, ignored; did you mean 'source'?"),
+        ("2", "$.comment: unknown key, ignored"), ("5", "$.note: unknown key, ignored")]]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PagWarning)
+        got = list(iter_records(path))
+        assert "pattern" not in read_header(path) and "order" not in read_header(path)  # null: absent
+    want = list(iter_records(CORPUS / "catalogs" / "b6-p2-4-1b25138.jsonl"))
+    assert got == want
 
 
 @pytest.mark.parametrize("name", [n for n in CATALOGS if n.endswith(".jsonl") and "converted" not in n])
 def test_catalog_ids_mean_the_same_pags(name):
     """The records are those of the current generator G, id by id (independent of the file's own checks)."""
     path = CORPUS / "catalogs" / name
-    head = read_header(path)
-    got = [(r["p"], r["id"], tuple(r["code"])) for r in iter_records(path)]
+    with warnings.catch_warnings():
+        warnings.simplefilter("ignore", PagWarning)  # the user-keys file's warnings: tested above
+        head = read_header(path)
+        got = [(r["p"], r["id"], tuple(r["code"])) for r in iter_records(path)]
     want = []
     for p in sorted(int(p) for p in head["cells"]):
         if head.get("pattern"):
@@ -181,13 +207,29 @@ def version_of(folder):
 def test_result_of_an_earlier_version_shows(folder):
     path = CORPUS / "results" / folder
     code, out, err = run_main(paramopt_main, ["show", str(path)])
-    assert code == 0 and err == "", err
+    assert code == 0 and (err == "" or "user-keys" in folder), err
+    assert all("unknown key, ignored" in line and str(path) in line for line in warning_lines(err))
     assert "best: (6|4|1)" in out and "geometry hexagon: b = 6, p <= 4" in out
     code, out, err = run_main(paramopt_main, ["show", str(path), "--json"])
     assert code == 0, err
     shown = json.loads(out)
     assert shown.get("upgraded_from", 3) == version_of(folder)
     assert shown["best"]["label"] == "(6|4|1)" and shown["best"]["regularity"]["certified_regular"]
+
+
+def test_result_user_keys_warn_and_read_as_without_them():
+    folder = CORPUS / "results" / "v3-0a0d9a0-user-keys"
+    code, _, err = run_main(paramopt_main, ["show", str(folder)])
+    assert code == 0
+    where = folder / "result.json"
+    assert warning_lines(err) == [f"paramopt: warning: {where}: {text}" for text in [
+        "$.comment: unknown key, ignored", "$.boundary.note: unknown key, ignored; did you mean 'notes'?",
+        "$.best.notes: unknown key, ignored; did you mean 'terms'?",
+        "$.candidates[1].lable: unknown key, ignored; did you mean 'label'?"]]
+    with pytest.warns(ParamoptWarning) as caught:  # in Python: warnings, not prints
+        res = read_result(folder)
+    assert len(caught) == 4 and "$.candidates[1].lable" in str(caught[-1].message)
+    assert res == read_result(CORPUS / "results" / "v3-0a0d9a0-prune")  # the file it was made from
 
 
 @pytest.mark.parametrize("folder", [f for f in RESULTS if version_of(f) == 1])

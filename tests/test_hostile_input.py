@@ -177,7 +177,7 @@ def test_authors_catalog_reads(tmp_path):
 
 
 @pytest.mark.parametrize("prefix, rows, words", [
-    ("7" * 200_000 + "x ", "1", ["Top4.xml", "line 3", "<Matrix> text", "characters"]),
+    ("7" * 200_000 + "x ", "1", ["Top4.xml:3", "row 1", "entry 1", "x' (200001 characters) is not an integer"]),
     ("7" * 200_000 + "- ", "1", ["Top4.xml:3", "row 1", "entry 1", "is not an integer", "characters"]),
     ("9" * 5000 + " ", "1", ["Top4.xml:3", "entry 1", "5000 digits", "at most 40"]),
     ("", "9" * 5000, ["Top4.xml:3", "<Matrix rows=...>", "5000 digits"]),

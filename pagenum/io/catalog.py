@@ -22,7 +22,14 @@ the same cells give byte-identical files.  Writing is atomic (temporary file,
 then rename); reading checks the header, the count and the digest.  Reading
 is bounded: no line may exceed :data:`~pagenum.io.limits.MAX_LINE_BYTES`
 (64 KiB, some 90 times the longest record) and no more lines are read than
-the header promises, so a wrong file (``/dev/zero``) ends in one line at once.
+the header promises, so a wrong file (``/dev/zero``) ends in one line at once;
+a cell ``p`` and ``b`` are bounded (:data:`~pagenum.io.limits.MAX_CATALOG_P`).
+
+Earlier files and the user's own keys (:mod:`pagenum.io.lenient`): a key the
+format does not know (``"comment"``) in the header or a record is ignored with
+one :class:`~pagenum.errors.PagWarning` (once per key and file) naming it and the
+nearest known key; ``null`` for an optional field means absent, and a derived
+field absent is computed from the PAG.
 """
 from __future__ import annotations
 
@@ -30,14 +37,16 @@ import hashlib
 import json
 import os
 import tempfile
+import warnings
 
-from ..errors import CatalogError, PagError
+from ..errors import CatalogError, PagError, PagWarning
 from ..model.canonical import canonical_code
 from ..model.pag import PAG
 from .claims import user_name
 from .files import atomic_output, naming
-from .jsonio import loads, read_head, validate
-from .limits import MAX_LINE_BYTES, size_text
+from .jsonio import is_valid, loads, read_head, validate
+from .lenient import unknown_key_message, unknown_keys
+from .limits import MAX_CATALOG_B, MAX_CATALOG_P, MAX_LINE_BYTES, clip, excerpt, size_text
 
 FORMAT = "pagenum-catalog"
 VERSION = 1
@@ -181,12 +190,39 @@ def read_header(path) -> dict:
     if not isinstance(header, dict) or header.get("format") != FORMAT:
         raise CatalogError(f"{path} is not a pagenum catalog (its first line is not a pagenum-catalog header)")
     if header.get("version") != VERSION:
-        raise CatalogError(f"{path}: catalog format version {header.get('version')!r}; this pagenum reads {VERSION}")
-    validate(header, HEADER_SCHEMA, f"{path}:1 (header)", CatalogError)
+        shown = clip(json.dumps(header.get("version")), 30)
+        raise CatalogError(f"{path}: catalog format version {shown}; this pagenum reads {VERSION}")
+    where = f"{path}:1 (header)"
+    if not is_valid(header, HEADER_SCHEMA):
+        header = validate(_tolerated(header, HEADER_SCHEMA, where, set()), HEADER_SCHEMA, where, CatalogError)
+    _check_bounds(header, where)
     if sum(header["cells"].values()) != header["count"]:
         raise CatalogError(f"{path}:1 (header): the cells add up to {sum(header['cells'].values())} PAGs, "
                            f"count says {header['count']}")
     return header
+
+
+def _tolerated(obj, schema_ref, where, seen):
+    """``obj`` (which failed the schema) without unknown keys and optional nulls, warning once
+    per key not yet in ``seen``."""
+    out, found = unknown_keys(obj, schema_ref)
+    for parts, key, known in found:
+        if (parts, key) not in seen:
+            seen.add((parts, key))
+            warnings.warn(unknown_key_message(where, parts, str(key), known), PagWarning, stacklevel=4)
+    return out
+
+
+def _check_bounds(header, where):
+    """The header's ``b`` and cells within :data:`MAX_CATALOG_B`, :data:`MAX_CATALOG_P`."""
+    if header["b"] > MAX_CATALOG_B:
+        raise CatalogError(f"{where}: $.b: b = {excerpt(header['b'], 30)}; a catalog has b <= {MAX_CATALOG_B} "
+                           f"(a cell of b > 2p + 2 is empty, and p <= {MAX_CATALOG_P})")
+    for key in header["cells"]:
+        if len(key) > len(str(MAX_CATALOG_P)) or int(key) > MAX_CATALOG_P:
+            raise CatalogError(f"{where}: $.cells: a cell p = {excerpt(key, 30)}; a catalog has p <= "
+                               f"{MAX_CATALOG_P} (a record of more patches is longer than a "
+                               f"{size_text(MAX_LINE_BYTES)} line)")
 
 
 def _check_digest(path, header):
@@ -274,7 +310,8 @@ class _Order:
 def check_record(rec, where) -> PAG:
     """The PAG of a record whose fields were checked against the schema;
     raises :class:`CatalogError` where the PAG is inconsistent or a field that
-    follows from it (code, valences, corners, multi-edge, pinched, orbit) differs."""
+    follows from it (code, valences, corners, multi-edge, pinched, orbit) differs;
+    a derived field ``rec`` lacks is filled in."""
     try:
         pag = pag_from_record(rec)
     except PagError as exc:
@@ -285,7 +322,9 @@ def check_record(rec, where) -> PAG:
     if list(rec["code"]) != expect["code"]:
         raise CatalogError(f"{where}: the code does not match the PAG on that line")
     for field in DERIVED:
-        if rec[field] != expect[field]:
+        if field not in rec:  # absent (or null): computed
+            rec[field] = expect[field]
+        elif rec[field] != expect[field]:
             raise CatalogError(f"{where}: {field} is {rec[field]!r}, the PAG on that line has {expect[field]!r}")
     return pag
 
@@ -297,7 +336,7 @@ def iter_records(path, verify_codes=True):
     derived from it (:func:`check_record`)."""
     header = read_header(path)
     _check_digest(path, header)
-    order = _Order(path, header)
+    order, seen = _Order(path, header), set()
     with open(path, "rb") as fh:
         fh.readline(MAX_LINE_BYTES + 1)
         for lineno, line in _lines(fh, path):
@@ -306,9 +345,10 @@ def iter_records(path, verify_codes=True):
                 rec = loads(line.decode("utf-8"), where, CatalogError)
             except UnicodeDecodeError:
                 raise CatalogError(f"{where}: not UTF-8 text") from None
-            validate(rec, RECORD_SCHEMA, where, CatalogError)
+            if not is_valid(rec, RECORD_SCHEMA):  # the fast path of every valid line is this one check
+                rec = validate(_tolerated(rec, RECORD_SCHEMA, where, seen), RECORD_SCHEMA, where, CatalogError)
             order(lineno, rec)
-            if verify_codes:
+            if verify_codes or not all(field in rec for field in DERIVED):
                 check_record(rec, where)
             yield rec
     order.finish()

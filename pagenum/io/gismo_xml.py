@@ -33,6 +33,8 @@ and rows always raise :class:`GismoFormatError`.
 """
 from __future__ import annotations
 
+import re
+
 from ..errors import GismoFormatError, InvalidPAGError, PagError
 from ..model.pag import BOUNDARY, PAG, SIDES
 from .files import atomic_output
@@ -136,12 +138,43 @@ def _integer(text, what, err):
     return int(t)
 
 
+_PLAIN = re.compile(r"[\s0-9+-]*")  # a row the fast path may read (int() also takes '1_0' and other digits)
+
+
+def _check_count(m, name, actual, what, merr):
+    """The attribute ``name`` of the Matrix ``m`` states ``actual`` (its rows, a row's entries);
+    compared as text, so that no integer of thousands of digits is converted."""
+    text = m.get(name).strip()
+    if text.isascii() and text.isdigit() and (text.lstrip("0") or "0") == str(actual):
+        return
+    digits = text.lstrip("0")
+    if text.isascii() and text.isdigit() and len(digits) > MAX_INT_DIGITS:
+        shown = f"an integer of {len(digits)} digits ({excerpt(text, 30)})"
+    else:
+        shown = excerpt(text, 30) + ("" if text.isascii() and text.isdigit() else ", not a whole number")
+    raise merr(f"<Matrix {name}=...> is {shown}, but the matrix has {actual} {what}")
+
+
+def _width(m, values, lineno, err, merr):
+    """``cols`` of the Matrix ``m``, which must be the length of its first row ``values``: where it is
+    not, the attribute is at fault if the row is whole (as long as its ``v b`` need), else the row."""
+    text = m.get("cols").strip()
+    v, b = values[:2] if len(values) >= 2 else (0, 0)
+    if b < 1 or v <= b or len(values) >= 2 + 2 * b + 8 * (v - b):
+        _check_count(m, "cols", len(values), f"entries in row 1 (line {lineno})", merr)
+        return len(values)
+    if text.isascii() and text.isdigit() and (text.lstrip("0") or "0") == str(len(values)):
+        return len(values)
+    raise err(f"has {len(values)} entries, the matrix declares cols={text if len(text) <= 20 else excerpt(text, 20)}")
+
+
 def read_gismo_catalog(path, strict=False) -> GismoCatalog:
     """Read a ``Top{b}.xml`` file: ``{(b, p): [PAG, ...]}`` in row order (see
     :class:`GismoCatalog`).  The file is checked against
     ``pagenum/schemas/gismo-catalog.schema.json`` first; a malformed file or row
     raises :class:`GismoFormatError` naming the file, its line, the matrix and
-    the row; rows failing :meth:`~pagenum.model.pag.PAG.layout_problem` go to
+    the row (a bad entry quoted, a ``rows``/``cols`` attribute that is not the matrix's
+    shape); rows failing :meth:`~pagenum.model.pag.PAG.layout_problem` go to
     ``problems``, or raise when ``strict``."""
     root = parse_xml(path, GismoFormatError.plain)
     if root.tag != "xml":
@@ -154,23 +187,27 @@ def read_gismo_catalog(path, strict=False) -> GismoCatalog:
 
         def merr(reason, m=m, shown=shown):
             return GismoFormatError(path, reason, shown, line=m.line)
-        nrows, ncols = (_integer(m.get(a), f"<Matrix {a}=...>", merr) for a in ("rows", "cols"))
         raw = m.text.split("\n")
         numbered = [(m.text_line + i, ln) for i, ln in enumerate(raw) if ln.strip()]
-        if len(numbered) != nrows:
-            raise merr(f"has {len(numbered)} rows, declares rows={nrows}")
+        span = f" (lines {numbered[0][0]} to {numbered[-1][0]})" if numbered else ""
+        _check_count(m, "rows", len(numbered), "rows" + span, merr)
+        ncols = None
         cell = None
         pags = []
         for r, (lineno, line) in enumerate(numbered, 1):
             def err(reason, r=r, lineno=lineno):
                 return GismoFormatError(path, reason, shown, r, line=lineno)
             tokens = line.split()
-            try:  # the fast path; the slow one names the bad entry
-                values = list(map(int, tokens)) if max(map(len, tokens)) <= MAX_INT_DIGITS else None
-            except ValueError:
-                values = None
+            values = None
+            if _PLAIN.fullmatch(line) and max(map(len, tokens)) <= MAX_INT_DIGITS:
+                try:  # the fast path; the slow one names the bad entry
+                    values = list(map(int, tokens))
+                except ValueError:
+                    pass
             if values is None:
                 values = [_integer(x, f"entry {k}", err) for k, x in enumerate(tokens, 1)]
+            if ncols is None:  # the first row: the matrix's width
+                ncols = _width(m, values, lineno, err, merr)
             if len(values) != ncols:
                 raise err(f"has {len(values)} entries, the matrix declares cols={ncols}")
             if cell is None and len(values) >= 2:

@@ -156,6 +156,8 @@ def problems(obj, schema_ref):
         return 0, (), ""
     e = best_match(errors)
     message, shown = e.message, repr(e.instance)
+    if e.instance is None and message.startswith("None "):  # JSON's null, not Python's None
+        message = "null" + message[4:]
     if len(shown) > 60 and shown in message:  # quote an excerpt of a long value, never all of it
         message = message.replace(shown, clip(shown), 1)
     return len(errors), tuple(e.absolute_path), clip(message, 160)

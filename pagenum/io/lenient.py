@@ -13,9 +13,10 @@ where it leaves a field out.  Earlier versions read such files; so does
   JSON path of the key and the nearest known key (:func:`difflib.get_close_matches`:
   "did you mean 'weights'?"), also in nested objects (``$.weights.aera``).
 
-It follows ``$ref``, ``properties``, ``additionalProperties``, ``items`` and ``allOf``;
-it does not descend into ``oneOf``/``anyOf``/``if`` branches (which branch applies is the
-schema's decision, checked afterwards).
+It follows ``$ref``, ``properties``, ``additionalProperties``, ``items`` and ``allOf``,
+and into the one object branch of an ``anyOf``/``oneOf`` whose other branches are not
+objects (``{"anyOf": [{"$ref": ...}, {"type": "null"}]}``: an object or null); it does
+not choose between object branches or follow ``if`` (the schema decides, afterwards).
 """
 from __future__ import annotations
 
@@ -59,10 +60,21 @@ def unknown_key_message(where, path, key, known):
     return f"{where}: {json_path(tuple(path) + (shown,))}: unknown key, ignored{hint}"
 
 
+def _is_object(node, root):
+    node = _resolve(node, root)
+    kind = node.get("type")
+    return kind == "object" or (kind is None and ("properties" in node or "additionalProperties" in node
+                                                  or any(_is_object(n, root) for n in node.get("allOf", ()))))
+
+
 def _walk(obj, node, root, path, found):
     node = _resolve(node, root)
     for sub in node.get("allOf", ()):
         obj = _walk(obj, sub, root, path, found)
+    if isinstance(obj, dict):
+        objects = [n for key in ("anyOf", "oneOf") for n in node.get(key, ()) if _is_object(n, root)]
+        if len(objects) == 1:
+            obj = _walk(obj, objects[0], root, path, found)
     if isinstance(obj, dict) and ("properties" in node or "additionalProperties" in node):
         props, extra = node.get("properties", {}), node.get("additionalProperties", True)
         required = set(node.get("required", ()))

@@ -14,6 +14,13 @@ anything the formats hold:
   64 KiB.  A record of the largest cells a listing reaches (p <= 14, hence
   b <= 30) has under 1 KiB (730 bytes at (30, 14)), the header a few hundred
   bytes; so ``pagenum verify /dev/zero`` stops after 64 KiB.
+* :data:`MAX_CATALOG_P`, :data:`MAX_CATALOG_B`: a catalog's cells have
+  ``p <= 2849`` patches and its ``b <= 5700``.  A record of ``p`` patches has
+  at least 23 bytes a patch (E, N, W, S: 4 entries, ``mates``: one 6-byte
+  string, ``code``: 4 entries, each entry a digit and a comma), so a record of
+  more patches no longer fits in a line of :data:`MAX_LINE_BYTES`; and a cell of
+  ``b > 2p + 2`` is empty (Euler).  Listings stop at p = 14, the authors'
+  catalogs at p = 9.
 * :data:`MAX_JSON_BYTES`: a JSON document read whole (geometry,
   ``result.json``) has at most 256 MiB; ``result.json`` holds under 1 KiB
   per PAG solved (33 KB for the hexagon's 34), so the largest search in the
@@ -31,6 +38,8 @@ from __future__ import annotations
 
 MAX_INT_DIGITS = 40
 MAX_LINE_BYTES = 64 * 1024
+MAX_CATALOG_P = MAX_LINE_BYTES // 23  # 2849
+MAX_CATALOG_B = 2 * MAX_CATALOG_P + 2  # 5700
 MAX_JSON_BYTES = 256 * 1024 * 1024
 MAX_XML_DEPTH = 100
 EXCERPT_CHARS = 60

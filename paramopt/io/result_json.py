@@ -60,6 +60,11 @@ written by the commits it names):
   so a version-3 file is checked against the current schema as it is;
 * **4**: the current version (``schemas/result.schema.json``).
 
+A key the schema does not know (the user's ``"comment"``, at any level the schema
+describes) is ignored with one :class:`~paramopt.errors.ParamoptWarning` naming it and
+the nearest known key, and ``null`` for an optional field means absent
+(:func:`pagenum.io.lenient.tolerate`), as for geometry files.
+
 The dict returned has the current shape and says where it came from:
 ``upgraded_from`` is the file's version (absent for a current file).  A file of
 a newer version, or one that is none of these, is a one-line
@@ -75,10 +80,11 @@ from importlib import resources
 from pagenum.about import DISTRIBUTION, installed_version
 from pagenum.io.catalog import record
 from pagenum.io.files import atomic_output
-from pagenum.io.jsonio import read_json, validate
+from pagenum.io.jsonio import is_valid, read_json, validate
+from pagenum.io.lenient import tolerate
 
 from .. import examples
-from ..errors import ResultError
+from ..errors import ParamoptWarning, ResultError
 from ..solver.settings import NAMES
 from .check_json import boundary_json
 
@@ -312,6 +318,9 @@ def upgrade(res, path) -> dict:
     """``res`` (a parsed ``result.json``) checked against the schema of its version
     and read as the current version (the module docstring: earlier versions)."""
     version = schema_version(res, path)
+    ref = SCHEMAS[1 if version == 1 else CURRENT]
+    if not is_valid(res, ref):  # unknown keys: a warning each; null optional fields: absent
+        res = tolerate(res, ref, path, ParamoptWarning, stacklevel=3)
     if version == CURRENT:
         return validate(res, SCHEMAS[CURRENT], path, ResultError)
     if version == 3:

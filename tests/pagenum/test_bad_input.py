@@ -84,12 +84,22 @@ def test_resealed_damaged_catalog_is_refused_with_its_line(catalog, tmp_path, mu
     expect_error(tmp_path, ["verify", str(catalog)])
 
 
+def test_an_unknown_header_key_is_a_warning_not_an_error(catalog, tmp_path):
+    """Files of earlier versions (whose reader took any extra header key) still verify: one warning line."""
+    lines = catalog.read_text().splitlines(keepends=True)
+    header = json.loads(lines[0])
+    header["extra"] = 1
+    catalog.write_text(json.dumps(header) + "\n" + "".join(lines[1:]))
+    code, _out, err = run_main(main, ["verify", str(catalog)])
+    warned = [ln for ln in err.splitlines() if ln.startswith("pagenum: warning:")]
+    assert code == 0 and len(warned) == 1 and "$.extra: unknown key" in warned[0] and str(catalog) in warned[0], err
+
+
 @pytest.mark.parametrize("header_change,words", [
     (lambda h: h.pop("count"), ["'count' is a required property"]),
     (lambda h: h.pop("cells"), ["'cells' is a required property"]),
     (lambda h: h.update(count=5), ["count says 5"]),
     (lambda h: h.update(b=7), ["b"]),
-    (lambda h: h.update(extra=1), ["extra"]),
 ])
 def test_damaged_header(catalog, tmp_path, header_change, words):
     lines = catalog.read_text().splitlines(keepends=True)

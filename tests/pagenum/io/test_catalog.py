@@ -6,7 +6,7 @@ import json
 import pytest
 
 from pagenum import canonical_code, iter_codes, iter_pags
-from pagenum.errors import CatalogError
+from pagenum.errors import CatalogError, PagWarning
 from pagenum.generators.parallel_listing import iter_codes_sharded
 from pagenum.io.catalog import pag_from_record, read_catalog, record, record_text, write_catalog, write_records
 from pagenum.model.pag import PAG
@@ -159,3 +159,85 @@ def test_valid_only_lines_written_by_workers(tmp_path):
     from_workers = write_catalog(tmp_path / "b.jsonl", b, [(p, lines)], pattern=pattern, encoded=True)
     assert from_workers == one_by_one
     assert (tmp_path / "a.jsonl").read_bytes() == (tmp_path / "b.jsonl").read_bytes()
+
+
+# ------------------------------------------- bounds of the header, the user's keys, null as absent
+def _reseal(path, header_change=None, record_change=None):
+    """Rewrite the catalog ``path`` with its header and first record changed; the header's sha256
+    recomputed here as the format defines it (of every byte after the header line)."""
+    head, *lines = path.read_text().splitlines(keepends=True)
+    if record_change:
+        rec = json.loads(lines[0])
+        record_change(rec)
+        lines[0] = json.dumps(rec, separators=(",", ":")) + "\n"
+    header = json.loads(head)
+    header["sha256"] = hashlib.sha256("".join(lines).encode()).hexdigest()
+    if header_change:
+        header_change(header)
+    path.write_text(json.dumps(header, separators=(",", ":")) + "\n" + "".join(lines))
+    return path
+
+
+def _verify(path):
+    from pagenum.cli import main
+    from tests.helpers import run_main
+
+    return run_main(main, ["verify", str(path)])
+
+
+@pytest.mark.parametrize("key", ["9" * 5000, "9" * 400, "2850"])
+def test_a_cell_beyond_the_bound_is_one_line(tmp_path, key):
+    path = _reseal(_write(tmp_path, 6, [4]), lambda h: h["cells"].update({key: 0}))
+    code, out, err = _verify(path)
+    (line,) = err.splitlines()
+    assert code == 2 and "Traceback" not in err and len(line.replace(str(path), "")) < 200, err
+    assert f"{path}:1 (header): $.cells: a cell p = " in line and "p <= 2849" in line, line
+
+
+def test_the_bounds_refuse_no_catalog_that_can_exist(tmp_path):
+    """The bound p <= 2849 says a record of more patches exceeds a 64 KiB line: every record has
+    more than 23 bytes a patch (measured here on real records, independent of the bound's code)."""
+    for b, p in [(2, 1), (2, 8), (6, 2), (6, 7), (10, 4), (12, 6)]:
+        for rec in read_catalog(_write(tmp_path, b, [p], f"{b}-{p}.jsonl")):
+            assert len(json.dumps(rec, separators=(",", ":"))) > 23 * p
+    edge = _reseal(_write(tmp_path, 6, [4]), lambda h: h["cells"].update({"2849": 0}))
+    assert _verify(edge)[0] == 0
+    assert _verify(_reseal(_write(tmp_path, 6, [4], "b.jsonl"), lambda h: h.update(b=5702)))[0] == 2
+
+
+def test_unknown_keys_warn_once_with_the_nearest_key(tmp_path):
+    path = _write(tmp_path, 6, [4])
+    lines = path.read_text().splitlines(keepends=True)
+    lines[1:] = [ln[:-2] + ',"comment":"mine"}\n' for ln in lines[1:]]  # the same key on every record
+    path.write_text("".join(lines))
+    path = _reseal(path, lambda h: h.update(sorce="me", comment="x"))
+    with pytest.warns(PagWarning) as caught:
+        recs = read_catalog(path)
+    messages = [str(w.message) for w in caught]
+    assert f"{path}:1 (header): $.sorce: unknown key, ignored; did you mean 'source'?" in messages
+    assert messages.count(f"{path}:2: $.comment: unknown key, ignored") == 1  # once per key and file
+    assert len(messages) == 3, messages
+    assert [r["code"] for r in recs] == [list(c) for c in iter_codes(6, 4)] and "comment" not in recs[0]
+
+
+@pytest.mark.parametrize("field", ["multi_edge", "orbit", "pinched", "interior_valences", "corner_patches"])
+def test_a_null_derived_field_is_absent_and_computed(tmp_path, field):
+    path = _write(tmp_path, 6, [4])
+    want = read_catalog(path)[0][field]
+    _reseal(path, record_change=lambda r: r.update({field: None}))
+    import warnings
+
+    with warnings.catch_warnings():
+        warnings.simplefilter("error")  # null is no unknown key: no warning
+        for verify in (True, False):
+            assert read_catalog(path, verify_codes=verify)[0][field] == want
+
+
+def test_a_null_required_field_says_null(tmp_path):
+    path = _reseal(_write(tmp_path, 6, [4]), record_change=lambda r: r.update(I=None))
+    with pytest.raises(CatalogError, match=r"cat.jsonl:2: \$.I: null is not of type 'array'") as info:
+        read_catalog(path)
+    assert "None" not in str(info.value)
+    _reseal(path, lambda h: h.update(version=None))
+    with pytest.raises(CatalogError, match="catalog format version null;"):
+        read_catalog(path)

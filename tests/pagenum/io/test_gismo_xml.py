@@ -115,7 +115,8 @@ def test_truncated_rows_inside_matrix(tmp_path):
 
 def test_row_count_mismatch(tmp_path):
     text = SMALL.replace('rows="1" cols="50"', 'rows="2" cols="50"')
-    with pytest.raises(GismoFormatError, match=r"Matrix id=1: has 1 rows, declares rows=2"):
+    with pytest.raises(GismoFormatError, match=r"cat.xml:5, Matrix id=1: <Matrix rows=...> is '2', but the matrix "
+                                               r"has 1 rows \(lines 5 to 5\)"):
         read_gismo_catalog(write(tmp_path, text))
 
 
@@ -327,3 +328,56 @@ def test_orientation_evidence_puzzle_piece(authors, shared_dir):
     mirror = parse_row(vals)
     assert mirror.darts.euler_characteristic == 2
     assert authors[8][(8, 6)][24].is_valid_for(nonconvex) and not mirror.is_valid_for(nonconvex)
+
+
+# ------------------------------------------------- rows/cols attributes and bad entries (pagenum verify)
+def verify_refuses(path):
+    """``pagenum verify path``: exit 2 and the one line of stderr."""
+    from pagenum.cli import main
+    from tests.helpers import run_main
+
+    code, out, err = run_main(main, ["verify", str(path)])
+    assert code == 2, (code, out, err[-300:])
+    (line,) = err.strip().splitlines()
+    assert "Traceback" not in err and len(line.replace(str(path), "")) <= 200, line
+    return line
+
+
+@pytest.mark.parametrize("attrs, words", [
+    ('rows="' + "9" * 5000 + '" cols="18"', ["<Matrix rows=...>", "5000 digits", "has 1 rows (lines 3 to 3)"]),
+    ('rows="1000000000" cols="18"', ["<Matrix rows=...> is '1000000000'", "has 1 rows"]),
+    ('rows="0" cols="18"', ["<Matrix rows=...> is '0'", "has 1 rows"]),
+    ('rows="one" cols="18"', ["'one', not a whole number", "has 1 rows"]),
+    ('rows="1" cols="100000000000"', ["<Matrix cols=...> is '100000000000'", "18 entries in row 1 (line 3)"]),
+    ('rows="1" cols="' + "7" * 5000 + '"', ["<Matrix cols=...>", "5000 digits", "18 entries in row 1"]),
+    ('rows="1" cols="19"', ["<Matrix cols=...> is '19'", "18 entries"]),
+])
+def test_rows_and_cols_must_be_the_matrix_shape(tmp_path, attrs, words):
+    text = SMALL.replace('rows="1" cols="18"', attrs)
+    line = verify_refuses(write(tmp_path, text))
+    assert "cat.xml:3, Matrix id=0: " in line, line  # the file, the Matrix's line (SMALL's line 3), the matrix
+    assert all(w in line for w in words), (words, line)
+
+
+def test_leading_zeros_in_rows_and_cols_still_read(tmp_path):
+    cat = read_gismo_catalog(write(tmp_path, SMALL.replace('rows="1" cols="18"', 'rows=" 01" cols="018"')))
+    assert len(cat[(4, 1)]) == 1
+
+
+@pytest.mark.parametrize("token", ["3x", "1_0", "\u0663", "4.0", "--3", "9" * 41])
+def test_a_bad_entry_is_quoted_with_its_row(tmp_path, token):
+    """int() alone would take '1_0' and the Arabic-Indic digit three: the row reader must not."""
+    text = SMALL.replace("4 1 7 4 4 4 8 2", f"4 1 7 {token} 4 4 8 2")
+    line = verify_refuses(write(tmp_path, text))
+    assert "cat.xml:5, Matrix id=1, row 1: entry 26 " in line, line  # ROW45[25]: the 4th of '4 1 7 4' (quadruple 6)
+    assert repr(token)[:12].rstrip("'") in line or "41 digits" in line, line
+
+
+def test_one_bad_token_in_top10_names_token_row_and_line(reference_catalogs, tmp_path):
+    lines = (reference_catalogs / "Top10.xml").read_text().split("\n")
+    assert lines[192].startswith(' <Matrix rows="330" cols="70" id="2">')  # line 193: its row 1
+    tokens = lines[300].split()  # line 301: row 109 of that matrix
+    tokens[7] = "3x"
+    lines[300] = " ".join(tokens)
+    line = verify_refuses(write(tmp_path, "\n".join(lines), "Top10.xml"))
+    assert line.endswith("Top10.xml:301, Matrix id=2, row 109: entry 8 '3x' is not an integer"), line
