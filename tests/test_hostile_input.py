@@ -340,3 +340,23 @@ def test_the_real_commands_print_one_line(tmp_path):
                               timeout=120, cwd=tmp_path)
         assert done.returncode == 2, done.stderr
         assert len(done.stderr.strip().splitlines()) == 1 and "Traceback" not in done.stderr, done.stderr
+
+
+INNER = '{"k": '
+
+
+@pytest.mark.parametrize("name, main_of, text", [
+    ("geo.json", "paramopt", '{"name": "x",\n "segments": ' + "[" * 5000 + "]" * 5000 + "}"),
+    ("c.jsonl", "pagenum", '{"format": "pagenum-catalog", "cells": ' + INNER * 5000 + "1" + "}" * 5001 + "\n"),
+])
+def test_deep_json_names_the_place_and_the_depth(tmp_path, name, main_of, text):
+    """JSON nested thousands deep (Python's parser would recurse out): the line and column where it passes
+    100 levels, one line."""
+    path = write(tmp_path, name, text)
+    main = paramopt_main if main_of == "paramopt" else pagenum_main
+    # the 101st open bracket: the 100th of line 2 after ' "segments": ', or the 100th '{"k": ' after the header's start
+    head = ' "segments": ' if main_of == "paramopt" else '{"format": "pagenum-catalog", "cells": '
+    where = (f"line 2, column {len(head) + 100}" if main_of == "paramopt"
+             else f"c.jsonl:1: column {len(head) + 99 * len(INNER) + 1}")
+    refused(tmp_path, main, ["check" if main_of == "paramopt" else "verify", path], name, where,
+            "nested more than 100 levels deep")

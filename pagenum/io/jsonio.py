@@ -64,6 +64,27 @@ def _place(text, needle):
     return f"line {line}, column {at - start}" if "\n" in text.rstrip("\n") else f"column {at - start}"
 
 
+DEEP = 100  # nesting reported where it passes this depth (the files of the toolkit nest at most 6 deep)
+
+
+def _deep_place(text):
+    """``line L, column C`` where the nesting of ``text`` first passes :data:`DEEP` (strings skipped)."""
+    depth, in_string, escaped = 0, False, False
+    for at, ch in enumerate(text):
+        if in_string:
+            escaped, in_string = (not escaped and ch == "\\"), in_string and (escaped or ch != '"')
+        elif ch == '"':
+            in_string = True
+        elif ch in "[{":
+            depth += 1
+            if depth > DEEP:
+                line, start = text.count("\n", 0, at) + 1, text.rfind("\n", 0, at)
+                return f"line {line}, column {at - start}" if "\n" in text.rstrip("\n") else f"column {at - start}"
+        elif ch in "]}":
+            depth -= 1
+    return "somewhere"
+
+
 def loads(text, where="<input>", error=PagError):
     """Parse JSON text strictly; ``where`` names the source in messages."""
     try:
@@ -73,7 +94,8 @@ def loads(text, where="<input>", error=PagError):
     except json.JSONDecodeError as exc:
         raise error(f"{where}: line {exc.lineno}, column {exc.colno}: not valid JSON ({exc.msg})") from None
     except RecursionError:
-        raise error(f"{where}: nested too deeply to be a file of this kind") from None
+        raise error(f"{where}: {_deep_place(text)}: nested more than {DEEP} levels deep (no file of this kind "
+                    "nests more than a few)") from None
 
 
 def read_head(path, limit, error=PagError, line=False) -> bytes:
