@@ -15,7 +15,7 @@ from ..errors import UsageError
 from ..model.cells import check_cell
 from .listing import (FORMULA_LIMIT, LISTING_LIMIT, add_stats, add_yes, announce, announce_formula, check_listable,
                       check_stats, duration, progress, search_counter)
-from .options import NON_NEGATIVE, POSITIVE, add_cell, add_workers, bounded_int, set_command
+from .options import NON_NEGATIVE, add_cell, add_workers, bounded_int, set_command
 from .pattern import add_pattern, parse_pattern, print_valid_count
 
 FORMULA_BAR = 2.0  # seconds: a formula run estimated longer shows a progress bar

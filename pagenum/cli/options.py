@@ -15,6 +15,8 @@ from __future__ import annotations
 
 import argparse
 
+from ..processes import MAX_WORKERS
+
 WORKERS_PER_CORE = 4  # --workers above this many times the cores needs --workers-unsafe
 TABLE_FORCE = ("a table's own file is rewritten without it; a file of another origin is never replaced (accepted "
                "for old command lines)")
@@ -62,7 +64,8 @@ def add_workers(c, help="worker processes (default 1); the output is the same fo
     """``--workers N`` and ``--workers-unsafe`` on the sub-parser ``c``."""
     c.add_argument("--workers", type=POSITIVE, default=1, help=help)
     c.add_argument("--workers-unsafe", action="store_true",
-                   help=f"allow --workers above {WORKERS_PER_CORE} x the cores of this machine")
+                   help=f"allow --workers above {WORKERS_PER_CORE} x the cores of this machine, up to {MAX_WORKERS} "
+                        "(the hard limit, never exceeded)")
 
 
 def add_force(c, what="output"):

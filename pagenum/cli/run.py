@@ -12,7 +12,9 @@ cleanup is done.  Whatever happened, the outputs the command claimed are let
 go (:func:`pagenum.io.claims.release_all`) and its worker processes ended
 (:func:`pagenum.processes.stop_all`).  ``--workers`` is at most
 :data:`~pagenum.cli.options.WORKERS_PER_CORE` times the cores unless
-``--workers-unsafe``.  Anything else is a bug: its traceback, exit code 1.
+``--workers-unsafe``, and never above :data:`~pagenum.processes.MAX_WORKERS`; a
+worker process that ends abruptly is one line, exit code 2.  Anything else is
+a bug: its traceback, exit code 1.
 ``--debug`` prints the traceback of a domain error too.  ``-q``/``--quiet``
 and ``--debug`` are accepted before or after the subcommand.  A command may
 return its own exit code (``paramopt solve``: 3 when no layout is certified
@@ -39,6 +41,7 @@ import warnings
 
 from ..about import DISTRIBUTION, installed_version
 from ..errors import PagError, PagWarning, UsageError
+from ..processes import MAX_WORKERS, hold
 from .options import TABLE_FORCE, WORKERS_PER_CORE, add_workers, bounded_int  # noqa: F401  (the old cli_support names)
 
 GLOBAL_FLAGS = {"-q": "quiet", "--quiet": "quiet", "--debug": "debug"}
@@ -57,9 +60,10 @@ class Stopped(KeyboardInterrupt):
 def _stop(signum, frame):
     for s in SIGNALS:  # the cleanup that follows is not interrupted again
         signal.signal(s, signal.SIG_IGN)
-    if signum == signal.SIGINT:
-        raise KeyboardInterrupt
-    raise Stopped(signum)
+    exc = KeyboardInterrupt() if signum == signal.SIGINT else Stopped(signum)
+    if hold(exc):  # a worker is being forked: raised once it is started (os.fork's hooks would lose it)
+        return
+    raise exc
 
 
 @contextlib.contextmanager
@@ -112,12 +116,16 @@ def cores() -> int:
 
 
 def check_workers(args):
-    """``--workers`` within 1 .. :data:`WORKERS_PER_CORE` x the cores (or ``--workers-unsafe``), before any work."""
+    """``--workers`` within 1 .. :data:`WORKERS_PER_CORE` x the cores (or ``--workers-unsafe``), and never
+    above :data:`~pagenum.processes.MAX_WORKERS`, before any work."""
     workers = getattr(args, "workers", None)
     if workers is None:
         return
     if workers < 1:
         raise UsageError("--workers must be at least 1")
+    if workers > MAX_WORKERS:
+        raise UsageError(f"--workers {workers}: at most {MAX_WORKERS} worker processes, even with --workers-unsafe "
+                         "(the hard limit; each worker is a Python process of its own)")
     n = cores()
     if workers > WORKERS_PER_CORE * n and not getattr(args, "workers_unsafe", False):
         raise UsageError(f"--workers {workers}: at most {WORKERS_PER_CORE * n} ({WORKERS_PER_CORE} x the {n} "
@@ -197,7 +205,7 @@ def run_cli(prog, parser, argv=None, domain_errors=(PagError,)):
     args = parser.parse_args(rest)
     args.quiet, args.debug = flags["quiet"], flags["debug"]
     from ..io.claims import release_all  # after the parse: --help stays fast
-    from ..processes import stop_all
+    from ..processes import WorkerLost, stop_all
 
     try:
         with signals_stop():
@@ -219,6 +227,8 @@ def run_cli(prog, parser, argv=None, domain_errors=(PagError,)):
             msg = f"{exc.filename}: {exc.strerror}" if exc.filename else (exc.strerror or str(exc))
         else:
             msg = str(exc)
+        if isinstance(exc, WorkerLost):
+            msg += "; no partial output was left"
         print(f"{prog}: error: {msg}", file=sys.stderr)
         return 2
     except Stopped as exc:

@@ -3,13 +3,16 @@
 G's depth-first search visits its decision prefixes in increasing code order
 (:mod:`pagenum.generators.canonical_growth`), so the codes below the prefixes at a fixed depth,
 concatenated in prefix order, are exactly the serial output.  The prefixes are
-handed to a process pool (:func:`pagenum.processes.worker_pool`) and the results
+handed to a process pool (:func:`pagenum.processes.worker_pool`, no more workers
+than prefixes, none if there is no prefix) and the results
 are taken back in submission order: the same bytes for every number of
 workers.  Under a corner pattern the same holds for the valid-only search,
 and with ``ranked`` every shard starts from the full-cell rank its plan entry
 carries (:func:`pagenum.generators.canonical_growth.iter_ranked_codes`).
 """
 from __future__ import annotations
+
+import contextlib
 
 from ..processes import worker_pool
 from .canonical_growth import iter_codes, iter_ranked_codes
@@ -67,10 +70,12 @@ def iter_codes_sharded(b, p, workers=1, depth=None, progress=None, pattern=None,
     plan = shard_plan(b, p, depth, pattern, ranked, stats)
     counted = stats is not None
     live = []
-    with worker_pool(workers) as pool:  # ended at once if the consumer stops early (an error, Ctrl-C, SIGTERM)
-        jobs = [(b, p, item[1], pattern, ranked, item[2] if ranked else None, counted, encode)
-                for item in plan if item[0] == "prefix"]
-        results = pool.map(_shard, jobs, chunksize=max(1, len(jobs) // (8 * workers)))
+    jobs = [(b, p, item[1], pattern, ranked, item[2] if ranked else None, counted, encode)
+            for item in plan if item[0] == "prefix"]
+    workers = max(1, min(workers, len(jobs)))  # no more processes than shards
+    # the pool is ended at once if the consumer stops early (an error, Ctrl-C, SIGTERM)
+    with worker_pool(workers) if jobs else contextlib.nullcontext() as pool:
+        results = pool.map(_shard, jobs, chunksize=max(1, len(jobs) // (8 * workers))) if jobs else iter(())
         for item in plan:
             if item[0] == "code":
                 codes = [item[1]] if encode is None else _encoded(b, [item[1]], encode, ranked)

@@ -95,7 +95,7 @@ def search(boundary, p_max=None, *, method="exhaustive", settings=None, executio
     pattern = corner_pattern(problem.boundary, how.options.corners)
     how.check(problem, p_max, pattern)
     run = RUNNERS[how.runner]
-    with executor_for(how.execution) as (executor, window):
+    with executor_for(how.execution, tasks_at_most(how, problem, pattern, p_max)) as (executor, window):
         found = run(problem, pattern, p_max, how, Run(executor, window, bool(progress), t0))
     return finished(found, problem, pattern, p_max, how, t0)
 
@@ -132,6 +132,17 @@ def run_full(problem, pattern, p_max, how, run) -> Found:
 RUNNERS = {"exhaustive": run_full, "screen": run_full, "prune": run_pruned, "sharded": run_sharded,
            "local": run_local}
 """What runs for :attr:`Plan.runner <paramopt.layout_search.plan.Plan.runner>`."""
+
+
+def tasks_at_most(how, problem, pattern, p_max):
+    """How many solve tasks a run can have, where that is known without listing (the exhaustive and the
+    screening search listed in this process: the valid PAGs, counted, over the group size), else None; the
+    pool starts no more processes."""
+    from pagenum.theory.valid_counting import count_valid_up_to, quick
+
+    if how.runner not in ("exhaustive", "screen") or how.options.catalog is not None or not quick(problem.b, p_max):
+        return None
+    return -(-count_valid_up_to(pattern, p_max) // how.group)
 
 
 def finished(found, problem, pattern, p_max, how, t0) -> SearchResult:

@@ -12,7 +12,7 @@ from ..helpers import run_main, snapshot
 SQUARE = {"name": "square", "degree": 2, "knots": [0, 0, 0, 1, 1, 1], "p_max": 1,
           "segments": [[[0, 0], [1, 0], [2, 0]], [[2, 0], [2, 1], [2, 2]], [[2, 2], [1, 2], [0, 2]],
                        [[0, 2], [0, 1], [0, 0]]]}
-DEBRIS = re.compile(r"(\.lock$|pagtoolkit-(tmp|old)-|^\.tmp-|\.old-)")
+DEBRIS = re.compile(r"(\.lock$|pagtoolkit-lock$|pagtoolkit-(tmp|old)-|^\.tmp-|\.old-)")
 
 
 # the signal actions and mask of a terminal, whatever the test process inherited or blocked (set in the

@@ -262,16 +262,16 @@ def test_a_symlink_as_output_folder_is_refused(work, solved, main, args):
 
 # ------------------------------------------------------------------ locks
 def test_a_held_lock_stops_a_second_run_at_once(work):
-    fd = os.open(work / ".c2.jsonl.lock", os.O_RDWR | os.O_CREAT)
+    fd = os.open(work / ".c2.jsonl.pagtoolkit-lock", os.O_RDWR | os.O_CREAT)
     try:
-        os.write(fd, b"4242\n")
+        os.write(fd, b"pagtoolkit-lock 4242\n")
         fcntl.flock(fd, fcntl.LOCK_EX)
         line = refused(pagenum, ["catalog", "6", "4", "-o", "c2.jsonl"], work,
                        "-o c2.jsonl: another pagtoolkit run (pid 4242) is writing it")
         assert "wait" in line
     finally:
         os.close(fd)
-    (work / ".c2.jsonl.lock").unlink()
+    (work / ".c2.jsonl.pagtoolkit-lock").unlink()
     assert run(pagenum, ["catalog", "6", "4", "-o", "c2.jsonl"], work)[0] == 0  # a free lock file is no obstacle
     assert debris(work) == []
 
@@ -284,9 +284,9 @@ def test_an_unlinked_lock_is_not_trusted(work, monkeypatch):
     def racing_flock(fd, op):
         if not calls:
             calls.append(fd)
-            os.unlink(work / ".c3.jsonl.lock")  # the old holder ends ...
-            new = os.open(work / ".c3.jsonl.lock", os.O_RDWR | os.O_CREAT)  # ... and a new run takes the name
-            os.write(new, b"777\n")
+            os.unlink(work / ".c3.jsonl.pagtoolkit-lock")  # the old holder ends ...
+            new = os.open(work / ".c3.jsonl.pagtoolkit-lock", os.O_RDWR | os.O_CREAT)  # ... and a new run takes the name
+            os.write(new, b"pagtoolkit-lock 777\n")
             real_flock(new, fcntl.LOCK_EX)
             calls.append(new)
         return real_flock(fd, op)
@@ -302,7 +302,7 @@ def test_an_unlinked_lock_is_not_trusted(work, monkeypatch):
 def test_two_concurrent_runs_into_one_output(tmp_path):
     (tmp_path / "sq.json").write_text(json.dumps(SQUARE))
     first = start("paramopt", ["-q", "solve", "muffin", "-o", "out"], tmp_path)
-    assert wait_until(lambda: (tmp_path / ".out.lock").exists() or first.poll() is not None, 30)
+    assert wait_until(lambda: (tmp_path / ".out.pagtoolkit-lock").exists() or first.poll() is not None, 30)
     second = start("paramopt", ["-q", "solve", "sq.json", "-o", "out"], tmp_path)
     _, err = second.communicate(timeout=30)
     assert first.poll() is None, "the first run ended before the second was refused"
@@ -322,7 +322,7 @@ def test_the_temporaries_of_a_dead_run_are_removed(work, capsys):
     (stale / ".pagtoolkit").write_text(json.dumps({"tool": "pagtoolkit", "temporary": True, "pid": pid}))
     (stale / "result.json").write_text("{half")
     (work / f".c5.jsonl.pagtoolkit-tmp-{pid}-xyz789").write_bytes(b"half a catalog")
-    (work / ".out.lock").write_text(f"{pid}\n")
+    (work / ".out.pagtoolkit-lock").write_text(f"pagtoolkit-lock {pid}\n")
     alive = work / ".out.pagtoolkit-tmp-1-live00"  # pid 1 runs: not ours to touch
     alive.mkdir()
     code, _, err = run(paramopt, ["solve", "sq.json", "-o", "out"], work)

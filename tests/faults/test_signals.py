@@ -51,7 +51,7 @@ def test_a_sigkilled_parent_leaves_no_worker_and_the_next_run_goes_ahead(tmp_pat
     proc.kill()
     proc.communicate(timeout=10)
     assert wait_until(lambda: not running(workers), 5), f"workers {running(workers)} outlived their parent"
-    assert (tmp_path / ".out.lock").exists()  # what a SIGKILL leaves: the lock file, no longer locked
+    assert (tmp_path / ".out.pagtoolkit-lock").exists()  # what a SIGKILL leaves: the lock file, no longer locked
     again = start("paramopt", ["-q", "solve", "sq.json", "-o", "out"], tmp_path)
     _, err = again.communicate(timeout=60)
     assert again.returncode == 0, err
@@ -140,7 +140,7 @@ def test_the_debris_of_a_sigkill_is_cleaned_by_the_next_run(tmp_path, kind, out,
     proc.kill()
     proc.communicate(timeout=10)
     left = debris(tmp_path)
-    assert f".{out}.lock" in left and any("pagtoolkit-tmp" in d for d in left), left
+    assert f".{out}.pagtoolkit-lock" in left and any("pagtoolkit-tmp" in d for d in left), left
     again = start(tool, args, tmp_path)
     _, err = again.communicate(timeout=60)
     assert again.returncode == 0, err
@@ -173,15 +173,20 @@ def test_too_many_workers_are_refused_before_any_work(monkeypatch):
     monkeypatch.setattr(search_module, "search", lambda *a, **k: pytest.fail("the search ran"))
     for main, prog, args in ((pagenum_main, "pagenum", ["count", "6", "4", "--method", "G"]),
                              (paramopt_main, "paramopt", ["solve", "hexagon", "-o", "never"])):
-        code, out, err = run_main(main, [*args, "--workers", "10000"])
+        code, out, err = run_main(main, [*args, "--workers", "200"])
         lines = error_lines(err, prog)
         assert code == 2 and len(lines) == 1, err
-        assert "--workers 10000: at most 8 (4 x the 2 cores here)" in lines[0] and "--workers-unsafe" in lines[0]
+        assert "--workers 200: at most 8 (4 x the 2 cores here)" in lines[0] and "--workers-unsafe" in lines[0]
+        code, out, err = run_main(main, [*args, "--workers", "10000", "--workers-unsafe"])  # the hard limit
+        lines = error_lines(err, prog)
+        assert code == 2 and len(lines) == 1 and len(lines[0]) <= 200, err
+        assert "--workers 10000: at most 256 worker processes, even with --workers-unsafe" in lines[0]
     code, out, err = run_main(pagenum_main, ["count", "6", "4", "--method", "G", "--workers", "9", "--workers-unsafe"])
     assert code == 0 and out.splitlines()[-1] == "3", err  # the 3 PAGs of (6, 4), listed by 9 workers
 
 
-@given(cores=st.integers(1, 64), workers=st.integers(1, 10 ** 6), unsafe=st.booleans())
+@given(cores=st.integers(1, 128), workers=st.one_of(st.integers(1, 600), st.integers(1, 10 ** 6)),
+       unsafe=st.booleans())
 def test_the_workers_bound(cores, workers, unsafe):
     import argparse
 
@@ -189,7 +194,10 @@ def test_the_workers_bound(cores, workers, unsafe):
     original = cli_run.cores
     cli_run.cores = lambda: cores
     try:
-        if workers > 4 * cores and not unsafe:
+        if workers > 256:
+            with pytest.raises(UsageError, match="at most 256 worker processes, even with --workers-unsafe"):
+                cli_run.check_workers(args)
+        elif workers > 4 * cores and not unsafe:
             with pytest.raises(UsageError, match=f"at most {4 * cores} "):
                 cli_run.check_workers(args)
         else:
@@ -235,7 +243,7 @@ def test_a_scheduler_that_never_answers_fails_within_the_timeout(silent_server):
         connect(silent_server)
     assert time.monotonic() - started < CONNECT_TIMEOUT + 3
     assert silent_server in str(info.value) and "\n" not in str(info.value)
-    assert "does not answer" in str(info.value)
+    assert "does not answer" in str(info.value) and len(str(info.value)) <= 200
 
 
 @pytest.mark.slow

@@ -180,3 +180,21 @@ def test_generation_limits_of_p_max():
     plan("prune", Execution(shards=True)).check(problem, 14, pattern)
     with pytest.raises(SearchError, match="at most 14;"):
         plan("prune").check(problem, 15, pattern)
+
+
+def test_the_pool_is_sized_by_the_tasks_where_they_are_counted(monkeypatch):
+    """A search of a few PAGs asks for no more processes than it has solve groups (the valid PAGs, counted
+    without listing, over the group size): 8 workers asked, one group of the hexagon's p <= 3."""
+    import paramopt.layout_search.search as search_module
+
+    real, asked = search_module.executor_for, []
+
+    def recording(execution, tasks=None):
+        asked.append(tasks)
+        return real(execution, tasks)
+
+    monkeypatch.setattr(search_module, "executor_for", recording)
+    r = search(HEX, 3, settings=SETTINGS, execution=Execution(workers=8), options=SearchOptions(group=2))
+    assert asked == [-(-r.valid_pags // 2)] and 0 < asked[0] < 8
+    search(HEX, 3, method="local", settings=SETTINGS, execution=Execution(workers=2), budget=Budget(solves=2))
+    assert asked[-1] is None  # the local search's solves are not known ahead

@@ -6,9 +6,12 @@ value under its catalog id; the sharded search equals the in-process search; tas
 same result.json for 1 worker, 2 workers and a dask LocalCluster; a bad scheduler address is one line,
 exit 2, no files.
 """
+import contextlib
 import json
 import pickle
+import random
 import socket
+import threading
 from concurrent.futures import Executor, Future
 
 import numpy as np
@@ -189,16 +192,68 @@ def closed_port():
         return s.getsockname()[1]
 
 
-@pytest.mark.parametrize("address, message", [("tcp://127.0.0.1:PORT", "no dask scheduler answers there within"),
-                                              ("notanaddress", "not an address")])
-def test_unreachable_scheduler_is_one_line_exit_2(address, message, tmp_path, capsys, monkeypatch):
+@pytest.fixture
+def answering():
+    """``answering(reply)``: the address of a TCP server that answers every connection with ``reply`` (bytes)
+    and closes it, as a web server or another service on the scheduler's port would."""
+    servers = []
+
+    def serve(reply):
+        srv = socket.socket()
+        srv.bind(("127.0.0.1", 0))
+        srv.listen(8)
+        srv.settimeout(0.2)
+        stop = threading.Event()
+
+        def loop():
+            while not stop.is_set():
+                try:
+                    conn = srv.accept()[0]
+                except OSError:
+                    continue
+                with conn:
+                    with contextlib.suppress(OSError):
+                        conn.sendall(reply)
+
+        t = threading.Thread(target=loop, daemon=True)
+        t.start()
+        servers.append((srv, stop, t))
+        return f"tcp://127.0.0.1:{srv.getsockname()[1]}"
+
+    yield serve
+    for srv, stop, t in servers:
+        stop.set()
+        t.join()
+        srv.close()
+
+
+@pytest.mark.parametrize("address, message", [
+    ("tcp://127.0.0.1:PORT", "no scheduler listens there (connection refused)"),  # nothing listens
+    ("notanaddress", "not an address"),
+    ("HTTP", "not a dask scheduler (its reply is not dask's protocol"),  # a web server on the port
+    ("RANDOM", "not a dask scheduler"),  # any other service
+    ("CLOSE", "not a dask scheduler (it closed the connection"),
+])
+def test_unreachable_scheduler_is_one_line_exit_2(address, message, tmp_path, capsys, monkeypatch, answering):
     monkeypatch.setattr(cluster, "CONNECT_TIMEOUT", 0.5)
     out = tmp_path / "out"
-    address = address.replace("PORT", str(closed_port()))
+    replies = {"HTTP": b"HTTP/1.1 400 Bad Request\r\n\r\n", "RANDOM": random.Random(7).randbytes(4096), "CLOSE": b""}
+    address = answering(replies[address]) if address in replies else address.replace("PORT", str(closed_port()))
     assert main(["-q", "solve", "hexagon", "--scheduler", address, "-o", str(out)]) == 2
     err = capsys.readouterr().err.strip()
-    assert len(err.splitlines()) == 1 and message in err and address in err
+    assert len(err.splitlines()) == 1 and message in err and address in err, err
+    assert len(err) <= 200 and "allocate" not in err and "EiB" not in err, err  # no numpy detail of the junk
+    assert "accepts the connection but does not answer" not in err or address == "SILENT"
     assert not out.exists()
+
+
+def test_scheduler_messages_quote_little_detail():
+    """Whatever a failure's detail, the message stays one line of at most 200 characters."""
+    long = "tcp://" + "h" * 300 + ":8786"
+    with pytest.raises(SearchError) as info:
+        cluster.connect(long, timeout=0.5)
+    assert len(str(info.value)) <= 200 and "\n" not in str(info.value)
+    assert cluster._detail(MemoryError("Unable to allocate 3.07 EiB for an array with shape " + "9" * 40)).__len__() <= 60
 
 
 def test_pattern_of_the_task_is_the_searchs():
