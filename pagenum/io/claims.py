@@ -3,9 +3,10 @@
 A run that writes ``DIR/NAME`` (a file or a folder) first *claims* it: it
 holds an exclusive ``fcntl.flock`` on ``DIR/.NAME.pagtoolkit-lock`` (its
 content ``pagtoolkit-lock PID``) from the check before the work through the
-commit, and removes the lock file at the end.  A file of that name that the
-tools did not write (other content) is never taken over or removed: the run
-is refused with one line.  A second run into the same place fails at once with one
+commit, and removes the lock file at the end.  The file is made whole (written
+under a temporary name and linked into place), so a file of that name with
+other content, an empty one or a symlink is the user's: it is never taken
+over or removed, and the run is refused with one line.  A second run into the same place fails at once with one
 line naming the pid of the first.  The lock file is unlinked while it is still
 locked; a run that locked an unlinked file notices (its inode is no longer the
 one of the name) and tries again, so unlink races are safe.  A forked worker
@@ -40,7 +41,7 @@ except ImportError:  # not POSIX: the lock file is written, but nothing holds it
 
 TEMP = "pagtoolkit-{kind}-{pid}-"
 LOCK_SUFFIX = "pagtoolkit-lock"
-LOCK_TEXT = re.compile(rb"(pagtoolkit-lock \d+\n)?")  # what the tools write in a lock file (empty: being made)
+LOCK_TEXT = re.compile(rb"pagtoolkit-lock \d+\n")  # what the tools write in a lock file, from its creation on
 
 
 def lock_path(target: Path) -> Path:
@@ -108,39 +109,88 @@ def _ours(fd) -> bool:
         return False
 
 
-def _lock(lock: Path, user):
-    """``(fd, pid of a dead earlier holder or None)`` of the locked ``lock`` file."""
+def _locked(fd) -> bool:
+    """Take the exclusive lock of ``fd`` without waiting: False if another process holds it."""
+    if fcntl is None:
+        return True
+    try:
+        fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+    except OSError as exc:
+        if exc.errno in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES):
+            return False
+        raise
+    return True
+
+
+def _create(lock: Path, target: Path):
+    """A new lock file, locked, with its content from the start (written under a temporary name of
+    ``target`` and linked into place): its fd, or None if ``lock`` exists already."""
+    tmp = lock.parent / f"{temp_prefix(target)}lock"
+    fd = os.open(tmp, os.O_RDWR | os.O_CREAT | os.O_EXCL | os.O_CLOEXEC | os.O_NOFOLLOW, 0o666)
+    try:
+        os.pwrite(fd, f"{LOCK_SUFFIX} {os.getpid()}\n".encode("ascii"), 0)
+        _locked(fd)
+        try:
+            os.link(tmp, lock)
+        except OSError as exc:  # a file system without hard links: rename, which fails on nothing but races
+            if exc.errno not in (errno.EPERM, errno.ENOTSUP, errno.EOPNOTSUPP, errno.EMLINK) or lock.exists():
+                raise
+            os.rename(tmp, lock)
+    except FileExistsError:
+        os.close(fd)
+        return None
+    except BaseException:
+        os.close(fd)
+        raise
+    finally:
+        with contextlib.suppress(OSError):
+            os.unlink(tmp)
+    return fd
+
+
+def _lock(lock: Path, user, target: Path):
+    """``(fd, pid of a dead earlier holder or None)`` of the locked ``lock`` file.  A lock file is made whole
+    (:func:`_create`), so one without the tools' content (empty included), or a symlink, is the user's."""
+    foreign = OutputError(f"{user}: a file {lock.name} is beside it that pagtoolkit did not write; remove it "
+                          "or choose another output")
     while True:
         try:
-            fd = os.open(lock, os.O_RDWR | os.O_CREAT | os.O_CLOEXEC, 0o666)
+            fd = _create(lock, target)
+            if fd is not None:
+                return fd, None
+            fd = os.open(lock, os.O_RDWR | os.O_CLOEXEC | os.O_NOFOLLOW)
+        except FileNotFoundError:
+            continue  # the holder unlinked it meanwhile: make it anew
         except OSError as exc:
+            if exc.errno == errno.ELOOP:
+                raise foreign from None
             raise OutputError(f"{user}: cannot create the lock file {lock.name} beside it: "
                               f"{exc.strerror or exc}") from None
         try:
-            if fcntl is not None:
-                fcntl.flock(fd, fcntl.LOCK_EX | fcntl.LOCK_NB)
+            got = _locked(fd)
         except OSError as exc:
+            os.close(fd)
+            raise OutputError(f"{user}: cannot lock {lock.name}: {exc.strerror or exc}") from None
+        if not got:
             pid = _read_pid(fd)
             os.close(fd)
-            if exc.errno in (errno.EWOULDBLOCK, errno.EAGAIN, errno.EACCES):
-                who = f"pid {pid}" if pid else "another process"
-                raise OutputError(f"{user}: another pagtoolkit run ({who}) is writing it; wait for that run to "
-                                  f"end or choose another output") from None
-            raise OutputError(f"{user}: cannot lock {lock.name}: {exc.strerror or exc}") from None
+            who = f"pid {pid}" if pid else "another process"
+            raise OutputError(f"{user}: another pagtoolkit run ({who}) is writing it; wait for that run to "
+                              f"end or choose another output") from None
         try:
-            same = os.path.samestat(os.stat(lock), os.fstat(fd))
+            same = os.path.samestat(os.stat(lock, follow_symlinks=False), os.fstat(fd))
         except FileNotFoundError:
             same = False
-        if same and not _ours(fd):
+        if not same:
+            os.close(fd)  # the holder unlinked it meanwhile: lock the new one
+            continue
+        if not _ours(fd):
             os.close(fd)  # unlocks it: the user's file, untouched
-            raise OutputError(f"{user}: a file {lock.name} is beside it that pagtoolkit did not write; remove it "
-                              "or choose another output")
-        if same:
-            previous = _read_pid(fd)
-            os.ftruncate(fd, 0)
-            os.pwrite(fd, f"{LOCK_SUFFIX} {os.getpid()}\n".encode("ascii"), 0)
-            return fd, previous
-        os.close(fd)  # the holder unlinked it meanwhile: lock the new one
+            raise foreign
+        previous = _read_pid(fd)  # a lock left by a run that was killed: taken over
+        os.ftruncate(fd, 0)
+        os.pwrite(fd, f"{LOCK_SUFFIX} {os.getpid()}\n".encode("ascii"), 0)
+        return fd, previous
 
 
 def held(target) -> Claim | None:
@@ -164,7 +214,7 @@ def claim(target, user=None, make_parents=False) -> Claim:
     except OSError as exc:
         raise OutputError(f"{user}: cannot create its folder {target.parent}: {exc.strerror or exc}") from None
     try:
-        fd, previous = _lock(lock_path(target), user)
+        fd, previous = _lock(lock_path(target), user, target)
     except BaseException:
         for folder in made:
             with contextlib.suppress(OSError):

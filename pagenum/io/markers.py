@@ -111,7 +111,7 @@ def own_scaffolding(path) -> bool:
     if _LOCK.match(name) and os.path.isfile(path) and not os.path.islink(path):
         try:
             with open(path, "rb") as fh:
-                return re.fullmatch(rb"(pagtoolkit-lock \d+\n)?", fh.read(64)) is not None
+                return re.fullmatch(rb"pagtoolkit-lock \d+\n", fh.read(64)) is not None
         except OSError:
             return False
     return False

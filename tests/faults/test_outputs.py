@@ -279,13 +279,15 @@ def test_a_held_lock_stops_a_second_run_at_once(work):
 def test_an_unlinked_lock_is_not_trusted(work, monkeypatch):
     """Between our open and our flock the holder unlinked the file and another run
     made a new one: the inode check notices and locks the file of the name."""
+    lock = work / ".c3.jsonl.pagtoolkit-lock"
+    lock.write_text("pagtoolkit-lock 999999\n")  # left by a run that was killed: ours to take over
     real_flock, calls = fcntl.flock, []
 
     def racing_flock(fd, op):
-        if not calls:
+        if not calls and lock.exists() and os.path.samestat(os.fstat(fd), os.stat(lock)):
             calls.append(fd)
-            os.unlink(work / ".c3.jsonl.pagtoolkit-lock")  # the old holder ends ...
-            new = os.open(work / ".c3.jsonl.pagtoolkit-lock", os.O_RDWR | os.O_CREAT)  # ... and a new run takes the name
+            os.unlink(lock)  # the old holder ends ...
+            new = os.open(lock, os.O_RDWR | os.O_CREAT)  # ... and a new run takes the name
             os.write(new, b"pagtoolkit-lock 777\n")
             real_flock(new, fcntl.LOCK_EX)
             calls.append(new)
@@ -296,6 +298,26 @@ def test_an_unlinked_lock_is_not_trusted(work, monkeypatch):
     os.close(calls[1])
     assert code == 2 and "c3.jsonl: another pagtoolkit run (pid 777) is writing it" in err, err
     assert not (work / "c3.jsonl").exists()
+
+
+def test_a_lock_file_is_made_whole_and_a_users_file_of_its_name_is_left_alone(work):
+    """The tools' lock file has its content from the start, so an empty file, a file of other content or a
+    symlink of that name is the user's: refused, untouched."""
+    (work / "mine.txt").write_text("data\n")
+    cases = {"e.jsonl": lambda p: p.write_bytes(b""), "t.jsonl": lambda p: p.write_text("1\n"),
+             "s.jsonl": lambda p: p.symlink_to(work / "mine.txt")}
+    for name, make in cases.items():
+        lock = work / f".{name}.pagtoolkit-lock"
+        make(lock)
+        before = (os.lstat(lock).st_ino, os.lstat(lock).st_size, lock.is_symlink())
+        code, _, err = run(pagenum, ["catalog", "6", "4", "-o", name], work)
+        assert code == 2 and f"a file .{name}.pagtoolkit-lock is beside it that pagtoolkit did not write" in err
+        assert (os.lstat(lock).st_ino, os.lstat(lock).st_size, lock.is_symlink()) == before
+        assert not (work / name).exists()
+    assert (work / "mine.txt").read_text() == "data\n"
+    code, _, err = run(pagenum, ["catalog", "6", "4", "-o", "ok.jsonl"], work)
+    assert code == 0 and not (work / ".ok.jsonl.pagtoolkit-lock").exists(), err
+    assert not [p.name for p in work.iterdir() if "pagtoolkit-tmp" in p.name]
 
 
 @pytest.mark.slow

@@ -159,7 +159,7 @@ def test_sigterm_while_paramopt_starts_40_workers(tmp_path):
     code = AS_FROM_A_TERMINAL + """
 import os, runpy, sys, time
 os.register_at_fork(after_in_parent=lambda: time.sleep(0.05))
-sys.argv = ["paramopt", "-q", "solve", "hexagon", "--p-max", "2", "-o", "wu", "--workers", "40", "--workers-unsafe"]
+sys.argv = ["paramopt", "-q", "solve", "car", "-o", "wu", "--workers", "40", "--workers-unsafe"]  # 245 solve groups
 runpy.run_module("paramopt", run_name="__main__", alter_sys=True)
 """
     proc = subprocess.Popen([sys.executable, "-c", code], cwd=tmp_path, stdout=subprocess.PIPE,
