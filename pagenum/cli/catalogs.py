@@ -11,7 +11,7 @@ from __future__ import annotations
 
 from ..errors import UsageError
 from .listing import add_stats, add_yes, announce, check_listable, progress, search_counter
-from .options import POSITIVE, add_cell, add_force, add_workers, set_command
+from .options import POSITIVE, add_cell, add_force, add_json, add_workers, set_command
 from .pattern import add_pattern, parse_pattern, valid_ids
 
 
@@ -157,7 +157,7 @@ def add_show(sub):
     c.add_argument("ident", metavar="id", type=POSITIVE, help="the PAG's id (its 1-based position in its cell)")
     c.add_argument("--p", type=POSITIVE, default=None, help="the cell, where the file holds several")
     c.add_argument("--png", default=None, help="write a drawing of the PAG beside its quad layout to this file")
-    c.add_argument("--json", dest="as_json", action="store_true", help="print the catalog record as JSON instead")
+    add_json(c, "the catalog record")
     add_force(c, "--png file")
     set_command(c, cmd_show)
 

@@ -15,7 +15,7 @@ from ..errors import UsageError
 from ..model.cells import check_cell
 from .listing import (FORMULA_LIMIT, LISTING_LIMIT, add_stats, add_yes, announce, announce_formula, check_listable,
                       check_stats, duration, progress, search_counter)
-from .options import NON_NEGATIVE, add_cell, add_workers, bounded_int, set_command
+from .options import NON_NEGATIVE, add_cell, add_json, add_workers, bounded_int, set_command
 from .pattern import add_pattern, parse_pattern, print_valid_count
 
 FORMULA_BAR = 2.0  # seconds: a formula run estimated longer shows a progress bar
@@ -112,7 +112,7 @@ def add_count(sub):
     add_workers(c)
     add_yes(c, f"go ahead with a listing of more than {LISTING_LIMIT:,} PAGs, or a formula run estimated above "
                f"{FORMULA_LIMIT:.0f} s (refused otherwise, with the estimate)")
-    c.add_argument("--json", dest="as_json", action="store_true", help="print one JSON object instead")
+    add_json(c, "one object")
     add_pattern(c, "count only the PAGs valid for it, without listing (the ear recursion; --method G lists them)")
     add_stats(c)
     set_command(c, cmd_count)

@@ -74,6 +74,11 @@ def add_force(c, what="output"):
                                                         "anything else)")
 
 
+def add_json(c, what="the result"):
+    """``--json`` (the command gets ``as_json``): print ``what`` as JSON instead."""
+    c.add_argument("--json", dest="as_json", action="store_true", help=f"print {what} as JSON instead")
+
+
 def add_table_outputs(c):
     """``--out-dir`` (default ``tables``) and ``--force`` of a command that regenerates tables."""
     c.add_argument("--out-dir", default="tables", help="folder of the tables (default tables)")

@@ -6,7 +6,7 @@ from __future__ import annotations
 
 import json
 
-from pagenum.cli.options import POSITIVE, bounded_int, set_command
+from pagenum.cli.options import POSITIVE, add_force, add_json, bounded_int, set_command
 
 from ..errors import ParamoptError
 from ..geometry.units import lengths_note
@@ -150,10 +150,8 @@ def add_check(sub):
     add_geometry(c)
     add_space_options(c)
     add_input_options(c)
-    c.add_argument("--json", dest="as_json", action="store_true",
-                   help="print the boundary as read as JSON (units, area, bbox, segments with their origin and fit "
-                        "error, corners with angle and class, the spline space; schema "
-                        "paramopt/schemas/check.schema.json)")
+    add_json(c, "the boundary as read (units, area, bbox, segments with their origin and fit error, corners "
+                "with angle and class, the spline space; schema paramopt/schemas/check.schema.json)")
     set_command(c, cmd_check)
 
 
@@ -161,8 +159,7 @@ def add_show(sub):
     c = sub.add_parser("show", help="summary of a solve folder")
     add_folder(c)
     c.add_argument("--top", type=POSITIVE, default=15, help="how many candidates to list (default 15)")
-    c.add_argument("--json", dest="as_json", action="store_true",
-                   help="print the summary as JSON (the fields of result.json)")
+    add_json(c, "the summary (the fields of result.json)")
     set_command(c, cmd_show)
 
 
@@ -170,7 +167,7 @@ def add_plot(sub):
     c = sub.add_parser("plot", help="redraw the picture of a solve folder from result.json and multipatch.xml")
     add_folder(c)
     c.add_argument("-o", "--output", default=None, help="the PNG to write (default DIR/layout.png, with --force)")
-    c.add_argument("--force", action="store_true", help="replace an existing picture that paramopt drew")
+    add_force(c, "picture")
     c.add_argument("--det", action="store_true",
                    help="shade det J (robust range: 1st to 99th percentile) instead of the scaled Jacobian")
     c.add_argument("--dpi", type=bounded_int(10, 1000), default=110, help="resolution (default 110)")
@@ -184,7 +181,7 @@ def add_folder(c):
 
 def add_examples(sub):
     c = sub.add_parser("examples", help="list the example domains shipped with the package")
-    c.add_argument("--json", dest="as_json", action="store_true", help="print the list as JSON")
+    add_json(c, "the list")
     set_command(c, cmd_examples)
 
 

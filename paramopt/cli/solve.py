@@ -15,7 +15,7 @@ from __future__ import annotations
 
 import sys
 
-from pagenum.cli.options import NON_NEGATIVE, POSITIVE, add_workers, set_command
+from pagenum.cli.options import NON_NEGATIVE, POSITIVE, add_force, add_workers, set_command
 
 from ..geometry.units import lengths_note
 from ..solver.settings import SCHEMES
@@ -161,8 +161,7 @@ def add_solve(sub):
                         "selects --scheme undamped")
     c.add_argument("--no-times", action="store_true", help="write null times (byte-identical reruns)")
     c.add_argument("-o", "--output", required=True, help="output folder (new, or replaced with --force)")
-    c.add_argument("--force", action="store_true",
-                   help="replace an output folder that paramopt wrote, as a whole (never a folder of other files)")
+    add_force(c, "output folder (as a whole)")
     add_space_options(c)
     add_input_options(c)
     set_command(c, cmd_solve)
