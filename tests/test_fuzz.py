@@ -205,9 +205,15 @@ def test_catalog_resealed_structural(folder, data):
     reseal(path, lambda lines: lines[:k] + [json.dumps(rec) + "\n"] + lines[k + 1:])
     try:
         code = outcome(pagenum_main, ["verify", path], folder, "pagenum")
-        if code == 0:  # accepted: then it still means the same
-            with open(path) as fh:
-                assert records(fh.read()) == original
+        if code == 0:  # accepted: then it still means the same, read as the readers read it (a derived field
+            # left out or null is computed from the PAG; a key of the user's is ignored with a warning)
+            import warnings
+
+            from pagenum.io.catalog import read_catalog
+
+            with warnings.catch_warnings():
+                warnings.simplefilter("ignore")
+                assert read_catalog(path) == original
     finally:
         os.unlink(path)
 
