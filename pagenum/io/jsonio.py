@@ -57,11 +57,15 @@ def _int(text):
     return int(text)
 
 
-def _place(text, needle):
-    """``line L, column C`` of the first ``needle`` in ``text`` (``column C`` for one line of text)."""
-    at = max(0, text.find(needle))
+def _place_at(text, at):
+    """``line L, column C`` of the character ``at`` of ``text`` (``column C`` for one line of text)."""
     line, start = text.count("\n", 0, at) + 1, text.rfind("\n", 0, at)
     return f"line {line}, column {at - start}" if "\n" in text.rstrip("\n") else f"column {at - start}"
+
+
+def _place(text, needle):
+    """:func:`_place_at` of the first ``needle`` in ``text``."""
+    return _place_at(text, max(0, text.find(needle)))
 
 
 DEEP = 100  # nesting reported where it passes this depth (the files of the toolkit nest at most 6 deep)
@@ -78,8 +82,7 @@ def _deep_place(text):
         elif ch in "[{":
             depth += 1
             if depth > DEEP:
-                line, start = text.count("\n", 0, at) + 1, text.rfind("\n", 0, at)
-                return f"line {line}, column {at - start}" if "\n" in text.rstrip("\n") else f"column {at - start}"
+                return _place_at(text, at)
         elif ch in "]}":
             depth -= 1
     return "somewhere"

@@ -99,8 +99,10 @@ def check_file_size(path):
     except OSError:
         return  # the reader says why it cannot open it
     if size > MAX_GEOMETRY_BYTES:
+        from pagenum.io.limits import size_text
+
         raise BoundaryError(f"{path}: {size / (1 << 20):.1f} MiB; geometry files are read up to "
-                            f"{MAX_GEOMETRY_BYTES >> 20} MiB (a boundary of b <= 30 segments needs far less)")
+                            f"{size_text(MAX_GEOMETRY_BYTES)} (a boundary of b <= 30 segments needs far less)")
 
 
 def check_segment_count(b, where):

@@ -69,9 +69,10 @@ COMMANDS = {"close": ("Z", "closing line"), "line": ("L", "line"), "quadratic": 
 TRANSFORM_ARITY = {"matrix": (6,), "translate": (1, 2), "scale": (1, 2), "rotate": (1, 3), "skewx": (1,),
                    "skewy": (1,)}
 """How many numbers each SVG transform takes (SVG 1.1, 7.6)."""
-_NUMBER = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?(?:deg|rad|grad|turn|px|pt|pc|mm|cm|in|em|ex|%)?"
+_VALUE = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"  # a number as SVG writes it
+_NUMBER = _VALUE + r"(?:deg|rad|grad|turn|px|pt|pc|mm|cm|in|em|ex|%)?"
 _TRANSFORM = re.compile(r"\s*([A-Za-z]+)\s*\(([^()]*)\)\s*,?")
-_PATH_TOKEN = re.compile(r"[MmLlHhVvCcSsQqTtAaZz]|[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?|[\s,]+")
+_PATH_TOKEN = re.compile(rf"[MmLlHhVvCcSsQqTtAaZz]|{_VALUE}|[\s,]+")
 
 
 def read_boundary(path, join_smooth=False, fit: FitChoice | None = None, **kw):
@@ -114,7 +115,7 @@ def transform_problem(text):
 def _singular(name, values):
     """Whether a transform of numbers ``values`` (units ignored) has determinant 0."""
     try:
-        v = [float(re.match(r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?", x).group()) for x in values]
+        v = [float(re.match(_VALUE, x).group()) for x in values]
     except (AttributeError, ValueError, OverflowError):
         return False
     if name == "matrix":
