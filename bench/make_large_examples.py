@@ -99,7 +99,7 @@ def blade_passage():
     ss, ps = C + h[:, None] * nrm, C - h[:, None] * nrm
     up = np.array([0.0, s])
     half = 200
-    t0, n0, t1, n1 = tang[0], nrm[0], tang[-1], nrm[-1]
+    t0, n0, t1 = tang[0], nrm[0], tang[-1]
     stag = L - r_le * t0
     a_stag, a_n = math.atan2(-t0[1], -t0[0]), math.atan2(n0[1], n0[0])
     d_ss, d_ps = ss[half + 1] - ss[half - 1], ps[half + 1] - ps[half - 1]  # tangents at the split

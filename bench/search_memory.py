@@ -36,7 +36,7 @@ def stand_in(problem, pags):
 def polygon14():
     import numpy as np
 
-    from paramopt.geometry.boundary import Boundary, polygon
+    from paramopt.geometry.boundary import polygon
     from paramopt.solver.problem import Problem
 
     k = np.arange(14)

@@ -33,11 +33,9 @@ pattern, and only valid PAGs come out, in the same order;
 """
 from __future__ import annotations
 
-import contextlib
-import gc
-
 from ..model.cells import check_cell
 from ..model.pag import PAG
+from .collector import collector_paused, tables_frozen
 from .feasibility import (BEYOND, EXACT, LARGE, MASK_BITS, MID, MID_DEPTH, PATTERN_EXACT, PATTERN_SMALL, SMALL,
                           BoundedOracle, PatternOracle, mask_bits)
 from .filling import filling_polynomial, product_coefficient
@@ -52,21 +50,15 @@ __all__ = ["CanonicalGrowth", "EXACT", "MASK_BITS", "PATTERN_EXACT", "STREAM_DEP
 STREAM_DEPTH = 4  # codes are produced shard by shard, prefixes this deep
 
 
-@contextlib.contextmanager
-def collector_paused():
-    """Python's cyclic garbage collector paused, and restored as it was, while G runs one
-    shard (a plain recursion: no code of the caller's runs inside).  G only grows its memo
-    tables there, which the collector can never free but walks again and again: a fifth to a
-    third of a cold listing's time (``bench/cold_profile.py``).  Between shards it runs as
-    before.  The switch is the process's: a ``gc.disable()`` another thread makes during a
-    shard is undone at the shard's end."""
-    enabled = gc.isenabled()
-    gc.disable()
-    try:
-        yield
-    finally:
-        if enabled:
-            gc.enable()
+def _closed(code, pairs, b) -> tuple:
+    """``code`` with the dart ``pairs`` glued (a spoke, ``< b``, has no position of its own)."""
+    c = code[:]
+    for u, v in pairs:
+        if u >= b:
+            c[u - b] = v
+        if v >= b:
+            c[v - b] = u
+    return tuple(c)
 
 
 def count_filling(b: int, p: int) -> int:
@@ -134,14 +126,16 @@ class CanonicalGrowth:
         self.rank = 0                # full-cell codes before the next one (ranked runs)
         self.count_before = True     # count the branches before the prefix (no start rank given)
 
-    def run(self, prefix=(), split_depth=None, start=None) -> list:
+    def run(self, prefix=(), split_depth=None, start=None, freeze=False) -> list:
         """The codes below ``prefix`` (decisions, in order) in catalog order
         (``(rank, code)`` when ranked), or, with ``split_depth``, the items
         ``("prefix", decisions[, rank of its first code])`` at that depth and
         ``("code", code)`` for the codes complete before it.  ``start``: the rank
-        at ``prefix`` (None: the branches before it are counted)."""
+        at ``prefix`` (None: the branches before it are counted).  The collector
+        is paused meanwhile; ``freeze``: what was learnt is frozen at the end
+        (:mod:`pagenum.generators.collector`)."""
         if self._start(prefix, split_depth, start):
-            with collector_paused():
+            with collector_paused(freeze):
                 self._step(1, 0)
         if self.stats is not None:
             self.stats.codes += len(self.out) if split_depth is None else sum(it[0] == "code" for it in self.out)
@@ -165,20 +159,21 @@ class CanonicalGrowth:
 
     def stream(self, prefix=(), split_depth=None, start=None):
         """:meth:`run`, produced shard by shard (prefixes ``STREAM_DEPTH`` deeper than
-        ``prefix``) unless ``split_depth`` is given."""
+        ``prefix``) unless ``split_depth`` is given; G's tables frozen while it runs
+        (:func:`~pagenum.generators.collector.tables_frozen`)."""
         if split_depth is not None:
             yield from self.run(prefix, split_depth, start)
             return
-        plan = self.run(prefix, len(prefix) + STREAM_DEPTH, start)
         live = []
-        for item in plan:
-            if item[0] == "code":
-                live.append(True)
-                yield item[1]
-            else:
-                codes = self.run(item[1], None, item[2] if self.ranked else None)
-                live.append(bool(codes))
-                yield from codes
+        with tables_frozen() as freeze:
+            for item in self.run(prefix, len(prefix) + STREAM_DEPTH, start, freeze):
+                if item[0] == "code":
+                    live.append(True)
+                    yield item[1]
+                else:
+                    codes = self.run(item[1], None, item[2] if self.ranked else None, freeze)
+                    live.append(bool(codes))
+                    yield from codes
         if self.stats is not None:
             self.stats.settle(live)
 
@@ -205,6 +200,8 @@ class CanonicalGrowth:
         """``(index, region, others)``: the open region holding dart ``x``, and the summed filling masks of
         the other regions (1: none)."""
         regions, bits = self.regions, self.bits
+        if len(regions) == 1:
+            return 0, regions[0], 1
         for ri, reg in enumerate(regions):
             if x in reg.darts:
                 break
@@ -216,23 +213,19 @@ class CanonicalGrowth:
 
     def _close_all(self):
         """No patch left: every region closes by gluing alone."""
-        b = self.b
-        regions = self.regions
-        combos = self.rules.closings(regions[0], self.ranked)
+        b, regions, closings, ranked = self.b, self.regions, self.rules.closings, self.ranked
+        combos = closings(regions[0], ranked)
+        if len(combos) == 1 and len(regions) == 1:  # most leaves
+            (pairs, ok), = combos
+            if ok:
+                self._emit(_closed(self.code, pairs, b))
+            else:
+                self.rank += 1
+            return
         for reg in regions[1:]:
-            opts = self.rules.closings(reg, self.ranked)
+            opts = closings(reg, ranked)
             combos = [(c + m, ok and w) for c, ok in combos for m, w in opts]
-        found = []
-        for combo, ok in combos:
-            c = self.code[:]
-            for u, v in combo:
-                if u >= b:
-                    c[u - b] = v
-                if v >= b:
-                    c[v - b] = u
-            found.append((tuple(c), ok))
-        if len(found) > 1:
-            found.sort()
+        found = sorted((_closed(self.code, pairs, b), ok) for pairs, ok in combos)
         for c, ok in found:
             if ok:
                 self._emit(c)
@@ -285,7 +278,15 @@ class CanonicalGrowth:
             rest = [other.full_shape() for rj, other in enumerate(regions) if rj != ri]
         path, enter = self.path, self._enter
         # glue dart x to an open dart y of its region (a move of the entry), where the oracle lets it pass
-        for k, (y, _, combined) in enumerate(entry.moves):
+        moves = entry.moves
+        if others == 1 and not counting:  # the moves whose own mask fits, worked out once per entry and spare
+            ks = entry.fits.get(spare)
+            if ks is None:
+                ks = entry.fits[spare] = [k for k, move in enumerate(moves) if move[2] >> spare & 1]
+        else:
+            ks = range(len(moves))
+        for k in ks:
+            y, _, combined = moves[k]
             if want is not None and y != want or not (
                     combined if others == 1 else sumset(others, combined, bits)) >> spare & 1:
                 if counting and (want is None or y < want):
@@ -315,11 +316,14 @@ class CanonicalGrowth:
                 code[pos] = v0
                 code[limit] = x
                 regions[ri] = succ
-                self.placed = placed + 1
-                path.append(v0)
-                enter(pos + 1, depth + 1)
-                path.pop()
-                self.placed = placed
+                if spare == 1 and depth + 1 >= n_prefix and self.stats is None and self.split_depth != depth + 1:
+                    self._close_all()  # the last patch: what the step below would do first, without the step
+                else:
+                    self.placed = placed + 1
+                    path.append(v0)
+                    enter(pos + 1, depth + 1)
+                    path.pop()
+                    self.placed = placed
                 regions[ri] = reg
                 code[pos] = -1
                 code[limit] = -1

@@ -17,7 +17,6 @@ only on its shape (masks, gluings, closings) is learnt once per shape
 from __future__ import annotations
 
 from dataclasses import dataclass, field
-from operator import itemgetter
 from typing import NamedTuple, Protocol
 
 from .region_shapes import EntryShape, Shape, ShapeBook
@@ -62,6 +61,7 @@ class Entry:
     shape: EntryShape  # what it maps to darts
     regions: list  # per move, the regions it leaves, made when G first takes it (None before)
     grown: dict = field(default_factory=dict)  # patches placed -> the region after a new patch
+    fits: dict = field(default_factory=dict)  # patches left -> the moves whose own mask allows that many
 
 
 class GrowthRules(Protocol):
@@ -132,10 +132,9 @@ class ShapeRules:
             i = darts.index(dart)
             walk = darts[i:] + darts[:i]
             es = self.book.entry(region.shape, i)
-            moves = sorted(((walk[move.j], move.sides, move.mask, move.plain) for move in es.moves),
-                           key=itemgetter(0))
-            entry = region.entries[dart] = Entry(walk, [Move(y, spans, mask) for y, spans, mask, _ in moves],
-                                                 [plain for *_, plain in moves], es, [None] * len(moves))
+            moves = sorted(es.moves, key=lambda move: walk[move.j])  # by partner value
+            entry = region.entries[dart] = Entry(walk, [Move(walk[move.j], move.sides, move.mask) for move in moves],
+                                                 [move.plain for move in moves], es, [None] * len(moves))
         return entry
 
     def side_regions(self, entry, k):

@@ -59,6 +59,7 @@ def pattern_shape(items, gaps, forb, b, flags):
     return labels, capped(gaps), tuple(cons)
 
 
+@lru_cache(maxsize=None)
 def relabel_constraints(labels, gaps, cons):
     """:func:`~pagenum.generators.regions.relabel` with the constraints renumbered
     alike (None where none is left: the plain shape)."""
@@ -95,7 +96,7 @@ def glue_constraints(labels, cons, j):
             new[s - 1] |= 1 << c
     new[j - 1] &= ~1
     new[n - 1] &= ~1
-    return new
+    return tuple(new)
 
 
 def grow_constraints(labels, cons, fresh):

@@ -33,6 +33,7 @@ def initial_region(b):
     return items, gaps
 
 
+@lru_cache(maxsize=None)
 def lower_bound(n, g):
     """Patches a region with ``n`` open darts and summed gap ``g`` still needs.
 
@@ -167,6 +168,7 @@ def _renumbered(labels):
     return tuple([lab.setdefault(v, len(lab)) for v in labels])
 
 
+@lru_cache(maxsize=None)
 def sumset(a, b, qmax):
     """Bit masks: ``{x + y : x in a, y in b}`` up to ``qmax``.  Most masks are
     runs ``l..qmax`` (the Euler bound's, :mod:`pagenum.generators.feasibility`),

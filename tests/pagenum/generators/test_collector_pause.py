@@ -1,13 +1,17 @@
-"""Generator G pauses Python's cyclic garbage collector only while it searches a shard.
+"""Generator G pauses Python's cyclic garbage collector only while it searches a shard,
+and keeps its tables out of the collector's walks only while a stream runs.
 
 The caller's own code (the body of its loop over the codes, and all after it) runs
-with the collector as the caller left it, whatever G does, and also when G fails.
+with the collector as the caller left it, whatever G does, and also when G fails;
+after a stream nothing is frozen that was not frozen before, and the caller's
+garbage cycles are collected (:mod:`pagenum.generators.collector`).
 """
 import gc
+import weakref
 
 import pytest
 
-from pagenum.generators import canonical_growth, growth_rules
+from pagenum.generators import canonical_growth, collector, growth_rules
 from pagenum.generators.growth_rules import ShapeRules
 
 
@@ -53,3 +57,71 @@ def test_an_error_inside_the_search_restores_the_collector(monkeypatch, collecto
     with pytest.raises(RuntimeError, match="inside G"):
         list(canonical_growth.CanonicalGrowth(10, 8, canonical_growth.rules_for(10, 8)).run())
     assert gc.isenabled()
+
+
+class Node:
+    """A caller's object in a reference cycle (only the cyclic collector frees it)."""
+
+    def __init__(self):
+        self.me = self
+
+
+def test_nothing_stays_frozen_after_a_stream_and_the_callers_cycles_are_collected(collector_state):
+    gc.enable()
+    assert gc.get_freeze_count() == 0
+    node = Node()
+    gone = weakref.ref(node)
+    frozen_meanwhile = []
+    for k, _ in enumerate(canonical_growth.iter_codes(10, 7)):
+        if k == 5:  # after the first shard: the caller's cycle was frozen with G's tables, then it is dropped
+            frozen_meanwhile.append(gc.get_freeze_count())
+            del node
+    assert frozen_meanwhile[0] > 0  # the tables were kept out of the collector's walks
+    assert gc.get_freeze_count() == 0
+    gc.collect()
+    assert gone() is None
+
+
+def test_a_stream_left_early_or_failing_unfreezes(monkeypatch, collector_state):
+    gc.enable()
+    stream = canonical_growth.iter_codes(10, 7)
+    next(stream)
+    stream.close()
+    assert gc.get_freeze_count() == 0
+    calls = []
+    entry = ShapeRules.entry
+
+    def breaks_late(self, region, dart):
+        calls.append(1)
+        if len(calls) > 40:
+            raise RuntimeError("inside G")
+        return entry(self, region, dart)
+
+    monkeypatch.setattr(ShapeRules, "entry", breaks_late)
+    monkeypatch.setattr(growth_rules, "_TABLES", {})
+    with pytest.raises(RuntimeError, match="inside G"):
+        list(canonical_growth.iter_codes(10, 7))
+    assert gc.get_freeze_count() == 0 and gc.isenabled()
+
+
+def test_a_process_that_froze_objects_itself_is_left_alone(monkeypatch, collector_state):
+    monkeypatch.setattr(growth_rules, "_TABLES", {})  # G learns its tables again: thousands of new objects
+    gc.enable()
+    gc.freeze()
+    try:
+        mine = gc.get_freeze_count()  # falls as frozen objects are freed; grows only by a freeze
+        # (counting walks the frozen objects: asked every 500 codes)
+        seen = [gc.get_freeze_count() for k, _ in enumerate(canonical_growth.iter_codes(10, 7)) if k % 500 == 0]
+        assert max(seen) <= mine and gc.get_freeze_count() > 0
+    finally:
+        gc.unfreeze()
+
+
+def test_the_shard_switch_freezes_only_when_asked(collector_state):
+    with collector.collector_paused(freeze=False):
+        pass
+    assert gc.get_freeze_count() == 0
+    with collector.collector_paused(freeze=True):
+        pass
+    assert gc.get_freeze_count() > 0
+    gc.unfreeze()

@@ -1,0 +1,59 @@
+"""Generator G and Python's cyclic garbage collector (``bench/cold_profile.py``).
+
+G's memo tables (:mod:`pagenum.generators.growth_rules`,
+:mod:`pagenum.generators.region_shapes`) only grow and live as long as the
+process; the collector can never free them, but without care it walks them again
+and again: on a cold (12, 9) listing a fifth of the time went to walking the
+objects a shard had just made, once the collector ran again.  So
+
+* :func:`collector_paused`: while G runs one shard (a plain recursion: no code of
+  the caller's runs inside) the collector is paused; at the shard's end it is
+  restored as it was;
+* :func:`tables_frozen`: while a stream of shards runs, each shard ends by moving
+  the objects the process holds into the collector's permanent generation
+  (:func:`gc.freeze`), so the collector never walks G's new tables; when the stream
+  ends (exhausted, closed or failed) they are handed back (:func:`gc.unfreeze`, into
+  the oldest generation), so that the caller's objects frozen with them are
+  collected as before.  Only a process that froze nothing itself takes part: where
+  :func:`gc.get_freeze_count` is not 0 when the stream starts, nothing is frozen and
+  nothing unfrozen.
+
+Nothing the caller sees changes: reference counting frees what it always freed,
+and a cycle of the caller's that became garbage during the stream is collected
+once the stream has ended.  The switches are the process's: a ``gc.disable()``
+another thread makes during a shard is undone at the shard's end, and a thread
+that freezes objects while a stream runs has them unfrozen at its end.
+"""
+from __future__ import annotations
+
+import contextlib
+import gc
+
+__all__ = ["collector_paused", "tables_frozen"]
+
+
+@contextlib.contextmanager
+def collector_paused(freeze=False):
+    """The collector paused while G runs one shard, and restored as it was; ``freeze``:
+    at the shard's end, what the process holds is frozen first (:func:`tables_frozen`)."""
+    enabled = gc.isenabled()
+    gc.disable()
+    try:
+        yield
+    finally:
+        if freeze:
+            gc.freeze()
+        if enabled:
+            gc.enable()
+
+
+@contextlib.contextmanager
+def tables_frozen():
+    """While a stream of shards runs: yields whether its shards may freeze (the process had
+    frozen nothing itself), and unfreezes at the end if they could."""
+    mine = gc.get_freeze_count() == 0
+    try:
+        yield mine
+    finally:
+        if mine:
+            gc.unfreeze()
