@@ -135,7 +135,7 @@ class CanonicalGrowth:
         is paused meanwhile; ``freeze``: what was learnt is frozen at the end
         (:mod:`pagenum.generators.collector`)."""
         if self._start(prefix, split_depth, start):
-            with collector_paused(freeze):
+            with collector_paused(self.rules.learnt if freeze else None):
                 self._step(1, 0)
         if self.stats is not None:
             self.stats.codes += len(self.out) if split_depth is None else sum(it[0] == "code" for it in self.out)

@@ -9,9 +9,11 @@ objects a shard had just made, once the collector ran again.  So
 * :func:`collector_paused`: while G runs one shard (a plain recursion: no code of
   the caller's runs inside) the collector is paused; at the shard's end it is
   restored as it was;
-* :func:`tables_frozen`: while a stream of shards runs, each shard ends by moving
-  the objects the process holds into the collector's permanent generation
-  (:func:`gc.freeze`), so the collector never walks G's new tables; when the stream
+* :func:`tables_frozen`: while a stream of shards runs, a shard that learnt at least
+  ``FREEZE_AFTER`` regions and shapes ends by moving the objects the process holds
+  into the collector's permanent generation (:func:`gc.freeze`), so the collector
+  never walks G's new tables (a shard that learnt little, as every shard of a warm
+  listing, freezes nothing); when the stream
   ends (exhausted, closed or failed) they are handed back (:func:`gc.unfreeze`, into
   the oldest generation), so that the caller's objects frozen with them are
   collected as before.  Only a process that froze nothing itself takes part: where
@@ -29,19 +31,24 @@ from __future__ import annotations
 import contextlib
 import gc
 
-__all__ = ["collector_paused", "tables_frozen"]
+__all__ = ["FREEZE_AFTER", "collector_paused", "tables_frozen"]
+
+FREEZE_AFTER = 256  # regions and shapes a shard must learn to freeze them (bench/cold_listing.py)
 
 
 @contextlib.contextmanager
-def collector_paused(freeze=False):
-    """The collector paused while G runs one shard, and restored as it was; ``freeze``:
-    at the shard's end, what the process holds is frozen first (:func:`tables_frozen`)."""
+def collector_paused(learnt=None):
+    """The collector paused while G runs one shard, and restored as it was; ``learnt``:
+    the rules' :meth:`~pagenum.generators.growth_rules.GrowthRules.learnt`, where the shard
+    may freeze: at its end, if it learnt ``FREEZE_AFTER`` or more, what the process holds
+    is frozen first (:func:`tables_frozen`)."""
+    before = None if learnt is None else learnt()
     enabled = gc.isenabled()
     gc.disable()
     try:
         yield
     finally:
-        if freeze:
+        if before is not None and learnt() - before >= FREEZE_AFTER:
             gc.freeze()
         if enabled:
             gc.enable()

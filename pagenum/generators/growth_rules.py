@@ -72,6 +72,9 @@ class GrowthRules(Protocol):
     def initial(self) -> Region:
         """The one region after patch 0 is hung at segment 1."""
 
+    def learnt(self) -> int:
+        """How much the rules have learnt so far in this process (regions and shapes met)."""
+
     def entry(self, region: Region, dart: int) -> Entry:
         """``region`` entered at its open ``dart`` (memoised in ``region.entries``)."""
 
@@ -116,6 +119,9 @@ class ShapeRules:
     def __init__(self, b, oracle):
         self.b, self.oracle, self.bits = b, oracle, oracle.bits
         self.known, self.book = _tables(oracle, self.constrained)
+
+    def learnt(self):
+        return len(self.known) + len(self.book.shapes)
 
     def region(self, darts, sh: Shape) -> Region:
         """The one region object of these darts over this shape."""

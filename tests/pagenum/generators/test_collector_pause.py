@@ -66,17 +66,18 @@ class Node:
         self.me = self
 
 
-def test_nothing_stays_frozen_after_a_stream_and_the_callers_cycles_are_collected(collector_state):
+def test_nothing_stays_frozen_after_a_stream_and_the_callers_cycles_are_collected(monkeypatch, collector_state):
+    monkeypatch.setattr(growth_rules, "_TABLES", {})  # a cold listing: shards that learn freeze
     gc.enable()
     assert gc.get_freeze_count() == 0
-    node = Node()
-    gone = weakref.ref(node)
-    frozen_meanwhile = []
-    for k, _ in enumerate(canonical_growth.iter_codes(10, 7)):
-        if k == 5:  # after the first shard: the caller's cycle was frozen with G's tables, then it is dropped
-            frozen_meanwhile.append(gc.get_freeze_count())
-            del node
-    assert frozen_meanwhile[0] > 0  # the tables were kept out of the collector's walks
+    nodes = [Node()]
+    gone = weakref.ref(nodes[0])
+    frozen_with_it = False
+    for k, _ in enumerate(canonical_growth.iter_codes(12, 8)):
+        if nodes and k % 100 == 0 and gc.get_freeze_count() > 0:
+            frozen_with_it = True  # the caller's cycle was frozen with G's tables; now it is dropped
+            nodes.clear()
+    assert frozen_with_it
     assert gc.get_freeze_count() == 0
     gc.collect()
     assert gone() is None
@@ -84,24 +85,33 @@ def test_nothing_stays_frozen_after_a_stream_and_the_callers_cycles_are_collecte
 
 def test_a_stream_left_early_or_failing_unfreezes(monkeypatch, collector_state):
     gc.enable()
-    stream = canonical_growth.iter_codes(10, 7)
-    next(stream)
-    stream.close()
+    froze = []
+    freeze = gc.freeze
+
+    def counted_freeze():
+        froze.append(1)
+        freeze()
+
+    monkeypatch.setattr(gc, "freeze", counted_freeze)
+    monkeypatch.setattr(growth_rules, "_TABLES", {})
+    stream = canonical_growth.iter_codes(12, 8)
+    while not froze:
+        next(stream)
+    stream.close()  # left while frozen
     assert gc.get_freeze_count() == 0
-    calls = []
     entry = ShapeRules.entry
 
-    def breaks_late(self, region, dart):
-        calls.append(1)
-        if len(calls) > 40:
+    def breaks_after_a_freeze(self, region, dart):
+        if froze:
             raise RuntimeError("inside G")
         return entry(self, region, dart)
 
-    monkeypatch.setattr(ShapeRules, "entry", breaks_late)
+    monkeypatch.setattr(ShapeRules, "entry", breaks_after_a_freeze)
     monkeypatch.setattr(growth_rules, "_TABLES", {})
+    froze.clear()
     with pytest.raises(RuntimeError, match="inside G"):
-        list(canonical_growth.iter_codes(10, 7))
-    assert gc.get_freeze_count() == 0 and gc.isenabled()
+        list(canonical_growth.iter_codes(12, 8))
+    assert froze and gc.get_freeze_count() == 0 and gc.isenabled()
 
 
 def test_a_process_that_froze_objects_itself_is_left_alone(monkeypatch, collector_state):
@@ -111,17 +121,32 @@ def test_a_process_that_froze_objects_itself_is_left_alone(monkeypatch, collecto
     try:
         mine = gc.get_freeze_count()  # falls as frozen objects are freed; grows only by a freeze
         # (counting walks the frozen objects: asked every 500 codes)
-        seen = [gc.get_freeze_count() for k, _ in enumerate(canonical_growth.iter_codes(10, 7)) if k % 500 == 0]
+        seen = [gc.get_freeze_count() for k, _ in enumerate(canonical_growth.iter_codes(12, 8)) if k % 500 == 0]
         assert max(seen) <= mine and gc.get_freeze_count() > 0
     finally:
         gc.unfreeze()
 
 
-def test_the_shard_switch_freezes_only_when_asked(collector_state):
-    with collector.collector_paused(freeze=False):
-        pass
+def test_a_warm_stream_freezes_nothing(collector_state):
+    gc.enable()
+    sum(1 for _ in canonical_growth.iter_codes(10, 7))  # learnt: the second listing has nothing to learn
+    seen = {gc.get_freeze_count() for k, _ in enumerate(canonical_growth.iter_codes(10, 7)) if k % 500 == 0}
+    assert seen == {0}
+
+
+def test_a_shard_freezes_only_when_it_learnt_enough(collector_state):
+    size = [0]
+
+    def learnt():
+        return size[0]
+
+    with collector.collector_paused(None):
+        size[0] += 10 * collector.FREEZE_AFTER
     assert gc.get_freeze_count() == 0
-    with collector.collector_paused(freeze=True):
-        pass
-    assert gc.get_freeze_count() > 0
+    with collector.collector_paused(learnt):
+        size[0] += collector.FREEZE_AFTER - 1
+    assert gc.get_freeze_count() == 0
+    with collector.collector_paused(learnt):
+        size[0] += collector.FREEZE_AFTER
+    assert gc.get_freeze_count() > 0 and gc.isenabled()
     gc.unfreeze()
