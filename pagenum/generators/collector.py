@@ -13,10 +13,9 @@ objects a shard had just made, once the collector ran again.  So
   ``FREEZE_AFTER`` regions and shapes ends by moving the objects the process holds
   into the collector's permanent generation (:func:`gc.freeze`), so the collector
   never walks G's new tables (a shard that learnt little, as every shard of a warm
-  listing, freezes nothing); when the stream
-  ends (exhausted, closed or failed) they are handed back (:func:`gc.unfreeze`, into
-  the oldest generation), so that the caller's objects frozen with them are
-  collected as before.  Only a process that froze nothing itself takes part: where
+  listing, freezes nothing); when the stream ends (exhausted, closed or failed) they
+  are handed back (:func:`gc.unfreeze`, into the oldest generation), so that the
+  caller's objects frozen with them are collected as before.  Only a process that froze nothing itself takes part: where
   :func:`gc.get_freeze_count` is not 0 when the stream starts, nothing is frozen and
   nothing unfrozen.
 
