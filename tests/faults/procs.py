@@ -12,6 +12,10 @@ from ..helpers import run_main, snapshot
 SQUARE = {"name": "square", "degree": 2, "knots": [0, 0, 0, 1, 1, 1], "p_max": 1,
           "segments": [[[0, 0], [1, 0], [2, 0]], [[2, 0], [2, 1], [2, 2]], [[2, 2], [1, 2], [0, 2]],
                        [[0, 2], [0, 1], [0, 0]]]}
+LONG = {  # runs of many seconds with two workers: a signal comes while the pool works
+    "paramopt": ["-q", "solve", "car", "-o", "out", "--workers", "2"],  # 3,920 valid PAGs: many solve groups
+    "pagenum": ["-q", "catalog", "12", "10", "-o", "c.jsonl", "--workers", "2"],  # about 7 s (10 9: now 1 s)
+}
 DEBRIS = re.compile(r"(\.lock$|pagtoolkit-lock$|pagtoolkit-(tmp|old)-|^\.tmp-|\.old-)")
 
 

@@ -16,14 +16,10 @@ from pagenum.cli import run as cli_run
 from pagenum.errors import UsageError
 from pagenum.processes import worker_pool
 
-from .procs import SQUARE, debris, error_lines, running, start, start_python, stat, wait_for_workers, wait_until
+from .procs import LONG, SQUARE, debris, error_lines, running, start, start_python, stat, wait_for_workers, wait_until
 
 CODES = {signal.SIGTERM: 143, signal.SIGHUP: 129, signal.SIGINT: 130}
 WORDS = {signal.SIGTERM: "stopped by SIGTERM", signal.SIGHUP: "stopped by SIGHUP", signal.SIGINT: "interrupted"}
-LONG = {  # runs of many seconds with two workers: the signal comes while the pool works
-    "paramopt": ["-q", "solve", "car", "-o", "out", "--workers", "2"],  # 3,920 valid PAGs: many solve groups
-    "pagenum": ["-q", "catalog", "10", "9", "-o", "c.jsonl", "--workers", "2"],
-}
 
 
 @pytest.mark.slow

@@ -18,6 +18,7 @@ from pagenum.generators import parallel_listing
 from ..helpers import run_main, slow_params
 from .procs import (
     AS_FROM_A_TERMINAL,
+    LONG,
     children,
     descendants,
     error_lines,
@@ -28,10 +29,6 @@ from .procs import (
     wait_until,
 )
 
-LONG = {  # runs of many seconds with two workers
-    "paramopt": ["-q", "solve", "car", "-o", "out", "--workers", "2"],
-    "pagenum": ["-q", "catalog", "10", "9", "-o", "c.jsonl", "--workers", "2"],
-}
 HOW = {signal.SIGKILL: "killed by SIGKILL, perhaps by the out-of-memory killer", signal.SIGTERM: "killed by SIGTERM"}
 
 
