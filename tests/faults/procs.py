@@ -2,10 +2,13 @@
 /proc (the ppid chain), send signals, and look for what a run left behind."""
 import os
 import re
+import signal
 import subprocess
 import sys
 import time
 from pathlib import Path
+
+import pytest
 
 from ..helpers import run_main, snapshot
 
@@ -27,6 +30,8 @@ for s in (signal.SIGTERM, signal.SIGHUP):
     signal.signal(s, signal.SIG_DFL)
 signal.signal(signal.SIGINT, signal.default_int_handler)
 signal.pthread_sigmask(signal.SIG_UNBLOCK, {signal.SIGINT, signal.SIGTERM, signal.SIGHUP})
+import faulthandler  # SIGUSR1: the stacks of all threads on stderr (finish(), when a run hangs)
+faulthandler.register(signal.SIGUSR1, all_threads=True)
 """
 RUN_MODULE = AS_FROM_A_TERMINAL + """
 import runpy, sys
@@ -39,6 +44,19 @@ def start(tool, args, cwd):
     """``python -m tool args`` in ``cwd``, signals as from a terminal."""
     return subprocess.Popen([sys.executable, "-c", RUN_MODULE, tool, *args], cwd=cwd, stdout=subprocess.PIPE,
                             stderr=subprocess.PIPE, text=True)
+
+
+def finish(proc, timeout):
+    """``proc.communicate(timeout=timeout)``; where the run hangs instead, the test fails with the stacks
+    of all its threads (faulthandler on SIGUSR1, :data:`AS_FROM_A_TERMINAL`), then the run is killed."""
+    try:
+        return proc.communicate(timeout=timeout)
+    except subprocess.TimeoutExpired:
+        proc.send_signal(signal.SIGUSR1)
+        time.sleep(1)
+        proc.kill()
+        _, err = proc.communicate()
+        pytest.fail(f"the run hung for {timeout} s; its threads then:\n{err[-8000:]}")
 
 
 def start_python(code, cwd, args=()):

@@ -16,7 +16,7 @@ from pagenum.cli import run as cli_run
 from pagenum.errors import UsageError
 from pagenum.processes import worker_pool
 
-from .procs import LONG, SQUARE, debris, error_lines, running, start, start_python, stat, wait_for_workers, wait_until
+from .procs import LONG, SQUARE, debris, error_lines, finish, running, start, start_python, stat, wait_for_workers, wait_until
 
 CODES = {signal.SIGTERM: 143, signal.SIGHUP: 129, signal.SIGINT: 130}
 WORDS = {signal.SIGTERM: "stopped by SIGTERM", signal.SIGHUP: "stopped by SIGHUP", signal.SIGINT: "interrupted"}
@@ -29,7 +29,7 @@ def test_a_signal_stops_the_run_and_its_workers(tmp_path, tool, sig):
     proc = start(tool, LONG[tool], tmp_path)
     workers = wait_for_workers(proc)
     proc.send_signal(sig)
-    _, err = proc.communicate(timeout=30)
+    _, err = finish(proc, 30)
     assert proc.returncode == CODES[sig], err
     lines = error_lines(err, tool)
     assert len(lines) == 1 and WORDS[sig] in lines[0] and "no partial output" in lines[0], err

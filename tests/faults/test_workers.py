@@ -22,6 +22,7 @@ from .procs import (
     children,
     descendants,
     error_lines,
+    finish,
     running,
     start,
     start_python,
@@ -43,7 +44,7 @@ def test_a_worker_killed_by_a_signal_is_one_line_and_leaves_nothing(tmp_path, to
         time.sleep(0.5)  # the workers are busy
         victim = children(proc.pid)[0]
         os.kill(victim, sig)  # one worker, as the OOM killer picks one
-        _, err = proc.communicate(timeout=60)
+        _, err = finish(proc, 60)
     finally:
         if proc.poll() is None:
             proc.kill()
