@@ -119,8 +119,12 @@ def new_pool(workers: int, initializer=None, initargs=(), tasks=None):
 
 
 def stop(pool, grace=1.0):
-    """Cancel the pending work of ``pool`` and end its workers now; their exit codes."""
+    """Cancel the pending work of ``pool`` and end its workers now; their exit codes.  The pool's
+    manager thread is waited for too (up to ``grace``): CPython 3.11's exit handler wakes it without a
+    lock and can meet its pipe half closed (``OSError: Bad file descriptor`` printed at exit), so the
+    thread must be done with its clean-up before the command ends."""
     procs = list((getattr(pool, "_processes", None) or {}).values())
+    manager = getattr(pool, "_executor_manager_thread", None)  # shutdown() forgets it
     with contextlib.suppress(Exception):
         pool.shutdown(wait=False, cancel_futures=True)
     for p in procs:
@@ -133,6 +137,8 @@ def stop(pool, grace=1.0):
             if p.is_alive():
                 p.kill()
                 p.join(grace)
+    if manager is not None and manager is not threading.current_thread():
+        manager.join(grace)
     _POOLS.discard(pool)
     return [p.exitcode for p in procs]
 

@@ -7,6 +7,7 @@ import os
 import signal
 import subprocess
 import sys
+import threading
 import time
 
 import pytest
@@ -63,6 +64,17 @@ def test_a_lost_worker_in_python_is_a_worker_lost(tmp_path):
         with processes.worker_pool(2) as pool:
             list(pool.map(os._exit, [7, 7]))
     assert not processes._POOLS
+
+
+def test_a_lost_worker_leaves_no_thread_of_the_pool_running():
+    """The pool's manager thread has finished its clean-up when WorkerLost is raised: CPython 3.11's exit
+    handler, meeting it half way, printed an OSError traceback after the one line (seen in a CI run)."""
+    before = set(threading.enumerate())
+    for _ in range(3):
+        with pytest.raises(processes.WorkerLost):
+            with processes.worker_pool(2) as pool:
+                list(pool.map(os._exit, [7, 7]))
+        assert [t.name for t in threading.enumerate() if t not in before and t.is_alive()] == []
 
 
 # ------------------------------------------------------------------ how many workers
