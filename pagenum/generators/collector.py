@@ -15,9 +15,9 @@ objects a shard had just made, once the collector ran again.  So
   never walks G's new tables (a shard that learnt little, as every shard of a warm
   listing, freezes nothing); when the stream ends (exhausted, closed or failed) they
   are handed back (:func:`gc.unfreeze`, into the oldest generation), so that the
-  caller's objects frozen with them are collected as before.  Only a process that froze nothing itself takes part: where
-  :func:`gc.get_freeze_count` is not 0 when the stream starts, nothing is frozen and
-  nothing unfrozen.
+  caller's objects frozen with them are collected as before.  Only a process that
+  froze nothing itself takes part: where :func:`gc.get_freeze_count` is not 0 when
+  the stream starts, nothing is frozen and nothing unfrozen.
 
 Nothing the caller sees changes: reference counting frees what it always freed,
 and a cycle of the caller's that became garbage during the stream is collected
@@ -32,7 +32,7 @@ import gc
 
 __all__ = ["FREEZE_AFTER", "collector_paused", "tables_frozen"]
 
-FREEZE_AFTER = 256  # regions and shapes a shard must learn to freeze them (bench/cold_listing.py)
+FREEZE_AFTER = 256  # regions and shapes a shard must learn to freeze: a cold shard of (12, 9) learns 0-2,160, a warm one 0
 
 
 @contextlib.contextmanager

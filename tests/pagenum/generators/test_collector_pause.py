@@ -129,8 +129,9 @@ def test_a_process_that_froze_objects_itself_is_left_alone(monkeypatch, collecto
 
 def test_a_warm_stream_freezes_nothing(collector_state):
     gc.enable()
-    sum(1 for _ in canonical_growth.iter_codes(10, 7))  # learnt: the second listing has nothing to learn
-    seen = {gc.get_freeze_count() for k, _ in enumerate(canonical_growth.iter_codes(10, 7)) if k % 500 == 0}
+    # (12, 8): cold, its shards freeze (the tests above); learnt, the second listing has nothing to learn
+    sum(1 for _ in canonical_growth.iter_codes(12, 8))
+    seen = {gc.get_freeze_count() for k, _ in enumerate(canonical_growth.iter_codes(12, 8)) if k % 500 == 0}
     assert seen == {0}
 
 
