@@ -17,7 +17,10 @@ A pool has at most :data:`MAX_WORKERS` processes (and no more than its
 of the out-of-memory killer, SIGTERM, a crash) stops the whole pool and is one
 :class:`WorkerLost` naming how it ended.  A signal that comes while a worker
 is forked is held (:func:`hold`) and raised once the fork is done: raised
-inside ``os.fork``'s hooks it would be lost.
+inside ``os.fork``'s hooks it would be lost.  The tools wait for their
+results with :func:`wait` and :func:`ordered_map`, which look at the workers
+themselves every :data:`POLL` seconds: a lost worker is noticed even if the
+executor's own manager thread never reports it.
 """
 from __future__ import annotations
 
@@ -34,6 +37,7 @@ from .errors import PagError, UsageError
 
 MAX_WORKERS = 256  # worker processes of one pool, even with --workers-unsafe (each is a Python process)
 WATCH_INTERVAL = 0.5  # seconds between two looks of a worker at its parent
+POLL = 0.25  # seconds between two looks of a waiting parent at its workers (wait, ordered_map)
 PR_SET_PDEATHSIG = 1
 _POOLS = weakref.WeakSet()
 _FORKING = []  # the thread forking a worker now (at most one entry)
@@ -178,7 +182,76 @@ def worker_pool(workers: int, initializer=None, initargs=(), tasks=None):
     _POOLS.discard(pool)
 
 
+def lost_worker():
+    """``(pid, exit code)`` of a worker that has ended while its pool (one of this process's, not shut
+    down) still runs, or None.  Workers of a running pool never end on their own."""
+    for pool in list(_POOLS):
+        if getattr(pool, "_shutdown_thread", False):
+            continue
+        for proc in list((getattr(pool, "_processes", None) or {}).values()):
+            with contextlib.suppress(Exception):
+                if proc.exitcode is not None:
+                    return proc.pid, proc.exitcode
+    return None
+
+
+def wait(fs, timeout=None, return_when="FIRST_COMPLETED"):
+    """:func:`concurrent.futures.wait` (FIRST_COMPLETED or ALL_COMPLETED), which also looks at the workers
+    every :data:`POLL` seconds and raises ``BrokenProcessPool`` (:func:`worker_pool` makes it
+    :class:`WorkerLost`) once one of them has ended, whether or not the executor has noticed."""
+    from concurrent import futures
+    from concurrent.futures.process import BrokenProcessPool
+
+    if return_when not in (futures.FIRST_COMPLETED, futures.ALL_COMPLETED):
+        raise ValueError(f"return_when={return_when!r}: FIRST_COMPLETED or ALL_COMPLETED")
+    deadline = None if timeout is None else time.monotonic() + timeout
+    while True:
+        step = POLL if deadline is None else max(0.0, min(POLL, deadline - time.monotonic()))
+        done, pending = futures.wait(fs, step, return_when)
+        if not pending or (done and return_when == futures.FIRST_COMPLETED):
+            return done, pending
+        lost = lost_worker()
+        if lost is not None:
+            raise BrokenProcessPool(f"worker {lost[0]} ended with exit code {lost[1]}")
+        if deadline is not None and time.monotonic() >= deadline:
+            return done, pending
+
+
+def _run_chunk(fn, chunk):
+    return [fn(item) for item in chunk]
+
+
+def ordered_map(pool, fn, items, chunksize=1):
+    """``pool.map(fn, items, chunksize=chunksize)``: the results in order, each waited for with
+    :func:`wait` (a lost worker is raised, never waited for); the pending chunks are cancelled if the
+    consumer stops early."""
+    items = list(items)
+    futures = [pool.submit(_run_chunk, fn, items[i:i + chunksize]) for i in range(0, len(items), chunksize)]
+    try:
+        for future in futures:
+            wait([future])
+            yield from future.result()
+    finally:
+        for future in futures:
+            future.cancel()
+
+
 def stop_all():
     """:func:`stop` every pool of this process still alive."""
     for pool in list(_POOLS):
         stop(pool)
+
+
+def exit_if_stuck(code, grace=1.0):
+    """At the end of a command: if a thread that is not a daemon (a pool's manager thread stuck in its
+    clean-up) outlives ``grace`` seconds, flush the standard streams and end the process with ``code``
+    now (``os._exit``): the interpreter's exit would wait for that thread forever.  Otherwise return."""
+    deadline = time.monotonic() + grace
+    for thread in threading.enumerate():
+        if thread is not threading.current_thread() and not thread.daemon:
+            thread.join(max(0.0, deadline - time.monotonic()))
+    if any(t.is_alive() and not t.daemon and t is not threading.current_thread() for t in threading.enumerate()):
+        for stream in (sys.stdout, sys.stderr):
+            with contextlib.suppress(Exception):
+                stream.flush()
+        os._exit(code)

@@ -200,7 +200,18 @@ def dispatch(args):
 
 def run_cli(prog, parser, argv=None, domain_errors=(PagError,)):
     """Parse ``argv`` and run the command (:func:`dispatch`) under the policy of
-    the module docstring; returns the exit code."""
+    the module docstring; returns the exit code.  From the command line (``argv``
+    None), a thread left running ends the process at once
+    (:func:`pagenum.processes.exit_if_stuck`): a command never hangs on its way out."""
+    code = _run_cli(prog, parser, argv, domain_errors)
+    if argv is None:
+        from ..processes import exit_if_stuck
+
+        exit_if_stuck(code)
+    return code
+
+
+def _run_cli(prog, parser, argv, domain_errors):
     rest, flags = split_global_flags(argv)
     args = parser.parse_args(rest)
     args.quiet, args.debug = flags["quiet"], flags["debug"]

@@ -14,7 +14,7 @@ from __future__ import annotations
 
 import contextlib
 
-from ..processes import worker_pool
+from ..processes import ordered_map, worker_pool
 from .canonical_growth import iter_codes, iter_ranked_codes
 from .search_stats import SearchStats
 
@@ -75,7 +75,7 @@ def iter_codes_sharded(b, p, workers=1, depth=None, progress=None, pattern=None,
     workers = max(1, min(workers, len(jobs)))  # no more processes than shards
     # the pool is ended at once if the consumer stops early (an error, Ctrl-C, SIGTERM)
     with worker_pool(workers) if jobs else contextlib.nullcontext() as pool:
-        results = pool.map(_shard, jobs, chunksize=max(1, len(jobs) // (8 * workers))) if jobs else iter(())
+        results = ordered_map(pool, _shard, jobs, chunksize=max(1, len(jobs) // (8 * workers))) if jobs else iter(())
         for item in plan:
             if item[0] == "code":
                 codes = [item[1]] if encode is None else _encoded(b, [item[1]], encode, ranked)

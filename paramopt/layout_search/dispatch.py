@@ -13,7 +13,9 @@ from __future__ import annotations
 
 import os
 import signal
-from concurrent.futures import FIRST_COMPLETED, wait
+from concurrent.futures import FIRST_COMPLETED
+
+from pagenum.processes import wait  # notices a lost worker itself
 
 from ..solver.blas import blas_threads
 from ..solver.solve import solve_group

@@ -28,9 +28,11 @@ depend on the executor or the number of workers):
 from __future__ import annotations
 
 import time
-from concurrent.futures import FIRST_COMPLETED, wait
+from concurrent.futures import FIRST_COMPLETED
 
 import numpy as np
+
+from pagenum.processes import wait  # notices a lost worker itself
 
 from ..solver.bounds import ITERATIONS, lower_bounds
 from .candidates import Candidate

@@ -204,7 +204,9 @@ def map_unit(b, unit, problem, flags, f, worker=True):
 def run_tasks(task, calls, executor, window, bar, size):
     """``task(*call, ...)`` for every call, results in call order; ``size(result)``
     advances the bar.  At most ``window`` tasks are out at once; Ctrl-C cancels the rest."""
-    from concurrent.futures import FIRST_COMPLETED, wait
+    from concurrent.futures import FIRST_COMPLETED
+
+    from pagenum.processes import wait  # notices a lost worker itself
 
     results = [None] * len(calls)
     if executor is None:
