@@ -17,7 +17,10 @@ objects a shard had just made, once the collector ran again.  So
   are handed back (:func:`gc.unfreeze`, into the oldest generation), so that the
   caller's objects frozen with them are collected as before.  Only a process that
   froze nothing itself takes part: where :func:`gc.get_freeze_count` is not 0 when
-  the stream starts, nothing is frozen and nothing unfrozen.
+  the stream starts, nothing is frozen and nothing unfrozen, then and ever after in
+  this process (the count walks every frozen object: a program that froze millions
+  would pay a walk per stream, 23 ms per 2 million objects); a stream that starts
+  while another takes part (nested, or in another thread) leaves it to that one.
 
 Nothing the caller sees changes: reference counting frees what it always freed,
 and a cycle of the caller's that became garbage during the stream is collected
@@ -29,10 +32,13 @@ from __future__ import annotations
 
 import contextlib
 import gc
+import threading
 
 __all__ = ["FREEZE_AFTER", "collector_paused", "tables_frozen"]
 
 FREEZE_AFTER = 256  # regions and shapes a shard must learn to freeze: a cold shard of (12, 9) learns 0-2,160, a warm one 0
+_STATE = {"taking_part": 0, "foreign": False}  # streams taking part now; a freeze not ours was seen
+_LOCK = threading.Lock()
 
 
 @contextlib.contextmanager
@@ -55,11 +61,18 @@ def collector_paused(learnt=None):
 
 @contextlib.contextmanager
 def tables_frozen():
-    """While a stream of shards runs: yields whether its shards may freeze (the process had
-    frozen nothing itself), and unfreezes at the end if they could."""
-    mine = gc.get_freeze_count() == 0
+    """While a stream of shards runs: yields whether its shards may freeze (the process
+    has frozen nothing itself, and no other stream takes part now), and unfreezes at the end
+    if they could."""
+    with _LOCK:
+        mine = not _STATE["foreign"] and not _STATE["taking_part"]
+        if mine and gc.get_freeze_count() != 0:
+            _STATE["foreign"], mine = True, False
+        _STATE["taking_part"] += mine
     try:
         yield mine
     finally:
         if mine:
-            gc.unfreeze()
+            with _LOCK:
+                _STATE["taking_part"] -= 1
+                gc.unfreeze()

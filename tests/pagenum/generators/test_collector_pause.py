@@ -15,8 +15,10 @@ from pagenum.generators import canonical_growth, collector, growth_rules
 from pagenum.generators.growth_rules import ShapeRules
 
 
-@pytest.fixture
-def collector_state():
+@pytest.fixture(autouse=True)
+def collector_state(monkeypatch):
+    """The collector as it was, and a process that has not seen a foreign freeze yet."""
+    monkeypatch.setitem(collector._STATE, "foreign", False)
     enabled = gc.isenabled()
     yield
     (gc.enable if enabled else gc.disable)()
@@ -151,3 +153,36 @@ def test_a_shard_freezes_only_when_it_learnt_enough(collector_state):
         size[0] += collector.FREEZE_AFTER
     assert gc.get_freeze_count() > 0 and gc.isenabled()
     gc.unfreeze()
+
+
+def test_a_foreign_freeze_is_counted_once_and_the_process_never_freezes_again(monkeypatch, collector_state):
+    """Counting the frozen objects walks them all: asked at the first stream only, not at every stream."""
+    asked = []
+    count = gc.get_freeze_count
+
+    def counted():
+        asked.append(1)
+        return count()
+
+    monkeypatch.setattr(gc, "get_freeze_count", counted)
+    gc.freeze()
+    try:
+        for _ in range(5):
+            sum(1 for _ in canonical_growth.iter_codes(8, 5))
+        assert len(asked) == 1
+    finally:
+        gc.unfreeze()
+    with collector.tables_frozen() as mine:
+        assert not mine  # ever after, though nothing is frozen now
+
+
+def test_a_stream_inside_another_leaves_freezing_to_it(collector_state):
+    sum(1 for _ in canonical_growth.iter_codes(10, 6))  # warm: the outer stream freezes nothing
+    inner = []
+    for k, _ in enumerate(canonical_growth.iter_codes(10, 6)):
+        if k == 0:
+            with collector.tables_frozen() as mine:
+                inner.append(mine)
+    with collector.tables_frozen() as mine:
+        inner.append(mine)
+    assert inner == [False, True]
