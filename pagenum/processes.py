@@ -122,15 +122,22 @@ def new_pool(workers: int, initializer=None, initargs=(), tasks=None):
     return pool
 
 
+def _shut_down(pool):
+    with contextlib.suppress(Exception):
+        pool.shutdown(wait=False, cancel_futures=True)
+
+
 def stop(pool, grace=1.0):
     """Cancel the pending work of ``pool`` and end its workers now; their exit codes.  The pool's
     manager thread is waited for too (up to ``grace``): CPython 3.11's exit handler wakes it without a
     lock and can meet its pipe half closed (``OSError: Bad file descriptor`` printed at exit), so the
-    thread must be done with its clean-up before the command ends."""
+    thread must be done with its clean-up before the command ends.  ``stop`` itself never blocks for
+    more than about three times ``grace``, whatever state the executor is in."""
     procs = list((getattr(pool, "_processes", None) or {}).values())
     manager = getattr(pool, "_executor_manager_thread", None)  # shutdown() forgets it
-    with contextlib.suppress(Exception):
-        pool.shutdown(wait=False, cancel_futures=True)
+    shutdown = threading.Thread(target=_shut_down, args=(pool,), name="pagtoolkit-pool-stop", daemon=True)
+    shutdown.start()  # in a thread: the executor's lock may be held by its manager, which waits for a worker
+    shutdown.join(grace)
     for p in procs:
         with contextlib.suppress(Exception):
             p.terminate()
@@ -141,6 +148,7 @@ def stop(pool, grace=1.0):
             if p.is_alive():
                 p.kill()
                 p.join(grace)
+    shutdown.join(grace)
     if manager is not None and manager is not threading.current_thread():
         manager.join(grace)
     _POOLS.discard(pool)

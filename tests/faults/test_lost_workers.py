@@ -144,3 +144,16 @@ def test_a_command_with_a_thread_left_running_ends_anyway():
     code, out, err = _run(STUCK + "import runpy\nsys.argv = ['pagenum', '-q', 'count', '8', '6']\n"
                                   "runpy.run_module('pagenum', run_name='__main__', alter_sys=True)")
     assert (code, out.split()[-1:]) == (0, ["84"]), err
+
+
+def test_stop_does_not_wait_for_an_executor_that_holds_its_lock():
+    """``pool.shutdown`` can block on the executor's lock while its manager thread waits for a worker:
+    ``stop`` goes on ending the workers and returns."""
+    class Locked:
+        _processes, _executor_manager_thread = {}, None
+
+        def shutdown(self, wait=True, cancel_futures=False):
+            threading.Event().wait()  # the lock never comes
+
+    how, codes = within(3, lambda: processes.stop(Locked(), grace=0.2))
+    assert (how, codes) == ("returned", [])
