@@ -192,9 +192,10 @@ def worker_pool(workers: int, initializer=None, initargs=(), tasks=None):
 
 def lost_worker():
     """``(pid, exit code)`` of a worker that has ended while its pool (one of this process's, not shut
-    down) still runs, or None.  Workers of a running pool never end on their own."""
+    down, or broken: the executor marks a broken pool shut down before it fails the futures) still runs,
+    or None.  Workers of a running pool never end on their own."""
     for pool in list(_POOLS):
-        if getattr(pool, "_shutdown_thread", False):
+        if getattr(pool, "_shutdown_thread", False) and not getattr(pool, "_broken", False):
             continue
         for proc in list((getattr(pool, "_processes", None) or {}).values()):
             with contextlib.suppress(Exception):

@@ -25,9 +25,9 @@ class _Worker:
 class _SilentPool:
     """A pool as :func:`lost_worker` sees it, whose manager thread reports nothing."""
 
-    def __init__(self, exitcode, shut_down=False):
+    def __init__(self, exitcode, shut_down=False, broken=False):
         self._processes = {12345: _Worker(exitcode)}
-        self._shutdown_thread = shut_down
+        self._shutdown_thread, self._broken = shut_down or broken, broken and "a child process terminated"
 
 
 def within(seconds, call):
@@ -52,8 +52,8 @@ def within(seconds, call):
 def silent_pool():
     made = []
 
-    def make(exitcode, shut_down=False):
-        pool = _SilentPool(exitcode, shut_down)
+    def make(exitcode, shut_down=False, broken=False):
+        pool = _SilentPool(exitcode, shut_down, broken)
         processes._POOLS.add(pool)
         made.append(pool)
         return pool
@@ -67,6 +67,13 @@ def test_wait_raises_a_worker_that_ended_unreported(silent_pool):
     silent_pool(-9)
     how, exc = within(3 * processes.POLL + 1, lambda: processes.wait([Future()], timeout=10))
     assert how == "raised" and isinstance(exc, BrokenProcessPool) and "exit code -9" in str(exc), exc
+
+
+def test_a_pool_marked_broken_whose_futures_were_never_failed_is_raised(silent_pool):
+    """The executor marks a broken pool shut down first, then fails its futures: stuck between the two."""
+    silent_pool(-9, broken=True)
+    how, exc = within(3 * processes.POLL + 1, lambda: processes.wait([Future()], timeout=10))
+    assert how == "raised" and isinstance(exc, BrokenProcessPool), exc
 
 
 def test_wait_without_timeout_raises_too(silent_pool):
