@@ -251,15 +251,20 @@ def stop_all():
         stop(pool)
 
 
-def exit_if_stuck(code, grace=1.0):
-    """At the end of a command: if a thread that is not a daemon (a pool's manager thread stuck in its
-    clean-up) outlives ``grace`` seconds, flush the standard streams and end the process with ``code``
-    now (``os._exit``): the interpreter's exit would wait for that thread forever.  Otherwise return."""
+def stuck_threads(grace=1.0):
+    """The threads that are not daemons (but the calling one) still alive after ``grace`` seconds: a
+    pool's manager thread stuck in its clean-up, which the interpreter's exit would wait for forever."""
     deadline = time.monotonic() + grace
-    for thread in threading.enumerate():
-        if thread is not threading.current_thread() and not thread.daemon:
-            thread.join(max(0.0, deadline - time.monotonic()))
-    if any(t.is_alive() and not t.daemon and t is not threading.current_thread() for t in threading.enumerate()):
+    others = [t for t in threading.enumerate() if t is not threading.current_thread() and not t.daemon]
+    for thread in others:
+        thread.join(max(0.0, deadline - time.monotonic()))
+    return [t for t in others if t.is_alive()]
+
+
+def exit_if_stuck(code, grace=1.0):
+    """At the end of a command: if :func:`stuck_threads` finds one after ``grace`` seconds, flush the
+    standard streams and end the process with ``code`` now (``os._exit``).  Otherwise return."""
+    if stuck_threads(grace):
         for stream in (sys.stdout, sys.stderr):
             with contextlib.suppress(Exception):
                 stream.flush()

@@ -203,10 +203,19 @@ def run_cli(prog, parser, argv=None, domain_errors=(PagError,)):
     the module docstring; returns the exit code.  From the command line (``argv``
     None), a thread left running ends the process at once
     (:func:`pagenum.processes.exit_if_stuck`): a command never hangs on its way out."""
-    code = _run_cli(prog, parser, argv, domain_errors)
-    if argv is None:
-        from ..processes import exit_if_stuck
+    from ..processes import exit_if_stuck, stuck_threads
 
+    try:
+        code = _run_cli(prog, parser, argv, domain_errors)
+    except SystemExit:  # argparse: --help, a usage error (before any thread starts)
+        raise
+    except BaseException:  # a bug: its traceback and exit code 1, and no hang after it either
+        if argv is not None or not stuck_threads():
+            raise
+        traceback.print_exc()
+        exit_if_stuck(1, grace=0)
+        raise
+    if argv is None:
         exit_if_stuck(code)
     return code
 

@@ -164,3 +164,19 @@ def test_stop_does_not_wait_for_an_executor_that_holds_its_lock():
 
     how, codes = within(3, lambda: processes.stop(Locked(), grace=0.2))
     assert (how, codes) == ("returned", [])
+
+
+def test_a_bug_with_a_thread_left_running_is_its_traceback_and_exit_1():
+    code, out, err = _run(STUCK + "import runpy\nimport pagenum.cli.run as run\n"
+                                  "def bug(args):\n    raise RuntimeError('a bug')\n"
+                                  "run.dispatch = bug\nsys.argv = ['pagenum', 'count', '8', '6']\n"
+                                  "runpy.run_module('pagenum', run_name='__main__', alter_sys=True)")
+    assert code == 1 and err.count("Traceback") == 1 and "RuntimeError: a bug" in err, err
+
+
+def test_a_bug_without_a_stuck_thread_is_python_s_own_traceback():
+    code, out, err = _run(AS_FROM_A_TERMINAL + "import runpy, sys\nimport pagenum.cli.run as run\n"
+                                               "def bug(args):\n    raise RuntimeError('a bug')\n"
+                                               "run.dispatch = bug\nsys.argv = ['pagenum', 'count', '8', '6']\n"
+                                               "runpy.run_module('pagenum', run_name='__main__', alter_sys=True)")
+    assert code == 1 and err.count("Traceback") == 1 and "RuntimeError: a bug" in err, err
