@@ -303,6 +303,28 @@ def test_bad_path_data_names_the_token(tmp_path, d, words):
     refused(tmp_path, paramopt_main, ["check", svg], "t.svg: line 1: <path>", *words)
 
 
+@pytest.mark.parametrize("root, inner", [('viewBox="0 0 100 00" width="100mm" height="80mm"', ""),
+                                         ('viewBox="0,0,0,0"', ""), ("", '<svg viewBox="0 0 40 0">{}</svg>')])
+def test_a_zero_viewbox_is_named(tmp_path, root, inner):
+    """svgelements divides by a viewBox's width and height (a traceback, found by the fuzz tests)."""
+    square = SVG_SQUARE.format("", x=10)
+    svg = write(tmp_path, "v.svg", f'<svg xmlns="http://www.w3.org/2000/svg" {root}>{inner.format(square) or square}'
+                                   "</svg>\n")
+    refused(tmp_path, paramopt_main, ["check", svg], "v.svg: line 1: <svg> attribute viewBox=",
+            "a zero width or height draws nothing")
+
+
+def test_other_viewboxes_still_read(tmp_path):
+    """A negative or malformed root viewBox is ignored as before (the units say so), a marker's zero one too."""
+    for attrs in ('viewBox="0 0 100 -5"', 'viewBox="a b c d"', 'viewBox="0 0 100"'):
+        svg = write(tmp_path, "v.svg", f'<svg xmlns="http://www.w3.org/2000/svg" {attrs}>'
+                                       f'<defs><marker id="m" viewBox="0 0 0 5"/></defs>{SVG_SQUARE.format("", x=10)}'
+                                       "</svg>\n")
+        code, out, err = run(paramopt_main, ["check", svg])
+        assert code == 0 and "b = 4 segments" in out, (attrs, err)
+        svg.unlink()
+
+
 def test_good_svg_transforms_still_read(tmp_path):
     svg = write(tmp_path, "t.svg", SVG.format(SVG_SQUARE.format('transform="translate(1, 2) scale(2) rotate(30 1 1)'
                                                                 ' skewX(5)" ', x=10)))

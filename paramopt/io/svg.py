@@ -136,6 +136,20 @@ def path_data_problem(d):
     return None
 
 
+def viewbox_problem(value):
+    """What is wrong with an ``<svg>``'s ``viewBox`` whose width or height is zero (svgelements divides by it), or None;
+    any other value it cannot use is ignored, as the units' rules do (:func:`~paramopt.geometry.units.svg_units`)."""
+    if value is None:
+        return None
+    try:
+        box = [float(v) for v in re.split(r"[\s,]+", str(value).strip())]
+    except ValueError:
+        return None
+    if len(box) == 4 and (box[2] == 0 or box[3] == 0):
+        return "a zero width or height draws nothing (the viewBox needs a positive width and height); fix or remove it"
+    return None
+
+
 def _check_element(tag, attrs):
     """What is wrong with an element's ``transform`` attributes, or None."""
     for name in ("transform", "gradientTransform", "patternTransform"):
@@ -144,6 +158,9 @@ def _check_element(tag, attrs):
             why = transform_problem(value)
             if why:
                 return f"attribute {name}={clip(repr(value), 50)}: {why}"
+    why = viewbox_problem(attrs.get("viewBox")) if _local(tag) == "svg" else None  # (a marker's is not used)
+    if why:
+        return f"attribute viewBox={clip(repr(attrs['viewBox']), 50)}: {why}"
     if _local(tag) == "path" and attrs.get("d") is not None:
         why = path_data_problem(attrs["d"])
         if why:
