@@ -314,9 +314,21 @@ def test_a_zero_viewbox_is_named(tmp_path, root, inner):
             "a zero width or height draws nothing")
 
 
+@pytest.mark.parametrize("attrs, name", [('width="0" viewBox="0 0 100 80"', "width='0'"),
+                                         ('height="0.0mm" viewBox="a b c d"', "height='0.0mm'"),
+                                         ('width="1e999mm" viewBox="0 0 100 80"', "width='1e999mm'")])
+def test_a_zero_viewport_beside_a_viewbox_is_named(tmp_path, attrs, name):
+    """svgelements drops every shape: the message was "0 shapes with a path", of a file that has one."""
+    svg = write(tmp_path, "v.svg", f'<svg xmlns="http://www.w3.org/2000/svg" {attrs}>{SVG_SQUARE.format("", x=10)}'
+                                   "</svg>\n")
+    refused(tmp_path, paramopt_main, ["check", svg], f"v.svg: line 1: <svg> attribute {name}",
+            "draws nothing")
+
+
 def test_other_viewboxes_still_read(tmp_path):
     """A negative or malformed root viewBox is ignored as before (the units say so), a marker's zero one too."""
-    for attrs in ('viewBox="0 0 100 -5"', 'viewBox="a b c d"', 'viewBox="0 0 100"'):
+    for attrs in ('viewBox="0 0 100 -5"', 'viewBox="a b c d"', 'viewBox="0 0 100"', 'width="0"', 'height="0%"',
+                  'width="-5mm" viewBox="0 0 100 80"'):
         svg = write(tmp_path, "v.svg", f'<svg xmlns="http://www.w3.org/2000/svg" {attrs}>'
                                        f'<defs><marker id="m" viewBox="0 0 0 5"/></defs>{SVG_SQUARE.format("", x=10)}'
                                        "</svg>\n")

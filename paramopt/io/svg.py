@@ -150,6 +150,13 @@ def viewbox_problem(value):
     return None
 
 
+def _empty_extent(value):
+    """Whether a viewport ``width``/``height`` is a zero or infinite number (beside a viewBox, svgelements
+    then drops every shape; without one it is not used); a negative or unreadable one is left to the units' rules."""
+    m = re.match(r"\s*(" + _VALUE + ")", str(value)) if value is not None else None
+    return m is not None and (float(m.group(1)) == 0 or not math.isfinite(float(m.group(1))))
+
+
 def _check_element(tag, attrs):
     """What is wrong with an element's ``transform`` attributes, or None."""
     for name in ("transform", "gradientTransform", "patternTransform"):
@@ -158,9 +165,14 @@ def _check_element(tag, attrs):
             why = transform_problem(value)
             if why:
                 return f"attribute {name}={clip(repr(value), 50)}: {why}"
-    why = viewbox_problem(attrs.get("viewBox")) if _local(tag) == "svg" else None  # (a marker's is not used)
-    if why:
-        return f"attribute viewBox={clip(repr(attrs['viewBox']), 50)}: {why}"
+    if _local(tag) == "svg":  # (a marker's viewBox is not used)
+        why = viewbox_problem(attrs.get("viewBox"))
+        if why:
+            return f"attribute viewBox={clip(repr(attrs['viewBox']), 50)}: {why}"
+        for name in ("width", "height"):
+            if attrs.get("viewBox") is not None and _empty_extent(attrs.get(name)):
+                return (f"attribute {name}={clip(repr(attrs[name]), 30)}: with a viewBox, a zero or infinite {name} "
+                        "draws nothing (the drawing would be empty); fix or remove it")
     if _local(tag) == "path" and attrs.get("d") is not None:
         why = path_data_problem(attrs["d"])
         if why:
