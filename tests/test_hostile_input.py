@@ -337,6 +337,12 @@ def test_other_viewboxes_still_read(tmp_path):
         svg.unlink()
 
 
+@pytest.mark.parametrize("sep, words", [(";", "separated by semicolons"), ("\t", "separated by tabs")])
+def test_a_csv_with_another_separator_says_so(tmp_path, sep, words):
+    path = write(tmp_path, "s.csv", "".join(f"{x}{sep}{y}\n" for x, y in ((0, 0), (1, 0), (1, 1), (0, 1))))
+    refused(tmp_path, paramopt_main, ["check", path], "s.csv: line 1: 1 column; expected 2", words, "by commas")
+
+
 def test_good_svg_transforms_still_read(tmp_path):
     svg = write(tmp_path, "t.svg", SVG.format(SVG_SQUARE.format('transform="translate(1, 2) scale(2) rotate(30 1 1)'
                                                                 ' skewX(5)" ', x=10)))
