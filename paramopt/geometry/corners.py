@@ -144,6 +144,9 @@ def corner_choice(boundary: Boundary, spec="geometry", tol=ANGLE_TOL):
             raise UsageError(f"--corners {excerpt(item, 40)}: write geometry, groups, a pattern of N/C letters, or "
                              f"K=nonconvex / K=convex (or K=N / K=C) for corners K in 1..{b}, e.g. "
                              "--corners 3=nonconvex,5=C")
+        if sources[k - 1] == "given" and flags[k - 1] != cls:
+            raise UsageError(f"--corners {excerpt(text, 40)}: corner {k} is given twice, as convex and as "
+                             "non-convex; keep one")
         flags[k - 1], sources[k - 1] = cls, "given"
     return tuple(flags), sources
 

@@ -156,6 +156,9 @@ def test_corner_choice_patterns_and_overrides(tmp_path):
     for bad in ("NCN", "3=maybe", "9=C", "x", "3"):
         with pytest.raises(UsageError, match="--corners"):
             corner_choice(B, bad)
+    with pytest.raises(UsageError, match="corner 3 is given twice, as convex and as non-convex"):
+        corner_choice(B, "3=convex,8=N,3=nonconvex")  # a typo: the later one used to win silently
+    assert corner_choice(B, "3=C,3=convex")[0] == corner_choice(B, "3=C")[0]  # the same twice is no conflict
 
 
 def test_check_lists_the_corners_near_180_and_the_override_is_used(tmp_path):
