@@ -59,3 +59,14 @@ def located(where, exc) -> str:
     """The message of ``exc`` prefixed with ``where`` (the file), unless it names it already."""
     msg = str(exc)
     return msg if msg.startswith(where) else f"{where}: {msg}"
+
+
+def conflict(pairs):
+    """The first ``(key, one value, another value)`` of ``(key, value)`` pairs in which a key comes twice with two
+    different values (a typo in an option such as ``--fit 2=8,2=10``: the later one used to win silently), or None."""
+    seen = {}
+    for key, value in pairs:
+        if key in seen and seen[key] != value:
+            return key, seen[key], value
+        seen.setdefault(key, value)
+    return None

@@ -2,7 +2,7 @@
 ``length=1,area=5`` on top of the geometry's (or the paper's)."""
 from __future__ import annotations
 
-from ..errors import UsageError
+from ..errors import UsageError, conflict
 
 WEIGHTS_HELP = ("weights of (6), e.g. area=2,orthogonality=0.1 (names length, uniformity, orthogonality, "
                 "skewness, area, or l, u, o, s, a): the names given replace the geometry's values, the "
@@ -22,7 +22,7 @@ def parse_weights(text) -> dict:
     from ..errors import SettingsError
     from ..solver.settings import NAMES, Weights, canonical_name
 
-    out = {}
+    given = []
     for part in filter(None, (t.strip() for t in text.split(","))):
         if "=" not in part:
             raise UsageError(f"--weights {part!r}: write name=value, names {', '.join(NAMES)}")
@@ -32,7 +32,12 @@ def parse_weights(text) -> dict:
             Weights.of({full: value, "area" if full != "area" else "length": 1.0})  # checks the value alone
         except SettingsError as exc:
             raise UsageError(f"--weights {part!r}: {exc}") from None
-        out[full] = float(value)
+        given.append((full, float(value)))
+    twice = conflict(given)
+    if twice:
+        raise UsageError(f"--weights {text[:60]!r}: {twice[0]} is given twice ({twice[1]:g} and {twice[2]:g}); "
+                         "keep one")
+    out = dict(given)
     if not out:
         raise UsageError("--weights is empty: write name=value, e.g. --weights area=2,orthogonality=0.1")
     return out

@@ -51,7 +51,7 @@ from dataclasses import dataclass
 
 from pagenum.io.limits import excerpt
 
-from ..errors import BoundaryError, SettingsError, UsageError
+from ..errors import BoundaryError, SettingsError, UsageError, conflict
 from .boundary import Boundary
 from .fitting import end_direction
 
@@ -136,6 +136,7 @@ def corner_choice(boundary: Boundary, spec="geometry", tol=ANGLE_TOL):
         base = items.pop(0).lower()
     flags = list(corner_flags(boundary, base, tol))
     sources = [base] * b
+    given = []
     for item in items:
         key, eq, value = item.partition("=")
         k = int(key) if key.strip().isdigit() and len(key.strip()) < 6 else 0
@@ -144,10 +145,12 @@ def corner_choice(boundary: Boundary, spec="geometry", tol=ANGLE_TOL):
             raise UsageError(f"--corners {excerpt(item, 40)}: write geometry, groups, a pattern of N/C letters, or "
                              f"K=nonconvex / K=convex (or K=N / K=C) for corners K in 1..{b}, e.g. "
                              "--corners 3=nonconvex,5=C")
-        if sources[k - 1] == "given" and flags[k - 1] != cls:
-            raise UsageError(f"--corners {excerpt(text, 40)}: corner {k} is given twice, as convex and as "
-                             "non-convex; keep one")
+        given.append((k, cls))
         flags[k - 1], sources[k - 1] = cls, "given"
+    twice = conflict(given)
+    if twice:
+        raise UsageError(f"--corners {excerpt(text, 40)}: corner {twice[0]} is given twice, as convex and as "
+                         "non-convex; keep one")
     return tuple(flags), sources
 
 

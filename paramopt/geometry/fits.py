@@ -33,7 +33,7 @@ from dataclasses import dataclass
 
 import numpy as np
 
-from ..errors import BoundaryError, UsageError
+from ..errors import BoundaryError, UsageError, conflict
 from .fitting import estimate_tangent
 
 POINTS_DEGREE, POINTS_CTRL = 3, 6
@@ -102,7 +102,15 @@ def parse_fit(text):
         out.append((key, n, d))
     if not out:
         raise UsageError("--fit is empty: write K=N or K=N:D, e.g. --fit 2=8")
+    twice = conflict((key, (n, d)) for key, n, d in out)
+    if twice:
+        raise UsageError(f"--fit {text[:40]!r}: segment {twice[0]} is given twice ({_fit_text(*twice[1])} and "
+                         f"{_fit_text(*twice[2])}); keep one")
     return tuple(out)
+
+
+def _fit_text(n, d):
+    return f"{n}" if d is None else f"{n}:{d}"
 
 
 def parse_tangents(text):
@@ -121,6 +129,10 @@ def parse_tangents(text):
             raise UsageError(f"--tangents {part[:40]!r}: write free, estimate, or K=ANGLE (corner K, the direction "
                              "of travel in degrees), e.g. --tangents estimate,3=90")
         given.append((corner, angle))
+    twice = conflict(given)
+    if twice:
+        raise UsageError(f"--tangents {text[:40]!r}: corner {twice[0]} is given twice ({twice[1]:g} and "
+                         f"{twice[2]:g} degrees); keep one")
     return estimate, tuple(given)
 
 

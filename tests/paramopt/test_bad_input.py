@@ -111,6 +111,8 @@ def test_bad_gismo_xml(tmp_path, change, words):
     (["--weights", "area=-1"], ["--weights", "area"]),
     (["--weights", "volume=1"], ["--weights", "unknown functional 'volume'"]),
     (["--weights", "area"], ["--weights", "name=value"]),
+    (["--weights", "area=1,o=0.1,a=2"], ["--weights", "area is given twice (1 and 2)"]),
+    (["--corners", "1=N,2=C,1=C"], ["--corners", "corner 1 is given twice"]),
     (["--weights", "length=0,uniformity=0,orthogonality=0,skewness=0,area=0"], ["--weights", "all weights are zero"]),
     (["--corners", "both"], ["--corners"]),
 ])

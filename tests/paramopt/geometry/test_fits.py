@@ -92,7 +92,10 @@ def test_the_message_for_too_few_points_says_how_to_choose(tmp_path):
     assert "5 points cannot determine 6 control points" in err and "--ctrl N" in err and "--fit K=N" in err
     code, _, err = run_main(main, ["check", str(path), "--ctrl", "5"])
     assert code == 0, err
-    for bad, words in (("7=5", "no segment '7'"), ("2=x", "write K=N"), ("2=3", "need 4..1000")):
+    code, _, err = run_main(main, ["check", str(path), "--ctrl", "5", "--fit", "2=5,2=5"])  # the same twice
+    assert code == 0, err
+    for bad, words in (("7=5", "no segment '7'"), ("2=x", "write K=N"), ("2=3", "need 4..1000"),
+                       ("2=8,3=6,2=9", "segment 2 is given twice (8 and 9)"), ("2=8,2=8:3", "(8 and 8:3)")):
         code, _, err = run_main(main, ["check", str(path), "--fit", bad])
         assert code == 2 and words in err and len(err.strip().splitlines()) == 1, err
 

@@ -143,6 +143,8 @@ def test_tangents_estimate_makes_smooth_joints_exactly_g1_and_given_ones_too(tmp
     code, out, err = run_main(main, ["check", str(path), "--ctrl", "5", "--tangents", "estimate,2=90"])
     assert code == 0, err
     assert "end tangents estimated and as given" in out and "end tangents estimated from the points" in out
+    code, out, err = run_main(main, ["check", str(path), "--ctrl", "5", "--tangents", "2=90,estimate,2=45"])
+    assert code == 2 and "corner 2 is given twice (90 and 45 degrees)" in err and len(err.splitlines()) == 1, err
 
 
 def test_corner_choice_patterns_and_overrides(tmp_path):
