@@ -188,6 +188,11 @@ def catalog_text():
     return CATALOG_TEXT
 
 
+def canonical_json(line):
+    """A JSON line's value, written canonically (``1`` and ``1.0`` differ)."""
+    return json.dumps(json.loads(line), sort_keys=True)
+
+
 def records(text):
     return [json.loads(line) for line in text.splitlines()[1:]]
 
@@ -227,8 +232,12 @@ def test_catalog_bytes(folder, content):
         fh.write(content)
     try:
         code = outcome(pagenum_main, ["verify", path], folder, "pagenum")
-        if code == 0:
-            assert content == catalog_text().encode()
+        if code == 0:  # accepted: the records are the original bytes (their digest covers them) and the header
+            # the original JSON value (whitespace around it is JSON's: a leading space was found by a random run)
+            header, _, rest = content.partition(b"\n")
+            original_header, _, original_rest = catalog_text().encode().partition(b"\n")
+            assert rest == original_rest
+            assert canonical_json(header) == canonical_json(original_header)
     finally:
         os.unlink(path)
 
