@@ -35,6 +35,17 @@ def test_version(prog):
     assert code == 0 and out.strip() == f"{prog} (pagtoolkit) {metadata.version('pagtoolkit')}"
 
 
+@pytest.mark.parametrize("prog, args, said", [
+    ("pagenum", ["fewest", "NNNN"], "pagenum fewest: error: unrecognized arguments: NNNN (see pagenum fewest --help)"),
+    ("pagenum", ["count", "6", "4", "extra"], "pagenum count: error: unrecognized arguments: extra (see pagenum count"),
+    ("paramopt", ["check", "hexagon", "--p-max", "3"], "paramopt check: error: unrecognized arguments: --p-max 3 (see "
+                                                      "paramopt check --help)")])
+def test_a_stray_argument_points_to_its_subcommands_help(prog, args, said):
+    """The subcommand's --help lists what it takes; the top-level one does not."""
+    code, out, err = run_main(COMMANDS[prog].main, args)
+    assert code == 2 and out == "" and err.strip().startswith(said), err
+
+
 @pytest.mark.parametrize("prog", COMMANDS)
 def test_help_imports_no_numerical_library(prog):
     code = (f"import sys\nfrom {prog}.cli import main\n"

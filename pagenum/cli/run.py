@@ -156,6 +156,17 @@ class OneLineParser(argparse.ArgumentParser):
     def error(self, message):
         self.exit(2, f"{self.prog}: error: {message} (see {self.prog} --help)\n")
 
+    def parse_args(self, args=None, namespace=None):
+        """As argparse's, but arguments left over after a subcommand are that subcommand's error (its
+        ``--help`` is the one that lists what it takes)."""
+        parsed, extras = self.parse_known_args(args, namespace)
+        if extras:
+            command = getattr(parsed, "command", None)
+            sub = next((a.choices[command] for a in self._actions
+                        if isinstance(a, argparse._SubParsersAction) and command in a.choices), self)
+            sub.error(f"unrecognized arguments: {' '.join(extras)}")
+        return parsed
+
 
 class _Version(argparse.Action):
     """``--version``: looked up only when asked (keeps ``--help`` fast)."""
