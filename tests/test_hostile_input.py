@@ -304,7 +304,8 @@ def test_bad_path_data_names_the_token(tmp_path, d, words):
 
 
 @pytest.mark.parametrize("root, inner", [('viewBox="0 0 100 00" width="100mm" height="80mm"', ""),
-                                         ('viewBox="0,0,0,0"', ""), ("", '<svg viewBox="0 0 40 0">{}</svg>')])
+                                         ('viewBox="0,0,0,0"', ""), ("", '<svg viewBox="0 0 40 0">{}</svg>'),
+                                         ('viewBox="0 0 1:00 100"', "")])  # read as 0 0 1 0 (a random fuzz run)
 def test_a_zero_viewbox_is_named(tmp_path, root, inner):
     """svgelements divides by a viewBox's width and height (a traceback, found by the fuzz tests)."""
     square = SVG_SQUARE.format("", x=10)

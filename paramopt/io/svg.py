@@ -137,17 +137,22 @@ def path_data_problem(d):
 
 
 def viewbox_problem(value):
-    """What is wrong with an ``<svg>``'s ``viewBox`` whose width or height is zero (svgelements divides by it), or None;
-    any other value it cannot use is ignored, as the units' rules do (:func:`~paramopt.geometry.units.svg_units`)."""
+    """What is wrong with an ``<svg>``'s ``viewBox`` whose width or height, as svgelements reads it (the first
+    four numbers in it), is zero: svgelements divides by them; or None.  Any other value it cannot use is
+    ignored, as the units' rules do (:func:`~paramopt.geometry.units.svg_units`)."""
+    import svgelements as se
+
     if value is None:
         return None
     try:
-        box = [float(v) for v in re.split(r"[\s,]+", str(value).strip())]
-    except ValueError:
+        box = se.Viewbox(str(value))
+        read = [box.x, box.y, box.width, box.height]
+    except Exception:  # noqa: BLE001 - svgelements' own reading; what it cannot read it does not use
         return None
-    if len(box) == 4 and (box[2] == 0 or box[3] == 0):
-        return "a zero width or height draws nothing (the viewBox needs a positive width and height); fix or remove it"
-    return None
+    if None in read or (read[2] != 0 and read[3] != 0):
+        return None
+    return (f"a zero width or height (read as {' '.join(f'{v:g}' for v in read)}) draws nothing (the viewBox "
+            "needs a positive width and height); fix or remove it")
 
 
 def _empty_extent(value):
