@@ -312,7 +312,7 @@ def test_a_zero_viewbox_is_named(tmp_path, root, inner):
     svg = write(tmp_path, "v.svg", f'<svg xmlns="http://www.w3.org/2000/svg" {root}>{inner.format(square) or square}'
                                    "</svg>\n")
     refused(tmp_path, paramopt_main, ["check", svg], "v.svg: line 1: <svg> attribute viewBox=",
-            "a zero width or height draws nothing")
+            "a zero width or height (read as", "draws nothing")
 
 
 @pytest.mark.parametrize("attrs, name", [('width="0" viewBox="0 0 100 80"', "width='0'"),
