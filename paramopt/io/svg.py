@@ -35,8 +35,8 @@ at G1 joints (:mod:`paramopt.geometry.joins`).
 
 The file is read through :func:`pagenum.io.xmldoc.parse_xml` first (no
 ``<!DOCTYPE``, bounded depth, well-formed; the elements' lines), and every
-``transform`` attribute is checked against the SVG grammar
-(:func:`transform_problem`), so that a bad ``matrix(...)`` is named by its
+element's attributes are checked (:mod:`paramopt.io.svg_attributes`: transforms,
+path data, viewBox and viewport), so that a bad ``matrix(...)`` is named by its
 element, line and attribute; coordinates must be finite and within
 :data:`~paramopt.geometry.limits.COORDINATE_LIMIT`.
 """
@@ -44,12 +44,11 @@ from __future__ import annotations
 
 import math
 import pathlib
-import re
 import xml.etree.ElementTree as ET
 
 import numpy as np
 
-from pagenum.io.limits import clip, excerpt
+from pagenum.io.limits import clip
 from pagenum.io.xmldoc import parse_xml
 
 from ..errors import BoundaryError, located
@@ -62,17 +61,11 @@ from ..geometry.provenance import Reading
 from ..geometry.segments import Segment
 from ..geometry.spline import SplineSpace
 from ..geometry.units import svg_units
+from .svg_attributes import attribute_problem, local_name
 
 APPROX_REL_TOL = 1e-5  # arcs: largest error, relative to the bounding-box diagonal of the path
 COMMANDS = {"close": ("Z", "closing line"), "line": ("L", "line"), "quadratic": ("Q", "quadratic Bézier"),
             "cubic": ("C", "cubic Bézier"), "arc": ("A", "elliptical arc")}
-TRANSFORM_ARITY = {"matrix": (6,), "translate": (1, 2), "scale": (1, 2), "rotate": (1, 3), "skewx": (1,),
-                   "skewy": (1,)}
-"""How many numbers each SVG transform takes (SVG 1.1, 7.6)."""
-_VALUE = r"[+-]?(?:\d+\.?\d*|\.\d+)(?:[eE][+-]?\d+)?"  # a number as SVG writes it
-_NUMBER = _VALUE + r"(?:deg|rad|grad|turn|px|pt|pc|mm|cm|in|em|ex|%)?"
-_TRANSFORM = re.compile(r"\s*([A-Za-z]+)\s*\(([^()]*)\)\s*,?")
-_PATH_TOKEN = re.compile(rf"[MmLlHhVvCcSsQqTtAaZz]|{_VALUE}|[\s,]+")
 
 
 def read_boundary(path, join_smooth=False, fit: FitChoice | None = None, **kw):
@@ -90,112 +83,13 @@ def read_boundary(path, join_smooth=False, fit: FitChoice | None = None, **kw):
         raise BoundaryError(located(str(path), exc)) from None
 
 
-def transform_problem(text):
-    """What is wrong with an SVG ``transform`` attribute value, or None."""
-    pos, end = 0, len(text.rstrip())
-    while pos < end:
-        m = _TRANSFORM.match(text, pos)
-        if m is None:
-            return f"{excerpt(text[pos:].strip(), 40)} is not a transform such as matrix(a b c d e f)"
-        name, values = m.group(1), [v for v in re.split(r"[\s,]+", m.group(2).strip()) if v]
-        arity = TRANSFORM_ARITY.get(name.lower())
-        if arity is None:
-            return f"{excerpt(name, 20)}(...) is not an SVG transform (matrix, translate, scale, rotate, skewX, skewY)"
-        bad = next((v for v in values if not re.fullmatch(_NUMBER, v)), None)
-        if bad is not None:
-            return f"{name}(...): {excerpt(bad, 30)} is not a number"
-        if len(values) not in arity:
-            return f"{name}(...) takes {' or '.join(map(str, arity))} numbers, got {len(values)}"
-        if _singular(name.lower(), values):
-            return f"{name}({clip(m.group(2).strip(), 30)}) is singular: it maps the drawing onto a line or a point"
-        pos = m.end()
-    return None
-
-
-def _singular(name, values):
-    """Whether a transform of numbers ``values`` (units ignored) has determinant 0."""
-    try:
-        v = [float(re.match(_VALUE, x).group()) for x in values]
-    except (AttributeError, ValueError, OverflowError):
-        return False
-    if name == "matrix":
-        return v[0] * v[3] - v[1] * v[2] == 0
-    return name == "scale" and (v[0] == 0 or v[-1] == 0)
-
-
-def path_data_problem(d):
-    """What is wrong with a path's ``d`` attribute (a character that is no command, number or separator), or None
-    (svgelements stops at it and keeps what came before)."""
-    pos = 0
-    while pos < len(d):
-        m = _PATH_TOKEN.match(d, pos)
-        if m is None:
-            return (f"{excerpt(d[pos:pos + 12], 20)} at character {pos + 1} is not a path command or a number "
-                    f"(expected M, L, H, V, C, S, Q, T, A, Z and numbers)")
-        pos = m.end()
-    return None
-
-
-def viewbox_problem(value):
-    """What is wrong with an ``<svg>``'s ``viewBox`` whose width or height, as svgelements reads it (the first
-    four numbers in it), is zero: svgelements divides by them; or None.  Any other value it cannot use is
-    ignored, as the units' rules do (:func:`~paramopt.geometry.units.svg_units`)."""
-    import svgelements as se
-
-    if value is None:
-        return None
-    try:
-        box = se.Viewbox(str(value))
-        read = [box.x, box.y, box.width, box.height]
-    except Exception:  # noqa: BLE001 - svgelements' own reading; what it cannot read it does not use
-        return None
-    if None in read or (read[2] != 0 and read[3] != 0):
-        return None
-    return (f"a zero width or height (read as {' '.join(f'{v:g}' for v in read)}) draws nothing (the viewBox "
-            "needs a positive width and height); fix or remove it")
-
-
-def _empty_extent(value):
-    """Whether a viewport ``width``/``height`` is a zero or infinite number (beside a viewBox, svgelements
-    then drops every shape; without one it is not used); a negative or unreadable one is left to the units' rules."""
-    m = re.match(r"\s*(" + _VALUE + ")", str(value)) if value is not None else None
-    return m is not None and (float(m.group(1)) == 0 or not math.isfinite(float(m.group(1))))
-
-
-def _check_element(tag, attrs):
-    """What is wrong with an element's ``transform`` attributes, or None."""
-    for name in ("transform", "gradientTransform", "patternTransform"):
-        value = attrs.get(name)
-        if value is not None:
-            why = transform_problem(value)
-            if why:
-                return f"attribute {name}={clip(repr(value), 50)}: {why}"
-    if _local(tag) == "svg":  # (a marker's viewBox is not used)
-        why = viewbox_problem(attrs.get("viewBox"))
-        if why:
-            return f"attribute viewBox={clip(repr(attrs['viewBox']), 50)}: {why}"
-        for name in ("width", "height"):
-            if attrs.get("viewBox") is not None and _empty_extent(attrs.get(name)):
-                return (f"attribute {name}={clip(repr(attrs[name]), 30)}: with a viewBox, a zero or infinite {name} "
-                        "draws nothing (the drawing would be empty); fix or remove it")
-    if _local(tag) == "path" and attrs.get("d") is not None:
-        why = path_data_problem(attrs["d"])
-        if why:
-            return f"attribute d: {why}"
-    return None
-
-
-def _local(tag):
-    return tag.rpartition(":")[2].rpartition("}")[2]
-
-
 def _tree(path):
     """The element tree (lines), every ``transform`` checked (see the module docstring)."""
     root = parse_xml(path, BoundaryError)
     stack = [root]
     while stack:
         node = stack.pop()
-        why = _check_element(node.tag, node.attrib)
+        why = attribute_problem(node.tag, node.attrib)
         if why:
             raise BoundaryError(f"{path}: line {node.line}: <{node.tag}> {why}")
         stack.extend(node.children[::-1])
@@ -330,7 +224,7 @@ def _line_of(tree, e):
     stack = [tree]
     while stack:
         node = stack.pop()
-        if _local(node.tag).lower() == tag:
+        if local_name(node.tag).lower() == tag:
             same.append(node)
         stack.extend(node.children)
     if ident is not None:
