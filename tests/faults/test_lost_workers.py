@@ -166,17 +166,19 @@ def test_stop_does_not_wait_for_an_executor_that_holds_its_lock():
     assert (how, codes) == ("returned", [])
 
 
-def test_a_bug_with_a_thread_left_running_is_its_traceback_and_exit_1():
-    code, out, err = _run(STUCK + "import runpy\nimport pagenum.cli.run as run\n"
-                                  "def bug(args):\n    raise RuntimeError('a bug')\n"
-                                  "run.dispatch = bug\nsys.argv = ['pagenum', 'count', '8', '6']\n"
-                                  "runpy.run_module('pagenum', run_name='__main__', alter_sys=True)")
-    assert code == 1 and err.count("Traceback") == 1 and "RuntimeError: a bug" in err, err
+A_BUG = """
+import runpy, sys
+import pagenum.cli.run as run
+def bug(args):
+    raise RuntimeError('a bug')
+run.dispatch = bug
+sys.argv = ['pagenum', 'count', '8', '6']
+runpy.run_module('pagenum', run_name='__main__', alter_sys=True)
+"""
 
 
-def test_a_bug_without_a_stuck_thread_is_python_s_own_traceback():
-    code, out, err = _run(AS_FROM_A_TERMINAL + "import runpy, sys\nimport pagenum.cli.run as run\n"
-                                               "def bug(args):\n    raise RuntimeError('a bug')\n"
-                                               "run.dispatch = bug\nsys.argv = ['pagenum', 'count', '8', '6']\n"
-                                               "runpy.run_module('pagenum', run_name='__main__', alter_sys=True)")
+@pytest.mark.parametrize("before", [STUCK, AS_FROM_A_TERMINAL], ids=["a thread left running", "none left"])
+def test_a_bug_is_its_traceback_once_and_exit_1(before):
+    """With a thread left running the process ends after the traceback (it hung); without, Python's own exit."""
+    code, out, err = _run(before + A_BUG)
     assert code == 1 and err.count("Traceback") == 1 and "RuntimeError: a bug" in err, err
