@@ -317,7 +317,8 @@ def test_a_zero_viewbox_is_named(tmp_path, root, inner):
 
 @pytest.mark.parametrize("attrs, name", [('width="0" viewBox="0 0 100 80"', "width='0'"),
                                          ('height="0.0mm" viewBox="a b c d"', "height='0.0mm'"),
-                                         ('width="1e999mm" viewBox="0 0 100 80"', "width='1e999mm'")])
+                                         ('width="1e999mm" viewBox="0 0 100 80"', "width='1e999mm'"),
+                                         ('width="auto" viewBox="0 0 100 80"', "width='auto'")])  # read as 0
 def test_a_zero_viewport_beside_a_viewbox_is_named(tmp_path, attrs, name):
     """svgelements drops every shape: the message was "0 shapes with a path", of a file that has one."""
     svg = write(tmp_path, "v.svg", f'<svg xmlns="http://www.w3.org/2000/svg" {attrs}>{SVG_SQUARE.format("", x=10)}'

@@ -74,9 +74,8 @@ def read_csv_rows(path):
         raise BoundaryError(f"{path}: no rows; expected x,y corner rows or segment,x,y point rows")
     width = len(rows[0][1])
     if width not in (2, 3):
-        other = next((c for c in ";\t" if c in rows[0][1][0]), None) if width == 1 else None
-        hint = f" (the fields are separated by {'semicolons' if other == ';' else 'tabs'}: separate them by commas)" \
-            if other else ""
+        found = [name for sep, name in ((";", "semicolons"), ("\t", "tabs")) if width == 1 and sep in rows[0][1][0]]
+        hint = f" (the fields are separated by {found[0]}: separate them by commas)" if found else ""
         raise BoundaryError(f"{path}: line {rows[0][0]}: {width} column{'s' * (width != 1)}; expected 2 (x,y: the "
                             f"corners of a polygon) or 3 (segment,x,y: points of each segment){hint}")
     for n, r in rows:

@@ -86,15 +86,19 @@ def viewbox_problem(value):
             "needs a positive width and height); fix or remove it")
 
 
-def _empty_extent(value):
-    """Whether a viewport ``width``/``height`` is a zero or infinite number (beside a viewBox, svgelements
-    then drops every shape; without one it is not used); a negative or unreadable one is left to the units' rules."""
-    m = re.match(r"\s*(" + _VALUE + ")", str(value)) if value is not None else None
-    return m is not None and (float(m.group(1)) == 0 or not math.isfinite(float(m.group(1))))
+def _extent_read(value):
+    """A viewport ``width``/``height`` as svgelements reads it (``auto`` is 0, ``1e999mm`` is inf), or None."""
+    import svgelements as se
+
+    try:
+        return None if value is None else float(se.Length(str(value)).amount)
+    except Exception:  # noqa: BLE001 - what svgelements cannot read it does not use
+        return None
 
 
 def attribute_problem(tag, attrs):
-    """What is wrong with an element's ``transform`` attributes, or None."""
+    """What is wrong with an element's attributes (its transforms; an ``<svg>``'s viewBox and viewport; a
+    ``<path>``'s data), or None.  ViewBox and viewport are judged as svgelements reads them."""
     for name in ("transform", "gradientTransform", "patternTransform"):
         value = attrs.get(name)
         if value is not None:
@@ -106,9 +110,10 @@ def attribute_problem(tag, attrs):
         if why:
             return f"attribute viewBox={clip(repr(attrs['viewBox']), 50)}: {why}"
         for name in ("width", "height"):
-            if attrs.get("viewBox") is not None and _empty_extent(attrs.get(name)):
+            extent = _extent_read(attrs.get(name)) if attrs.get("viewBox") is not None else None
+            if extent is not None and (extent == 0 or not math.isfinite(extent)):
                 return (f"attribute {name}={clip(repr(attrs[name]), 30)}: with a viewBox, a zero or infinite {name} "
-                        "draws nothing (the drawing would be empty); fix or remove it")
+                        f"(read as {extent:g}) draws nothing (the drawing would be empty); fix or remove it")
     if local_name(tag) == "path" and attrs.get("d") is not None:
         why = path_data_problem(attrs["d"])
         if why:
