@@ -1,0 +1,162 @@
+"""Benchmark: every valid PAG with exactly p patches solved, resumable (the layer a pruned search cannot prune).
+
+    OPENBLAS_NUM_THREADS=1 python bench/exact_layer.py NAME P --journal FILE [--workers 2] [--chunk 256]
+                                                     [--reference P:ID ...] [--limit N]
+
+Where the best layout has p = p_max, no proven bound prunes the layer p_max (``proofs/lower_bounds.md`` §5;
+``bench/bound_gap.py``), so the exact answer for p <= p_max is the better of the exact answer for p <= p_max - 1
+(a ``paramopt solve --prune`` run) and the best certified-regular PAG of this layer, ties by (p, id) as in
+``proofs/lower_bounds.md``, Theorem 4.  This script solves the layer as the search does (the example's Problem,
+the geometry's corners, ``solve_group`` in groups of 16, the full-cell ids of generator G) on ``--workers``
+processes, in chunks of ``--chunk`` consecutive valid PAGs.  Each finished chunk is one line of ``--journal``
+(JSON, flushed and fsynced), so the run can be stopped (Ctrl-C, SIGTERM, a lost machine) and started again with
+the same command: it skips the chunks the journal holds (a torn last line is ignored).  ``--reference P:ID``
+solves that PAG first and prints its (6) (to check that the solver is the one of an earlier recorded run).
+Prints a Markdown table: valid PAGs (counted without listing, and listed), solved, certified regular, the best
+certified and the best overall, the CPU of the solves, wall time, and the CPU divided by 64 (a 64-core cluster).
+"""
+from __future__ import annotations
+
+import argparse
+import concurrent.futures as cf
+import itertools
+import json
+import multiprocessing
+import os
+import sys
+import time
+
+os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
+
+_PROBLEM = None
+
+
+def _start(name):
+    global _PROBLEM
+    from paramopt.solver.problem import Problem
+
+    _PROBLEM = Problem.of(name)
+
+
+def solve_chunk(b, items, group=16):
+    """Rows ``[id, (6), regular, certificate status, iterations]`` of the PAGs ``items`` ((rank, code) pairs), and
+    the CPU seconds they took in this process."""
+    from pagenum import PAG
+    from paramopt.solver.solve import solve_group
+
+    t = time.process_time()
+    pags = [PAG.from_code(b, code) for _, code in items]
+    sols = []
+    for k in range(0, len(pags), group):
+        sols += solve_group(_PROBLEM, pags[k:k + group])
+    rows = [[rank + 1, s.objective, s.regular, s.regularity, s.iterations] for (rank, _), s in zip(items, sols)]
+    return rows, time.process_time() - t
+
+
+def read_journal(path, header):
+    """``{chunk: line}`` of a journal written for ``header`` (a torn last line is dropped)."""
+    if not os.path.exists(path):
+        return {}
+    done = {}
+    with open(path, encoding="utf-8") as f:
+        lines = f.read().split("\n")
+    try:
+        first = json.loads(lines[0])
+    except ValueError:
+        sys.exit(f"{path}: line 1: not a journal header; give another --journal")
+    if first != header:
+        sys.exit(f"{path}: line 1: a journal of {first}, not of {header}; give another --journal")
+    for line in lines[1:]:
+        try:
+            rec = json.loads(line)
+        except ValueError:
+            continue  # the torn last line of a killed run
+        done[rec["chunk"]] = rec
+    return done
+
+
+def append(f, rec):
+    f.write(json.dumps(rec, separators=(",", ":")) + "\n")
+    f.flush()
+    os.fsync(f.fileno())
+
+
+def main():
+    ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
+    ap.add_argument("name")
+    ap.add_argument("p", type=int)
+    ap.add_argument("--journal", required=True)
+    ap.add_argument("--workers", type=int, default=2)
+    ap.add_argument("--chunk", type=int, default=256)
+    ap.add_argument("--reference", action="append", default=[], help="P:ID of a PAG to solve first and print")
+    ap.add_argument("--limit", type=int, help="only the first N valid PAGs (a trial run)")
+    args = ap.parse_args()
+
+    import pagenum
+    from pagenum import Cell
+    from pagenum.generators.canonical_growth import iter_ranked_codes
+    from paramopt.layout_search.search import corner_pattern
+    from paramopt.solver.problem import Problem
+    from paramopt.solver.solve import solve_group
+    from tqdm import tqdm
+
+    problem = Problem.of(args.name)
+    b, pattern = problem.b, corner_pattern(problem.boundary, "geometry")
+    letters = str(pattern)
+    for ref in args.reference:
+        q, i = map(int, ref.split(":"))
+        s = solve_group(problem, [Cell(b, q).unrank(i - 1)])[0]
+        print(f"reference ({b}|{q}|{i}): (6) = {s.objective!r}, {s.regularity}")
+    counted = pagenum.count(b, args.p, pattern=letters)
+    total = counted if args.limit is None else min(counted, args.limit)
+    header = {"name": args.name, "p": args.p, "pattern": letters, "chunk": args.chunk, "limit": args.limit}
+    done = read_journal(args.journal, header)
+    t0 = time.time()
+    codes = itertools.islice(iter_ranked_codes(b, args.p, letters), total)
+    chunks = iter(lambda: list(itertools.islice(codes, args.chunk)), [])
+    ctx = multiprocessing.get_context("spawn")
+    with open(args.journal, "a", encoding="utf-8") as journal, \
+            cf.ProcessPoolExecutor(args.workers, mp_context=ctx, initializer=_start, initargs=(args.name,)) as pool, \
+            tqdm(total=total, unit="PAG", desc=f"{args.name} p = {args.p}",
+                 initial=sum(len(r["rows"]) for r in done.values())) as bar:
+        if os.path.getsize(args.journal) == 0:
+            append(journal, header)
+        running = {}
+        for k, items in enumerate(chunks):
+            if k in done:
+                continue
+            running[pool.submit(solve_chunk, b, items)] = k
+            while len(running) >= 2 * args.workers:
+                finished, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
+                for fut in finished:
+                    _record(journal, done, running.pop(fut), fut.result(), bar)
+        for fut in cf.as_completed(list(running)):
+            _record(journal, done, running.pop(fut), fut.result(), bar)
+    report(args, counted, done, time.time() - t0)
+
+
+def _record(journal, done, k, result, bar):
+    rows, cpu = result
+    rec = {"chunk": k, "cpu": cpu, "rows": rows}
+    append(journal, rec)
+    done[k] = rec
+    bar.update(len(rows))
+
+
+def report(args, counted, done, wall):
+    rows = [r for rec in done.values() for r in rec["rows"]]
+    cpu = sum(rec["cpu"] for rec in done.values())
+    regular = sorted((f, i) for i, f, ok, _, _ in rows if ok)
+    best_any = min(((f, i) for i, f, *_ in rows), default=None)
+    best = f"({args.p}, {regular[0][1]}): {regular[0][0]:.6f}" if regular else "none"
+    print(f"\n| {args.name} p = {args.p} | valid (counted) | solved | certified regular | best certified | "
+          f"best overall | solve CPU s | wall s (this run) | CPU / 64 s |")
+    print("|---|---|---|---|---|---|---|---|---|")
+    print(f"| | {counted} | {len(rows)} | {len(regular)} | {best} | "
+          f"{'-' if best_any is None else f'({args.p}, {best_any[1]}): {best_any[0]:.6f}'} | {cpu:.0f} | "
+          f"{wall:.0f} | {cpu / 64:.0f} |")
+    print(f"load average {os.getloadavg()[0]:.1f}")
+
+
+if __name__ == "__main__":
+    main()
