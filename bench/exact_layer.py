@@ -58,19 +58,26 @@ def read_journal(path, header):
     if not os.path.exists(path):
         return {}
     done = {}
-    with open(path, encoding="utf-8") as f:
-        lines = f.read().split("\n")
+    with open(path, "rb") as f:
+        data = f.read()
+    whole = data[:data.rfind(b"\n") + 1]  # a killed run's torn last line is cut off before appending
+    lines = whole.decode("utf-8").split("\n")[:-1]
+    if len(whole) < len(data):
+        with open(path, "r+b") as f:
+            f.truncate(len(whole))
+    if not lines:
+        return {}  # killed before its header was written: a new journal
     try:
         first = json.loads(lines[0])
-    except ValueError:
+    except (ValueError, IndexError):
         sys.exit(f"{path}: line 1: not a journal header; give another --journal")
     if first != header:
         sys.exit(f"{path}: line 1: a journal of {first}, not of {header}; give another --journal")
-    for line in lines[1:]:
+    for n, line in enumerate(lines[1:], 2):
         try:
             rec = json.loads(line)
         except ValueError:
-            continue  # the torn last line of a killed run
+            sys.exit(f"{path}: line {n}: not a journal line; give another --journal")
         done[rec["chunk"]] = rec
     return done
 
