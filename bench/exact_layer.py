@@ -61,15 +61,10 @@ def read_journal(path, header):
     with open(path, "rb") as f:
         data = f.read()
     whole = data[:data.rfind(b"\n") + 1]  # a killed run's torn last line is cut off before appending
-    lines = whole.decode("utf-8").split("\n")[:-1]
-    if len(whole) < len(data):
-        with open(path, "r+b") as f:
-            f.truncate(len(whole))
-    if not lines:
-        return {}  # killed before its header was written: a new journal
+    lines = whole.decode("utf-8", errors="replace").split("\n")[:-1]
     try:
-        first = json.loads(lines[0])
-    except (ValueError, IndexError):
+        first = json.loads(lines[0]) if lines else header  # killed before its header was written: a new journal
+    except ValueError:
         sys.exit(f"{path}: line 1: not a journal header; give another --journal")
     if first != header:
         sys.exit(f"{path}: line 1: a journal of {first}, not of {header}; give another --journal")
@@ -79,6 +74,9 @@ def read_journal(path, header):
         except ValueError:
             sys.exit(f"{path}: line {n}: not a journal line; give another --journal")
         done[rec["chunk"]] = rec
+    if len(whole) < len(data):  # only a journal of this run is ever cut
+        with open(path, "r+b") as f:
+            f.truncate(len(whole))
     return done
 
 
