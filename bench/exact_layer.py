@@ -62,9 +62,13 @@ def read_journal(path, header):
         data = f.read()
     whole = data[:data.rfind(b"\n") + 1]  # a killed run's torn last line is cut off before appending
     lines = whole.decode("utf-8", errors="replace").split("\n")[:-1]
+    if not lines and header_line(header).startswith(data):
+        first = header  # killed while its header was written: a new journal
+    else:
+        first = None
     try:
-        first = json.loads(lines[0]) if lines else header  # killed before its header was written: a new journal
-    except ValueError:
+        first = first or json.loads(lines[0])
+    except (ValueError, IndexError):
         sys.exit(f"{path}: line 1: not a journal header; give another --journal")
     if first != header:
         sys.exit(f"{path}: line 1: a journal of {first}, not of {header}; give another --journal")
@@ -80,8 +84,12 @@ def read_journal(path, header):
     return done
 
 
+def header_line(rec) -> bytes:
+    return (json.dumps(rec, separators=(",", ":")) + "\n").encode()
+
+
 def append(f, rec):
-    f.write(json.dumps(rec, separators=(",", ":")) + "\n")
+    f.write(header_line(rec).decode())
     f.flush()
     os.fsync(f.fileno())
 
