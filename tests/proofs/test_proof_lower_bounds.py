@@ -1,7 +1,7 @@
 """Check of proofs/lower_bounds.md: the identities with sympy (Lemma A, completing the square, the Schur
 complement, discrete Cauchy–Schwarz, Lagrange, Green for a biquadratic patch and the exactness of the
 Gauss rule for det), the area sum over a real layout with the engine's kernel, and Theorem 4 (the stop
-rule) by brute force on random instances, ties included."""
+rule, and the Remark on adding a layer) by brute force on random instances, ties included."""
 import itertools
 import random
 
@@ -125,6 +125,31 @@ def test_theorem_4_stop_rule_brute_force():
             solved.append(j)
             if regular[j]:
                 best = objs[j] if best is None else min(best, objs[j])
+        mine = choose([objs[j] for j in solved], [regular[j] for j in solved], [keys[j] for j in solved], tol)
+        expect = choose(objs, regular, keys, tol)
+        assert (None if mine is None else solved[mine]) == expect
+
+
+def test_remark_one_more_layer_brute_force():
+    """The Remark after Theorem 4: a pruned run on p <= P - 1 joined with the whole layer P solved
+    chooses what the exhaustive search over p <= P chooses (ties by (p, id) across the layers)."""
+    rng = random.Random(11)
+    tol = 1e-3
+    for _ in range(3000):
+        n = rng.randint(1, 10)
+        ps = [rng.randint(1, 3) for _ in range(n)]
+        objs = [rng.choice([1.0, 1.0005, 1.002, 2.0, 3.0]) * rng.choice([1, 1, 1.0001]) for _ in range(n)]
+        regular = [rng.random() < 0.6 for _ in range(n)]
+        lbs = [o * rng.choice([1.0, 0.999, 0.9, 0.5]) for o in objs]
+        keys = list(zip(ps, range(n)))
+        solved, best = [], None
+        for j in sorted((j for j in range(n) if ps[j] < 3), key=lambda j: (lbs[j], keys[j])):
+            if best is not None and lbs[j] > best + tol * abs(best):
+                break
+            solved.append(j)
+            if regular[j]:
+                best = objs[j] if best is None else min(best, objs[j])
+        solved += [j for j in range(n) if ps[j] == 3]
         mine = choose([objs[j] for j in solved], [regular[j] for j in solved], [keys[j] for j in solved], tol)
         expect = choose(objs, regular, keys, tol)
         assert (None if mine is None else solved[mine]) == expect
