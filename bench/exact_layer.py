@@ -23,6 +23,7 @@ import itertools
 import json
 import multiprocessing
 import os
+import signal
 import sys
 import time
 
@@ -94,7 +95,12 @@ def append(f, rec):
     os.fsync(f.fileno())
 
 
+def _interrupt(signum, frame):
+    raise KeyboardInterrupt
+
+
 def main():
+    signal.signal(signal.SIGTERM, _interrupt)
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("name")
     ap.add_argument("p", type=int)
@@ -135,16 +141,25 @@ def main():
         if os.path.getsize(args.journal) == 0:
             append(journal, header)
         running = {}
-        for k, items in enumerate(chunks):
-            if k in done:
-                continue
-            running[pool.submit(solve_chunk, b, items)] = k
-            while len(running) >= 2 * args.workers:
-                finished, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
-                for fut in finished:
-                    _record(journal, done, running.pop(fut), fut.result(), bar)
-        for fut in cf.as_completed(list(running)):
-            _record(journal, done, running.pop(fut), fut.result(), bar)
+        try:
+            for k, items in enumerate(chunks):
+                if k in done:
+                    continue
+                running[pool.submit(solve_chunk, b, items)] = k
+                while len(running) >= 2 * args.workers:
+                    finished, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
+                    for fut in finished:
+                        _record(journal, done, running.pop(fut), fut.result(), bar)
+            for fut in cf.as_completed(list(running)):
+                _record(journal, done, running.pop(fut), fut.result(), bar)
+        except KeyboardInterrupt:  # Ctrl-C, or SIGTERM (below): the chunks not journaled are dropped
+            workers = list((getattr(pool, "_processes", None) or {}).values())
+            pool.shutdown(wait=False, cancel_futures=True)
+            for proc in workers:
+                proc.terminate()
+            bar.close()
+            sys.exit(f"stopped: {len(done)} chunks ({sum(len(r['rows']) for r in done.values())} PAGs) are in "
+                     f"{args.journal}; the same command resumes")
     report(args, counted, done, time.time() - t0)
 
 
