@@ -2,6 +2,7 @@
 
     OPENBLAS_NUM_THREADS=1 python bench/exact_layer.py NAME P --journal FILE [--workers 2] [--chunk 256]
                                                      [--reference P:ID ...] [--limit N]
+    python bench/exact_layer.py NAME P --journal FILE[.gz] --report     # the table of a journal, nothing solved
 
 Where the best layout has p = p_max, no proven bound prunes the layer p_max (``proofs/lower_bounds.md`` §5;
 ``bench/bound_gap.py``), so the exact answer for p <= p_max is the better of the exact answer for p <= p_max - 1
@@ -14,11 +15,13 @@ the same command: it skips the chunks the journal holds (a torn last line is ign
 solves that PAG first and prints its (6) (to check that the solver is the one of an earlier recorded run).
 Prints a Markdown table: valid PAGs (counted without listing, and listed), solved, certified regular, the best
 certified and the best overall, the CPU of the solves, wall time, and the CPU divided by 64 (a 64-core cluster).
+``--report`` prints that table from a journal (whole or partial; gzipped too) without solving or changing it.
 """
 from __future__ import annotations
 
 import argparse
 import concurrent.futures as cf
+import gzip
 import itertools
 import json
 import multiprocessing
@@ -54,12 +57,13 @@ def solve_chunk(b, items, group=16):
     return rows, time.process_time() - t
 
 
-def read_journal(path, header):
-    """``{chunk: line}`` of a journal written for ``header`` (a torn last line is dropped)."""
+def read_journal(path, header, repair=True):
+    """``{chunk: line}`` of a journal written for ``header`` (a torn last line is dropped, and cut off the file
+    if ``repair``; a ``.gz`` journal is only read)."""
     if not os.path.exists(path):
         return {}
     done = {}
-    with open(path, "rb") as f:
+    with (gzip.open if path.endswith(".gz") else open)(path, "rb") as f:
         data = f.read()
     whole = data[:data.rfind(b"\n") + 1]  # a killed run's torn last line is cut off before appending
     lines = whole.decode("utf-8", errors="replace").split("\n")[:-1]
@@ -79,7 +83,7 @@ def read_journal(path, header):
         except ValueError:
             sys.exit(f"{path}: line {n}: not a journal line; give another --journal")
         done[rec["chunk"]] = rec
-    if len(whole) < len(data):  # only a journal of this run is ever cut
+    if repair and len(whole) < len(data) and not path.endswith(".gz"):  # only a journal of this run is cut
         with open(path, "r+b") as f:
             f.truncate(len(whole))
     return done
@@ -109,7 +113,12 @@ def main():
     ap.add_argument("--chunk", type=int, default=256)
     ap.add_argument("--reference", action="append", default=[], help="P:ID of a PAG to solve first and print")
     ap.add_argument("--limit", type=int, help="only the first N valid PAGs (a trial run)")
+    ap.add_argument("--report", action="store_true", help="print the table of --journal; solve nothing")
     args = ap.parse_args()
+    if args.report:
+        return report_journal(args)
+    if args.journal.endswith(".gz"):
+        sys.exit(f"{args.journal}: a gzipped journal is only read (--report); gunzip it to resume the run")
 
     import pagenum
     from pagenum import Cell
@@ -171,6 +180,21 @@ def _record(journal, done, k, result, bar):
     bar.update(len(rows))
 
 
+def report_journal(args):
+    """The table of a journal without solving (``--report``); the header must be the one this command writes."""
+    import pagenum
+    from paramopt.layout_search.search import corner_pattern
+    from paramopt.solver.problem import Problem
+
+    if not os.path.exists(args.journal):
+        sys.exit(f"{args.journal}: no such journal")
+    problem = Problem.of(args.name)
+    letters = str(corner_pattern(problem.boundary, "geometry"))
+    header = {"name": args.name, "p": args.p, "pattern": letters, "chunk": args.chunk, "limit": args.limit}
+    done = read_journal(args.journal, header, repair=False)
+    report(args, pagenum.count(problem.b, args.p, pattern=letters), done, None)
+
+
 def report(args, counted, done, wall):
     rows = [r for rec in done.values() for r in rec["rows"]]
     cpu = sum(rec["cpu"] for rec in done.values())
@@ -182,7 +206,9 @@ def report(args, counted, done, wall):
     print("|---|---|---|---|---|---|---|---|---|")
     print(f"| | {counted} | {len(rows)} | {len(regular)} | {best} | "
           f"{'-' if best_any is None else f'({args.p}, {best_any[1]}): {best_any[0]:.6f}'} | {cpu:.0f} | "
-          f"{wall:.0f} | {cpu / 64:.0f} |")
+          f"{'-' if wall is None else f'{wall:.0f}'} | {cpu / 64:.0f} |")
+    if len(rows) < min(counted, args.limit or counted):
+        print(f"partial: {len(rows)} of {counted} solved; the run's command resumes it")
     print(f"load average {os.getloadavg()[0]:.1f}")
 
 

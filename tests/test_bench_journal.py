@@ -53,3 +53,42 @@ def test_a_damaged_inner_line_is_refused(tmp_path):
     with pytest.raises(SystemExit, match="line 2"):
         exact_layer.read_journal(str(path), HEADER)
     assert path.read_bytes() == content
+
+
+def test_report_reads_a_gzipped_partial_journal_and_changes_nothing(tmp_path, capsys):
+    import argparse
+    import gzip
+
+    from paramopt.layout_search.search import corner_pattern
+    from paramopt.solver.problem import Problem
+
+    letters = str(corner_pattern(Problem.of("ship").boundary, "geometry"))
+    header = {"name": "ship", "p": 13, "pattern": letters, "chunk": 256, "limit": None}
+    rows0 = [[5, 30.0, False, "certified-singular", 9], [9, 41.5, True, "certified-regular", 7]]
+    rows1 = [[12, 40.25, True, "certified-regular", 8], [14, 50.0, True, "certified-regular", 8]]
+    content = line(header) + line({"chunk": 0, "cpu": 3.0, "rows": rows0}) + line(
+        {"chunk": 1, "cpu": 5.0, "rows": rows1}) + b'{"chunk": 2, "cp'
+    path = tmp_path / "j.jsonl.gz"
+    path.write_bytes(gzip.compress(content))
+    before = path.read_bytes()
+    args = argparse.Namespace(name="ship", p=13, journal=str(path), chunk=256, limit=None)
+    exact_layer.report_journal(args)
+    table = capsys.readouterr().out.splitlines()
+    cells = [c.strip() for c in table[3].split("|")]
+    # 4 solved, 3 regular, the best regular is id 12 (40.25 < 41.5), the best overall the singular id 5
+    assert cells[3:7] == ["4", "3", "(13, 12): 40.250000", "(13, 5): 30.000000"]
+    assert cells[7] == "8"
+    assert table[4].startswith("partial: 4 of ")
+    assert path.read_bytes() == before
+
+
+def test_a_gzipped_journal_is_not_resumed(tmp_path, monkeypatch):
+    import signal
+
+    monkeypatch.setattr("sys.argv", ["exact_layer.py", "ship", "13", "--journal", str(tmp_path / "j.jsonl.gz")])
+    old = signal.getsignal(signal.SIGTERM)
+    try:
+        with pytest.raises(SystemExit, match="only read"):
+            exact_layer.main()
+    finally:
+        signal.signal(signal.SIGTERM, old)
