@@ -1,7 +1,7 @@
 """Benchmark: every valid PAG with exactly p patches solved, resumable (the layer a pruned search cannot prune).
 
     OPENBLAS_NUM_THREADS=1 python bench/exact_layer.py NAME P --journal FILE [--workers 2] [--chunk 256]
-                                                     [--reference P:ID ...] [--limit N]
+                                                     [--reference P:ID ...] [--limit N] [--scheduler ADDR]
     python bench/exact_layer.py NAME P --journal FILE[.gz] --report     # the table of a journal, nothing solved
 
 Where the best layout has p = p_max, no proven bound prunes the layer p_max (``proofs/lower_bounds.md`` §5;
@@ -13,6 +13,8 @@ processes, in chunks of ``--chunk`` consecutive valid PAGs.  Each finished chunk
 (JSON, flushed and fsynced), so the run can be stopped (Ctrl-C, SIGTERM, a lost machine) and started again with
 the same command: it skips the chunks the journal holds (a torn last line is ignored).  ``--reference P:ID``
 solves that PAG first and prints its (6) (to check that the solver is the one of an earlier recorded run).
+``--scheduler tcp://HOST:8786`` runs the chunks on a dask cluster instead (its workers need this package and
+``OPENBLAS_NUM_THREADS=1``; the journal is the same, so a run may move between the two).
 Prints a Markdown table: valid PAGs (counted without listing, and listed), solved, certified regular, the best
 certified and the best overall, the CPU of the solves, wall time, and the CPU divided by 64 (a 64-core cluster).
 ``--report`` prints that table from a journal (whole or partial; gzipped too) without solving or changing it.
@@ -21,10 +23,10 @@ from __future__ import annotations
 
 import argparse
 import concurrent.futures as cf
+import contextlib
 import gzip
 import itertools
 import json
-import multiprocessing
 import os
 import signal
 import sys
@@ -32,17 +34,7 @@ import time
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
-_PROBLEM = None
-
-
-def _start(name):
-    global _PROBLEM
-    from paramopt.solver.problem import Problem
-
-    _PROBLEM = Problem.of(name)
-
-
-def solve_chunk(b, items, group=16):
+def solve_chunk(problem, b, items, group=16):
     """Rows ``[id, (6), regular, certificate status, iterations]`` of the PAGs ``items`` ((rank, code) pairs), and
     the CPU seconds they took in this process."""
     from pagenum import PAG
@@ -52,7 +44,7 @@ def solve_chunk(b, items, group=16):
     pags = [PAG.from_code(b, code) for _, code in items]
     sols = []
     for k in range(0, len(pags), group):
-        sols += solve_group(_PROBLEM, pags[k:k + group])
+        sols += solve_group(problem, pags[k:k + group])
     rows = [[rank + 1, s.objective, s.regular, s.regularity, s.iterations] for (rank, _), s in zip(items, sols)]
     return rows, time.process_time() - t
 
@@ -113,6 +105,7 @@ def main():
     ap.add_argument("--chunk", type=int, default=256)
     ap.add_argument("--reference", action="append", default=[], help="P:ID of a PAG to solve first and print")
     ap.add_argument("--limit", type=int, help="only the first N valid PAGs (a trial run)")
+    ap.add_argument("--scheduler", metavar="ADDRESS", help="a dask scheduler to run the chunks on")
     ap.add_argument("--report", action="store_true", help="print the table of --journal; solve nothing")
     args = ap.parse_args()
     if args.report:
@@ -142,9 +135,7 @@ def main():
     t0 = time.time()
     codes = itertools.islice(iter_ranked_codes(b, args.p, letters), total)
     chunks = iter(lambda: list(itertools.islice(codes, args.chunk)), [])
-    ctx = multiprocessing.get_context("spawn")
-    with open(args.journal, "a", encoding="utf-8") as journal, \
-            cf.ProcessPoolExecutor(args.workers, mp_context=ctx, initializer=_start, initargs=(args.name,)) as pool, \
+    with executor(args) as (pool, window), open(args.journal, "a", encoding="utf-8") as journal, \
             tqdm(total=total, unit="PAG", desc=f"{args.name} p = {args.p}",
                  initial=sum(len(r["rows"]) for r in done.values())) as bar:
         if os.path.getsize(args.journal) == 0:
@@ -154,22 +145,44 @@ def main():
             for k, items in enumerate(chunks):
                 if k in done:
                     continue
-                running[pool.submit(solve_chunk, b, items)] = k
-                while len(running) >= 2 * args.workers:
+                running[pool.submit(solve_chunk, problem, b, items)] = k
+                while len(running) >= window:
                     finished, _ = cf.wait(running, return_when=cf.FIRST_COMPLETED)
                     for fut in finished:
                         _record(journal, done, running.pop(fut), fut.result(), bar)
             for fut in cf.as_completed(list(running)):
                 _record(journal, done, running.pop(fut), fut.result(), bar)
         except KeyboardInterrupt:  # Ctrl-C, or SIGTERM (below): the chunks not journaled are dropped
-            workers = list((getattr(pool, "_processes", None) or {}).values())
-            pool.shutdown(wait=False, cancel_futures=True)
-            for proc in workers:
-                proc.terminate()
             bar.close()
             sys.exit(f"stopped: {len(done)} chunks ({sum(len(r['rows']) for r in done.values())} PAGs) are in "
                      f"{args.journal}; the same command resumes")
     report(args, counted, done, time.time() - t0)
+
+
+@contextlib.contextmanager
+def executor(args):
+    """``(executor, chunks to keep out at once)`` of ``paramopt``'s one maker of executors
+    (:func:`paramopt.layout_search.cluster.executor_for`): ``--workers`` processes, or the dask cluster of
+    ``--scheduler``; ended on the way out (Ctrl-C, SIGTERM, a lost worker: one line)."""
+    from pagenum.processes import WorkerLost
+    from paramopt.errors import SearchError
+    from paramopt.layout_search.cluster import executor_for
+    from paramopt.layout_search.options import Execution
+
+    try:
+        with executor_for(Execution(workers=args.workers, scheduler=args.scheduler)) as (pool, window):
+            yield pool or _InProcess(), max(2, window // 2)
+    except (SearchError, WorkerLost) as exc:
+        sys.exit(str(exc))
+
+
+class _InProcess(cf.Executor):
+    """``--workers 1``: each chunk solved at once, in this process."""
+
+    def submit(self, fn, /, *args, **kwargs):
+        fut = cf.Future()
+        fut.set_result(fn(*args, **kwargs))
+        return fut
 
 
 def _record(journal, done, k, result, bar):

@@ -92,3 +92,48 @@ def test_a_gzipped_journal_is_not_resumed(tmp_path, monkeypatch):
             exact_layer.main()
     finally:
         signal.signal(signal.SIGTERM, old)
+
+
+def run_layer(journal, *more, code=0):
+    """``python bench/exact_layer.py ship 9`` on its first 12 valid PAGs in chunks of 4 (a fresh process, as a user
+    runs it): the journal's ``(chunk, rows)``, or its stderr where the exit code ``code`` is not 0."""
+    import json
+    import os
+    import subprocess
+    import sys
+
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
+    out = subprocess.run([sys.executable, str(SCRIPT), "ship", "9", "--journal", str(journal), "--limit", "12",
+                          "--chunk", "4", *more], capture_output=True, text=True, env=env, timeout=300)
+    assert out.returncode == code, out.stderr
+    if code:
+        return out.stderr
+    lines = journal.read_text().splitlines()
+    return sorted((rec["chunk"], rec["rows"]) for rec in map(json.loads, lines[1:]))
+
+
+def test_one_worker_and_two_give_the_same_journal(tmp_path):
+    one = run_layer(tmp_path / "one.jsonl", "--workers", "1")
+    assert [k for k, _ in one] == [0, 1, 2] and sum(len(rows) for _, rows in one) == 12
+    assert run_layer(tmp_path / "two.jsonl", "--workers", "2") == one
+
+
+@pytest.mark.slow
+def test_a_dask_cluster_gives_the_same_journal(tmp_path, monkeypatch):
+    from distributed import LocalCluster
+
+    monkeypatch.setenv("OPENBLAS_NUM_THREADS", "1")  # the cluster's worker processes inherit it
+    one = run_layer(tmp_path / "one.jsonl", "--workers", "1")
+    with LocalCluster(n_workers=2, threads_per_worker=1, processes=True, dashboard_address=None) as cluster:
+        assert run_layer(tmp_path / "dask.jsonl", "--scheduler", cluster.scheduler_address) == one
+
+
+def test_a_scheduler_where_none_listens_is_one_line_and_no_journal(tmp_path):
+    import socket
+
+    with socket.socket() as s:  # a free port, closed again: nothing listens there
+        s.bind(("127.0.0.1", 0))
+        port = s.getsockname()[1]
+    err = run_layer(tmp_path / "j.jsonl", "--scheduler", f"tcp://127.0.0.1:{port}", code=1)
+    assert "no scheduler listens there" in err and "Traceback" not in err
+    assert not (tmp_path / "j.jsonl").exists()
