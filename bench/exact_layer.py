@@ -34,19 +34,20 @@ import time
 
 os.environ.setdefault("OPENBLAS_NUM_THREADS", "1")
 
+
 def solve_chunk(problem, b, items, group=16):
     """Rows ``[id, (6), regular, certificate status, iterations]`` of the PAGs ``items`` ((rank, code) pairs), and
-    the CPU seconds they took in this process."""
+    the CPU seconds they took in this thread (a dask worker runs several chunks at once in one process)."""
     from pagenum import PAG
     from paramopt.solver.solve import solve_group
 
-    t = time.process_time()
+    t = time.thread_time()
     pags = [PAG.from_code(b, code) for _, code in items]
     sols = []
     for k in range(0, len(pags), group):
         sols += solve_group(problem, pags[k:k + group])
     rows = [[rank + 1, s.objective, s.regular, s.regularity, s.iterations] for (rank, _), s in zip(items, sols)]
-    return rows, time.process_time() - t
+    return rows, time.thread_time() - t
 
 
 def read_journal(path, header, repair=True):
