@@ -39,6 +39,11 @@ def test_header_is_the_ships_layer_and_the_rows_distinct_pags_as_many_as_counted
     ids = [row[0] for row in rows]
     assert len(set(ids)) == len(ids)
     assert len(ids) <= pagenum.count(20, 13, pattern=header["pattern"])
+    ordered = sorted(chunks, key=lambda rec: rec["chunk"])  # chunks of 256 consecutive valid PAGs in id order
+    spans = [(rec["rows"][0][0], rec["rows"][-1][0]) for rec in ordered]
+    assert all(len(rec["rows"]) == 256 for rec in ordered[:-1])
+    assert all(a <= b for a, b in spans) and all(b < a for (_, b), (a, _) in zip(spans, spans[1:]))
+    assert all(x[0] < y[0] for rec in chunks for x, y in zip(rec["rows"], rec["rows"][1:]))
 
 
 @pytest.mark.slow
