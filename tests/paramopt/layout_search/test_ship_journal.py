@@ -7,6 +7,7 @@ import gzip
 import json
 import pathlib
 import random
+import re
 
 import pytest
 
@@ -16,7 +17,8 @@ from paramopt.layout_search.search import corner_pattern
 from paramopt.solver.problem import Problem
 from paramopt.solver.solve import solve_group
 
-JOURNAL = pathlib.Path(__file__).resolve().parents[3] / "bench" / "journals" / "ship-13.jsonl.gz"
+ROOT = pathlib.Path(__file__).resolve().parents[3]
+JOURNAL = ROOT / "bench" / "journals" / "ship-13.jsonl.gz"
 
 
 @pytest.fixture(scope="module")
@@ -38,7 +40,7 @@ def test_header_is_the_ships_layer_and_the_rows_distinct_pags_as_many_as_counted
     assert len({rec["chunk"] for rec in chunks}) == len(chunks)
     ids = [row[0] for row in rows]
     assert len(set(ids)) == len(ids)
-    assert len(ids) <= pagenum.count(20, 13, pattern=header["pattern"])
+    assert len(ids) == pagenum.count(20, 13, pattern=header["pattern"])  # the layer is complete
     ordered = sorted(chunks, key=lambda rec: rec["chunk"])  # chunks of 256 consecutive valid PAGs in id order
     spans = [(rec["rows"][0][0], rec["rows"][-1][0]) for rec in ordered]
     assert all(len(rec["rows"]) == 256 for rec in ordered[:-1])
@@ -63,3 +65,19 @@ def test_sampled_rows_and_the_best_certified_solve_again_to_the_same_bits(journa
     solved = solve_group(ship, [Cell(20, 13).unrank(row[0] - 1) for row in sample])
     for row, s in zip(sample, solved):
         assert [s.objective, s.regular, s.regularity] == row[1:4], row[0]
+
+
+def test_the_readme_and_benchmarks_state_the_journals_optimum_and_counts(journal):
+    """The figures the user reads are the journal's (not typed from memory): the best certified-regular row, the
+    number certified, and that it beats the p <= 12 optimum the README names."""
+    _, _, rows = journal
+    certified = sorted((row[1], row[0]) for row in rows if row[2])
+    (best, best_id), readme = certified[0], (ROOT / "README.md").read_text()
+    bench = (ROOT / "docs" / "benchmarks.md").read_text()
+    stated = re.search(r"with at most 13 patches is \(20\|13\|(\d+)\), \(6\) = ([\d.]+)", readme)
+    assert stated and int(stated[1]) == best_id and stated[2] == f"{best:.2f}"
+    assert f"(20|13|{best_id}), (6) = {best!r} (m), certified regular" in bench
+    assert re.search(rf"\| certified regular \| 0 \| 0 \| 0 \| 8 \| {len(certified)} \| {8 + len(certified)} \|", readme)
+    assert f"| certified regular | {len(certified)} (the other {len(rows) - len(certified):,} certified singular) |" in bench
+    p12 = re.search(r"its best\s+is \(20\|12\|34787360\), (\d+\.\d+)", readme)
+    assert p12 and best < float(p12[1])
