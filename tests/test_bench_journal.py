@@ -137,3 +137,32 @@ def test_a_scheduler_where_none_listens_is_one_line_and_no_journal(tmp_path):
     err = run_layer(tmp_path / "j.jsonl", "--scheduler", f"tcp://127.0.0.1:{port}", code=1)
     assert "no scheduler listens there" in err and "Traceback" not in err
     assert not (tmp_path / "j.jsonl").exists()
+
+
+@pytest.mark.slow
+def test_sigterm_then_the_same_command_gives_the_uninterrupted_journal(tmp_path):
+    """A run stopped by SIGTERM mid-layer leaves only whole chunks and says how to resume; the same command then
+    writes the rows of an uninterrupted one-worker run, bit for bit."""
+    import json
+    import os
+    import signal
+    import subprocess
+    import sys
+    import time
+
+    args = ["--limit", "48", "--chunk", "4"]
+    journal = tmp_path / "stopped.jsonl"
+    cmd = [sys.executable, str(SCRIPT), "ship", "9", "--journal", str(journal), "--workers", "2", *args]
+    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
+    run = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    deadline = time.monotonic() + 240
+    while (not journal.exists() or journal.read_text().count("\n") < 3) and time.monotonic() < deadline:
+        time.sleep(0.05)  # header and two chunks journaled
+    run.send_signal(signal.SIGTERM)
+    _, err = run.communicate(timeout=120)
+    assert run.returncode == 1 and "the same command resumes" in err and "Traceback" not in err, err
+    kept = journal.read_text().splitlines()
+    assert 3 <= len(kept) < 1 + 12 and all(json.loads(line) for line in kept)  # stopped, and no torn line
+    subprocess.run(cmd, check=True, capture_output=True, env=env, timeout=300)
+    resumed = sorted((rec["chunk"], rec["rows"]) for rec in map(json.loads, journal.read_text().splitlines()[1:]))
+    assert resumed == run_layer(tmp_path / "whole.jsonl", "--workers", "1", "--limit", "48")
