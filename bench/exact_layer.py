@@ -18,6 +18,9 @@ solves that PAG first and prints its (6) (to check that the solver is the one of
 Prints a Markdown table: valid PAGs (counted without listing, and listed), solved, certified regular, the best
 certified and the best overall, the CPU of the solves, wall time, and the CPU divided by 64 (a 64-core cluster).
 ``--report`` prints that table from a journal (whole or partial; gzipped too) without solving or changing it.
+Bad input (an option, the journal's place or content, an unknown example, a cell too large for one run) is one
+line and exit code 2, before any file is written; a stop by Ctrl-C or SIGTERM says how to resume and exits with
+130 or 143, as the toolkit's commands do.
 """
 from __future__ import annotations
 
@@ -67,14 +70,14 @@ def read_journal(path, header, repair=True):
     try:
         first = first or json.loads(lines[0])
     except (ValueError, IndexError):
-        sys.exit(f"{path}: line 1: not a journal header; give another --journal")
+        raise Refused(f"{path}: line 1: not a journal header; give another --journal")
     if first != header:
-        sys.exit(f"{path}: line 1: a journal of {first}, not of {header}; give another --journal")
+        raise Refused(f"{path}: line 1: a journal of {first}, not of {header}; give another --journal")
     for n, line in enumerate(lines[1:], 2):
         try:
             rec = json.loads(line)
         except ValueError:
-            sys.exit(f"{path}: line {n}: not a journal line; give another --journal")
+            raise Refused(f"{path}: line {n}: not a journal line; give another --journal")
         done[rec["chunk"]] = rec
     if repair and len(whole) < len(data) and not path.endswith(".gz"):  # only a journal of this run is cut
         with open(path, "r+b") as f:
@@ -92,27 +95,79 @@ def append(f, rec):
     os.fsync(f.fileno())
 
 
+class Refused(SystemExit):
+    """Bad input (an option, the journal): one line on stderr and exit code 2, as the toolkit's commands do."""
+
+    def __init__(self, message):
+        super().__init__(2)
+        self.message = message
+
+    def __str__(self):
+        return self.message
+
+
+class _Terminated(KeyboardInterrupt):
+    signum = signal.SIGTERM
+
+
 def _interrupt(signum, frame):
-    raise KeyboardInterrupt
+    raise _Terminated
+
+
+def _count(text):
+    """A whole number >= 1 (``--workers``, ``--chunk``, ``--limit``, P)."""
+    if not text.isdigit() or int(text) < 1:
+        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number >= 1")
+    return int(text)
+
+
+def _reference(text):
+    """``P:ID``: a cell's patches and a 1-based full-cell id."""
+    q, _, i = text.partition(":")
+    if not (q.isdigit() and i.isdigit() and int(q) >= 1 and int(i) >= 1):
+        raise argparse.ArgumentTypeError(f"{text!r} is not P:ID (two whole numbers >= 1, e.g. 12:34787360)")
+    return int(q), int(i)
+
+
+def _writable(path):
+    """The journal's place: not a folder, in a folder that exists (checked before any work)."""
+    folder = os.path.dirname(os.path.abspath(path))
+    if os.path.isdir(path) or not os.path.isdir(folder):
+        raise Refused(f"{path}: --journal must be a file in an existing folder")
+
+
+MAX_LAYER = 10 ** 9  # valid PAGs one run may take on (at ~0.1 s a solve, some 3 CPU years); more needs --limit
 
 
 def main():
+    try:
+        run()
+    except Refused as exc:
+        print(f"exact_layer.py: error: {exc}", file=sys.stderr)
+        raise
+    except KeyboardInterrupt as stop:  # before the solving started (its own stop says how to resume)
+        print("exact_layer.py: stopped before any chunk was solved; the journal holds only whole lines",
+              file=sys.stderr)
+        raise SystemExit(128 + getattr(stop, "signum", signal.SIGINT)) from None
+
+
+def run():
     signal.signal(signal.SIGTERM, _interrupt)
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("name")
-    ap.add_argument("p", type=int)
+    ap.add_argument("p", type=_count)
     ap.add_argument("--journal", required=True)
-    ap.add_argument("--workers", type=int, default=2)
-    ap.add_argument("--chunk", type=int, default=256)
-    ap.add_argument("--reference", action="append", default=[], help="P:ID of a PAG to solve first and print")
-    ap.add_argument("--limit", type=int, help="only the first N valid PAGs (a trial run)")
+    ap.add_argument("--workers", type=_count, default=2)
+    ap.add_argument("--chunk", type=_count, default=256)
+    ap.add_argument("--reference", type=_reference, action="append", default=[], help="P:ID of a PAG to solve first and print")
+    ap.add_argument("--limit", type=_count, help="only the first N valid PAGs (a trial run)")
     ap.add_argument("--scheduler", metavar="ADDRESS", help="a dask scheduler to run the chunks on")
     ap.add_argument("--report", action="store_true", help="print the table of --journal; solve nothing")
     args = ap.parse_args()
     if args.report:
         return report_journal(args)
     if args.journal.endswith(".gz"):
-        sys.exit(f"{args.journal}: a gzipped journal is only read (--report); gunzip it to resume the run")
+        raise Refused(f"{args.journal}: a gzipped journal is only read (--report); gunzip it to resume the run")
 
     import pagenum
     from pagenum import Cell
@@ -122,15 +177,21 @@ def main():
     from paramopt.solver.solve import solve_group
     from tqdm import tqdm
 
-    problem = Problem.of(args.name)
-    b, pattern = problem.b, corner_pattern(problem.boundary, "geometry")
-    letters = str(pattern)
-    for ref in args.reference:
-        q, i = map(int, ref.split(":"))
-        s = solve_group(problem, [Cell(b, q).unrank(i - 1)])[0]
-        print(f"reference ({b}|{q}|{i}): (6) = {s.objective!r}, {s.regularity}")
-    counted = pagenum.count(b, args.p, pattern=letters)
+    _writable(args.journal)
+    try:
+        problem = Problem.of(args.name)
+        b, letters = problem.b, str(corner_pattern(problem.boundary, "geometry"))
+        counted = pagenum.count(b, args.p, pattern=letters)
+        references = [((q, i), Cell(b, q).unrank(i - 1)) for q, i in args.reference]
+    except ValueError as exc:  # pagenum's and paramopt's errors: an unknown example, an impossible cell
+        raise Refused(str(exc)) from None
     total = counted if args.limit is None else min(counted, args.limit)
+    if total > MAX_LAYER:
+        raise Refused(f"p = {args.p}: about 10^{len(str(counted)) - 1} valid PAGs, more than one run takes on "
+                      f"(10^9); give --limit N or a smaller p")
+    for (q, i), pag in references:
+        s = solve_group(problem, [pag])[0]
+        print(f"reference ({b}|{q}|{i}): (6) = {s.objective!r}, {s.regularity}")
     header = {"name": args.name, "p": args.p, "pattern": letters, "chunk": args.chunk, "limit": args.limit}
     done = read_journal(args.journal, header)
     t0 = time.time()
@@ -153,10 +214,11 @@ def main():
                         _record(journal, done, running.pop(fut), fut.result(), bar)
             for fut in cf.as_completed(list(running)):
                 _record(journal, done, running.pop(fut), fut.result(), bar)
-        except KeyboardInterrupt:  # Ctrl-C, or SIGTERM (below): the chunks not journaled are dropped
+        except KeyboardInterrupt as stop:  # Ctrl-C, or SIGTERM (below): the chunks not journaled are dropped
             bar.close()
-            sys.exit(f"stopped: {len(done)} chunks ({sum(len(r['rows']) for r in done.values())} PAGs) are in "
-                     f"{args.journal}; the same command resumes")
+            print(f"stopped: {len(done)} chunks ({sum(len(r['rows']) for r in done.values())} PAGs) are in "
+                  f"{args.journal}; the same command resumes", file=sys.stderr)
+            raise SystemExit(128 + getattr(stop, "signum", signal.SIGINT)) from None
     report(args, counted, done, time.time() - t0)
 
 
@@ -174,7 +236,7 @@ def executor(args):
         with executor_for(Execution(workers=args.workers, scheduler=args.scheduler)) as (pool, window):
             yield pool or _InProcess(), max(2, window // 2)
     except (SearchError, WorkerLost) as exc:
-        sys.exit(str(exc))
+        raise Refused(str(exc)) from None
 
 
 class _InProcess(cf.Executor):
@@ -201,12 +263,15 @@ def report_journal(args):
     from paramopt.solver.problem import Problem
 
     if not os.path.exists(args.journal):
-        sys.exit(f"{args.journal}: no such journal")
-    problem = Problem.of(args.name)
-    letters = str(corner_pattern(problem.boundary, "geometry"))
+        raise Refused(f"{args.journal}: no such journal")
+    try:
+        problem = Problem.of(args.name)
+        letters = str(corner_pattern(problem.boundary, "geometry"))
+        counted = pagenum.count(problem.b, args.p, pattern=letters)
+    except ValueError as exc:  # an unknown example, an impossible cell
+        raise Refused(str(exc)) from None
     header = {"name": args.name, "p": args.p, "pattern": letters, "chunk": args.chunk, "limit": args.limit}
-    done = read_journal(args.journal, header, repair=False)
-    report(args, pagenum.count(problem.b, args.p, pattern=letters), done, None)
+    report(args, counted, read_journal(args.journal, header, repair=False), None)
 
 
 def report(args, counted, done, wall):

@@ -1,7 +1,13 @@
 """The journal of ``bench/exact_layer.py``: a stopped run resumes from its whole lines, and nothing that is not
 its journal is ever cut or reused."""
 import importlib.util
+import json
+import os
 import pathlib
+import signal
+import subprocess
+import sys
+import time
 
 import pytest
 
@@ -82,34 +88,69 @@ def test_report_reads_a_gzipped_partial_journal_and_changes_nothing(tmp_path, ca
     assert path.read_bytes() == before
 
 
-def test_a_gzipped_journal_is_not_resumed(tmp_path, monkeypatch):
-    import signal
-
-    monkeypatch.setattr("sys.argv", ["exact_layer.py", "ship", "13", "--journal", str(tmp_path / "j.jsonl.gz")])
+def main_refuses(monkeypatch, capsys, *argv):
+    """``exact_layer.main()`` on ``argv`` in this process: its exit code and its stderr."""
+    monkeypatch.setattr("sys.argv", ["exact_layer.py", *argv])
     old = signal.getsignal(signal.SIGTERM)
     try:
-        with pytest.raises(SystemExit, match="only read"):
+        with pytest.raises(SystemExit) as exc:
             exact_layer.main()
     finally:
         signal.signal(signal.SIGTERM, old)
+    return exc.value.code, capsys.readouterr().err
 
 
-def run_layer(journal, *more, code=0):
-    """``python bench/exact_layer.py ship 9`` on its first 12 valid PAGs in chunks of 4 (a fresh process, as a user
-    runs it): the journal's ``(chunk, rows)``, or its stderr where the exit code ``code`` is not 0."""
-    import json
-    import os
-    import subprocess
-    import sys
+def test_a_gzipped_journal_is_not_resumed(tmp_path, monkeypatch, capsys):
+    code, err = main_refuses(monkeypatch, capsys, "ship", "13", "--journal", str(tmp_path / "j.jsonl.gz"))
+    assert code == 2 and "only read" in err
 
-    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
-    out = subprocess.run([sys.executable, str(SCRIPT), "ship", "9", "--journal", str(journal), "--limit", "12",
-                          "--chunk", "4", *more], capture_output=True, text=True, env=env, timeout=300)
+
+@pytest.mark.parametrize("argv, says", [
+    (["ship", "9", "--chunk", "0"], "--chunk: '0' is not a whole number >= 1"),
+    (["ship", "0"], "argument p: '0' is not a whole number >= 1"),
+    (["ship", "9", "--reference", "12"], "--reference: '12' is not P:ID"),
+    (["ship", "9", "--limit", "-1"], "--limit: '-1' is not a whole number >= 1"),
+    (["nosuch", "9"], "no geometry file 'nosuch'"),
+    (["ship", "25"], "p = 25: about 10^12 valid PAGs"),  # the cell is counted (ms), never listed
+    (["ship", "9", "--reference", "9:999999999"], "rank 999999998 is outside"),
+])
+def test_bad_input_is_one_line_exit_2_and_no_journal(tmp_path, monkeypatch, capsys, argv, says):
+    journal = tmp_path / "j.jsonl"
+    code, err = main_refuses(monkeypatch, capsys, *argv, "--journal", str(journal))
+    assert code == 2 and says in err and "Traceback" not in err
+    assert err.strip().splitlines()[-1].startswith("exact_layer.py: error: ")
+    assert not journal.exists()
+
+
+@pytest.mark.parametrize("where", ["missing/j.jsonl", "."])
+def test_a_journal_place_that_is_no_file_is_refused(tmp_path, monkeypatch, capsys, where):
+    code, err = main_refuses(monkeypatch, capsys, "ship", "9", "--journal", str(tmp_path / where))
+    assert code == 2 and "--journal must be a file in an existing folder" in err
+    assert list(tmp_path.iterdir()) == []
+
+
+ENV = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
+
+
+def layer_command(journal, *more, limit=12):
+    """``python bench/exact_layer.py ship 9`` on its first ``limit`` valid PAGs in chunks of 4 (a fresh process, as
+    a user runs it)."""
+    return [sys.executable, str(SCRIPT), "ship", "9", "--journal", str(journal), "--limit", str(limit), "--chunk",
+            "4", *more]
+
+
+def chunks_of(journal):
+    """The journal's ``(chunk, rows)`` in chunk order."""
+    return sorted((rec["chunk"], rec["rows"]) for rec in map(json.loads, journal.read_text().splitlines()[1:]))
+
+
+def run_layer(journal, *more, code=0, limit=12):
+    """:func:`layer_command` run: the journal's ``(chunk, rows)``, or its stderr where the exit code ``code`` is not
+    0."""
+    out = subprocess.run(layer_command(journal, *more, limit=limit), capture_output=True, text=True, env=ENV,
+                         timeout=300)
     assert out.returncode == code, out.stderr
-    if code:
-        return out.stderr
-    lines = journal.read_text().splitlines()
-    return sorted((rec["chunk"], rec["rows"]) for rec in map(json.loads, lines[1:]))
+    return out.stderr if code else chunks_of(journal)
 
 
 def test_one_worker_and_two_give_the_same_journal(tmp_path):
@@ -134,7 +175,7 @@ def test_a_scheduler_where_none_listens_is_one_line_and_no_journal(tmp_path):
     with socket.socket() as s:  # a free port, closed again: nothing listens there
         s.bind(("127.0.0.1", 0))
         port = s.getsockname()[1]
-    err = run_layer(tmp_path / "j.jsonl", "--scheduler", f"tcp://127.0.0.1:{port}", code=1)
+    err = run_layer(tmp_path / "j.jsonl", "--scheduler", f"tcp://127.0.0.1:{port}", code=2)
     assert "no scheduler listens there" in err and "Traceback" not in err
     assert not (tmp_path / "j.jsonl").exists()
 
@@ -143,26 +184,16 @@ def test_a_scheduler_where_none_listens_is_one_line_and_no_journal(tmp_path):
 def test_sigterm_then_the_same_command_gives_the_uninterrupted_journal(tmp_path):
     """A run stopped by SIGTERM mid-layer leaves only whole chunks and says how to resume; the same command then
     writes the rows of an uninterrupted one-worker run, bit for bit."""
-    import json
-    import os
-    import signal
-    import subprocess
-    import sys
-    import time
-
-    args = ["--limit", "48", "--chunk", "4"]
     journal = tmp_path / "stopped.jsonl"
-    cmd = [sys.executable, str(SCRIPT), "ship", "9", "--journal", str(journal), "--workers", "2", *args]
-    env = {**os.environ, "OPENBLAS_NUM_THREADS": "1"}
-    run = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=env)
+    cmd = layer_command(journal, "--workers", "2", limit=48)
+    run = subprocess.Popen(cmd, stdout=subprocess.PIPE, stderr=subprocess.PIPE, text=True, env=ENV)
     deadline = time.monotonic() + 240
     while (not journal.exists() or journal.read_text().count("\n") < 3) and time.monotonic() < deadline:
         time.sleep(0.05)  # header and two chunks journaled
     run.send_signal(signal.SIGTERM)
     _, err = run.communicate(timeout=120)
-    assert run.returncode == 1 and "the same command resumes" in err and "Traceback" not in err, err
+    assert run.returncode == 128 + signal.SIGTERM and "the same command resumes" in err and "Traceback" not in err, err
     kept = journal.read_text().splitlines()
     assert 3 <= len(kept) < 1 + 12 and all(json.loads(line) for line in kept)  # stopped, and no torn line
-    subprocess.run(cmd, check=True, capture_output=True, env=env, timeout=300)
-    resumed = sorted((rec["chunk"], rec["rows"]) for rec in map(json.loads, journal.read_text().splitlines()[1:]))
-    assert resumed == run_layer(tmp_path / "whole.jsonl", "--workers", "1", "--limit", "48")
+    subprocess.run(cmd, check=True, capture_output=True, env=ENV, timeout=300)
+    assert chunks_of(journal) == run_layer(tmp_path / "whole.jsonl", "--workers", "1", limit=48)
