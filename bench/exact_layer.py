@@ -114,19 +114,14 @@ def _interrupt(signum, frame):
     raise _Terminated
 
 
-def _count(text):
-    """A whole number >= 1 (``--workers``, ``--chunk``, ``--limit``, P)."""
-    if not text.isdigit() or int(text) < 1:
-        raise argparse.ArgumentTypeError(f"{text!r} is not a whole number >= 1")
-    return int(text)
-
-
 def _reference(text):
-    """``P:ID``: a cell's patches and a 1-based full-cell id."""
-    q, _, i = text.partition(":")
-    if not (q.isdigit() and i.isdigit() and int(q) >= 1 and int(i) >= 1):
-        raise argparse.ArgumentTypeError(f"{text!r} is not P:ID (two whole numbers >= 1, e.g. 12:34787360)")
-    return int(q), int(i)
+    """``P:ID``: a cell's patches and a 1-based full-cell id (each checked as the toolkit's options are)."""
+    from pagenum.cli.options import POSITIVE
+
+    q, colon, i = text.partition(":")
+    if not colon:
+        raise argparse.ArgumentTypeError(f"{text[:40]!r} is not P:ID (two whole numbers >= 1, e.g. 12:34787360)")
+    return POSITIVE(q), POSITIVE(i)
 
 
 def _writable(path):
@@ -152,15 +147,17 @@ def main():
 
 
 def run():
+    from pagenum.cli.options import POSITIVE  # the toolkit's option types: the same checks, the same messages
+
     signal.signal(signal.SIGTERM, _interrupt)
     ap = argparse.ArgumentParser(description=__doc__.splitlines()[0])
     ap.add_argument("name")
-    ap.add_argument("p", type=_count)
+    ap.add_argument("p", type=POSITIVE)
     ap.add_argument("--journal", required=True)
-    ap.add_argument("--workers", type=_count, default=2)
-    ap.add_argument("--chunk", type=_count, default=256)
+    ap.add_argument("--workers", type=POSITIVE, default=2)
+    ap.add_argument("--chunk", type=POSITIVE, default=256)
     ap.add_argument("--reference", type=_reference, action="append", default=[], help="P:ID of a PAG to solve first and print")
-    ap.add_argument("--limit", type=_count, help="only the first N valid PAGs (a trial run)")
+    ap.add_argument("--limit", type=POSITIVE, help="only the first N valid PAGs (a trial run)")
     ap.add_argument("--scheduler", metavar="ADDRESS", help="a dask scheduler to run the chunks on")
     ap.add_argument("--report", action="store_true", help="print the table of --journal; solve nothing")
     args = ap.parse_args()
@@ -171,6 +168,7 @@ def run():
 
     import pagenum
     from pagenum import Cell
+    from pagenum.cli.run import check_workers
     from pagenum.generators.canonical_growth import iter_ranked_codes
     from paramopt.layout_search.search import corner_pattern
     from paramopt.solver.problem import Problem
@@ -179,6 +177,7 @@ def run():
 
     _writable(args.journal)
     try:
+        check_workers(args)  # at most 4 x the cores here, and the toolkit's hard limit
         problem = Problem.of(args.name)
         b, letters = problem.b, str(corner_pattern(problem.boundary, "geometry"))
         counted = pagenum.count(b, args.p, pattern=letters)

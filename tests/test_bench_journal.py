@@ -106,11 +106,12 @@ def test_a_gzipped_journal_is_not_resumed(tmp_path, monkeypatch, capsys):
 
 
 @pytest.mark.parametrize("argv, says", [
-    (["ship", "9", "--chunk", "0"], "--chunk: '0' is not a whole number >= 1"),
-    (["ship", "0"], "argument p: '0' is not a whole number >= 1"),
+    (["ship", "9", "--chunk", "0"], "--chunk: 0 is out of range: need >= 1"),
+    (["ship", "0"], "argument p: 0 is out of range: need >= 1"),
     (["ship", "9", "--reference", "12"], "--reference: '12' is not P:ID"),
-    (["ship", "9", "--limit", "-1"], "--limit: '-1' is not a whole number >= 1"),
+    (["ship", "9", "--limit", "-1"], "--limit: -1 is out of range: need >= 1"),
     (["nosuch", "9"], "no geometry file 'nosuch'"),
+    (["ship", "9", "--workers", "100000"], "--workers 100000: at most"),
     (["ship", "25"], "p = 25: about 10^12 valid PAGs"),  # the cell is counted (ms), never listed
     (["ship", "9", "--reference", "9:999999999"], "rank 999999998 is outside"),
 ])
